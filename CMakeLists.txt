@@ -1,0 +1,33 @@
+cmake_minimum_required(VERSION 3.25)
+project(glint VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(GLINT_BUILD_TESTS "Build the Catch2 test suites" ON)
+
+find_package(glm REQUIRED)
+find_package(fmt REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(PkgConfig REQUIRED)
+# OpenImageIO through pkg-config: Debian 12's OpenImageIOConfig.cmake names /usr/include/opencv4
+# and /usr/bin/iconvert, which libopenimageio-dev does not pull in.
+pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+find_package(Threads REQUIRED)
+
+include(cmake/Warnings.cmake)
+include(cmake/Version.cmake)
+
+if(GLINT_BUILD_TESTS)
+  find_package(Catch2 2.13 REQUIRED)
+  include(CTest)
+  include(Catch)
+endif()
+
+add_subdirectory(reference)
+add_subdirectory(suite)
+add_subdirectory(tools)

@@ -1,0 +1,75 @@
+// Everything the GL specification leaves open, or where an implementation deviates from it, as a
+// named choice. Profiles bundle the choices of one implementation; see shared/GL-FACTS.md for the
+// sources of each Mesa entry.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace glint {
+
+// (n ⊙ ĥ)^s with s = 0 and n ⊙ ĥ = 0: the spec's pow leaves 0^0 open.
+enum class ZeroPowZero {
+    one,   // C pow and Mesa's shininess-0 fast path: specular = s_cm·s_cl wherever n·VP > 0
+    zero,  // llvmpipe's exp2(log2(0)·0) when LIT is used with shininess 0 on one face only
+};
+
+// Whether a vertex exactly on the cone's boundary (−VP·ŝ = cos cutoff) is lit.
+enum class SpotBoundary {
+    inclusive,  // the spec: inside iff −VP ⊙ ŝ ≥ cos(cutoff)
+    strict,     // Mesa's generated vertex program: inside iff cos(cutoff) < −VP ⊙ ŝ
+};
+
+// The specular direction term.
+enum class SpecularModel {
+    blinnHalfway,      // GL: (n ⊙ ĥ)^s, ĥ = normalize(VP + VPe)
+    phongReflection,   // the classic Phong model: (r ⊙ VPe)^s, r = 2(n·VP)n − VP
+};
+
+// How a quad (v0 v1 v2 v3) becomes two triangles.
+enum class QuadSplit {
+    mesa,  // (v0,v1,v3), (v1,v2,v3) — gallium draw module, keeps the provoking vertex v3
+    fan,   // (v0,v1,v2), (v0,v2,v3)
+};
+
+// How a GL_POLYGON with more than three vertices is shaded.
+enum class PolygonMode {
+    fanFromV0,          // Mesa: triangles (v0, vi, vi+1), barycentric per triangle
+    scanlineTrapezoid,  // the lecture's Gouraud: edge interpolation, then span interpolation
+};
+
+enum class Interpolation {
+    perspective,  // llvmpipe: colour interpolated perspective-correctly (divide by w)
+    linear,       // softpipe: colour interpolated linearly in window space
+};
+
+enum class ProvokingVertex { last, first };
+
+// Which edges own the pixel centres that lie exactly on them, in window coordinates (y up).
+enum class FillConvention {
+    topLeft,     // D3D/most GL implementations in a y-down frame
+    bottomLeft,  // the same rule seen in GL's y-up window frame (llvmpipe with a y-flipped FB)
+};
+
+struct Policy {
+    std::string name = "spec";
+    ZeroPowZero zeroPowZero = ZeroPowZero::one;
+    SpotBoundary spotBoundary = SpotBoundary::inclusive;
+    bool clampSpotCosToZero = false;  // Mesa: cos(cutoff) is clamped to ≥ 0 before the comparison
+    bool spotOnDirectional = true;    // the spec (and Mesa) apply the spot factor to w = 0 lights
+    SpecularModel specularModel = SpecularModel::blinnHalfway;
+    QuadSplit quadSplit = QuadSplit::mesa;
+    PolygonMode polygonMode = PolygonMode::fanFromV0;
+    Interpolation colorInterpolation = Interpolation::perspective;
+    ProvokingVertex provokingVertex = ProvokingVertex::last;
+    FillConvention fillConvention = FillConvention::topLeft;
+    int subpixelBits = 8;
+
+    // Profiles: "spec", "mesa-llvmpipe", "mesa-softpipe".
+    [[nodiscard]] static std::optional<Policy> profile(std::string_view name);
+    [[nodiscard]] static std::vector<std::string> profileNames();
+};
+
+}  // namespace glint

@@ -1,0 +1,138 @@
+// SceneDesc: one scene as plain, validated values — GL state plus geometry, defaults applied.
+//
+// Both sides consume it: the reference renderer (render.h) and the GL backends (suite/). It is
+// produced only by the scene loader (suite/scene_loader.h), which reports every bad key with its
+// file position; nothing else parses scenes. Values are as the scene file gives them (lights in
+// the space the scene names, transforms as a list of GL calls); expandScene() (geometry.h) turns
+// them into eye-space lights and tessellated draw batches for both sides.
+#pragma once
+
+#include "glint/reference/policy.h"
+#include "glint/reference/state.h"
+
+#include <glm/glm.hpp>
+
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace glint {
+
+enum class FramebufferFormat { float32, rgba8 };
+enum class ShadeModel { flat, smooth, phong };
+
+// One fixed-function transform call, applied to the modelview in list order (post-multiplied,
+// exactly as glTranslate/glRotate/glScale do).
+struct TransformOp {
+    enum class Kind { translate, rotate, scale };
+    Kind kind = Kind::translate;
+    glm::dvec3 v{0.0};   // translate/scale: the vector; rotate: the axis
+    double angleDeg = 0;  // rotate only
+};
+
+struct Camera {
+    enum class Projection { ortho, frustum, perspective };
+    Projection projection = Projection::ortho;
+    // ortho/frustum: l, r, b, t, n, f. perspective: fovy (degrees), n, f (aspect from the size).
+    std::array<double, 6> params{-1, 1, -1, 1, -10, 10};
+    bool lookAt = false;  // eye/center/up given: the view is gluLookAt(eye, center, up)
+    glm::dvec3 eye{0, 0, 0}, center{0, 0, -1}, up{0, 1, 0};
+};
+
+enum class LightSpace {
+    eye,    // glLightfv under the identity modelview
+    world,  // glLightfv under the camera's view matrix
+};
+
+struct LightDesc {
+    Light light;  // position and spot direction as written in the scene, in `space`
+    LightSpace space = LightSpace::eye;
+};
+
+enum class Primitive { points, triangles, triangleStrip, triangleFan, quads, quadStrip, polygon };
+
+enum class NormalSource {
+    given,              // `normals` array, issued with glNormal per vertex
+    face,               // cross product of each primitive's first three vertices
+    newell,             // Newell's area method over each primitive's vertices
+    smooth,             // area-weighted average of the faces around each vertex
+    smoothAngle,        // angle-weighted average
+    parametric,         // ∂φ/∂u × ∂φ/∂v, analytic
+    parametricNumeric,  // the same by central differences
+    implicit,           // ∇f, analytic
+    implicitNumeric,    // ∇f by central differences
+};
+
+enum class SurfaceKind { sphere, torus, ellipsoid, superquadric, metaballs };
+
+struct Metaball {
+    glm::dvec3 center{0.0};
+    double radius = 0.5;  // field contribution r²/‖x − c‖² … see surfaces.h for the exact field
+};
+
+struct SurfaceDesc {
+    SurfaceKind kind = SurfaceKind::sphere;
+    double radius = 1.0;                    // sphere
+    glm::dvec3 radii{1.0, 1.0, 1.0};        // ellipsoid and superquadric
+    double majorRadius = 0.7;               // torus: R
+    double minorRadius = 0.3;               // torus: r
+    std::array<double, 2> exponents{1, 1};  // superquadric: ε1 (latitude), ε2 (longitude)
+    std::array<int, 2> segments{32, 16};    // u (longitude), v (latitude) subdivisions
+    std::vector<Metaball> balls;            // metaballs
+    double threshold = 1.0;                 // metaballs: the iso-level
+    int gridResolution = 32;                // metaballs: cells per axis of the marching grid
+};
+
+enum class DrawMode { triangles, points };
+
+struct ObjectDesc {
+    Primitive primitive = Primitive::triangles;
+    std::optional<SurfaceDesc> surface;  // present: a built-in surface, tessellated
+    std::vector<glm::dvec3> vertices;    // explicit geometry, object space
+    std::vector<glm::dvec3> normals;     // with NormalSource::given: one per vertex
+    std::vector<Color> colors;           // empty, or one per vertex (glColor before each glVertex)
+    std::optional<Color> color;          // one glColor for the whole object
+    NormalSource normalSource = NormalSource::given;
+    std::vector<TransformOp> transform;
+    std::optional<Material> frontMaterial;  // per-object glMaterial; else the scene's
+    std::optional<Material> backMaterial;
+    DrawMode draw = DrawMode::triangles;
+};
+
+struct Tolerance {
+    double abs = 0;
+    std::string reason;
+};
+
+enum class FrontFace { ccw, cw };
+enum class CullFace { none, front, back, frontAndBack };
+
+struct SceneDesc {
+    std::string path;         // the file it came from (for reports)
+    std::string description;
+    int width = 64, height = 64;
+    FramebufferFormat framebuffer = FramebufferFormat::float32;
+    Color background{0, 0, 0, 1};
+    ShadeModel shadeModel = ShadeModel::smooth;
+    bool lighting = true;     // GL_LIGHTING; off: the current colour passes through
+    bool normalize = false;   // GL_NORMALIZE
+    bool rescaleNormal = false;  // GL_RESCALE_NORMAL
+    bool depthTest = true;    // GL_DEPTH_TEST with GL_LESS
+    FrontFace frontFace = FrontFace::ccw;
+    CullFace cullFace = CullFace::none;
+    ProvokingVertex provokingVertex = ProvokingVertex::last;  // glProvokingVertex
+    Camera camera;
+    LightModel lightModel;
+    std::vector<LightDesc> lights;  // GL_LIGHT0.. in order, at most 8
+    Material frontMaterial;
+    Material backMaterial;
+    ColorMaterial colorMaterial;
+    std::vector<ObjectDesc> objects;
+    std::optional<Tolerance> tolerance;  // a scene's override, always with a reason
+    std::vector<std::string> effects;    // what the author says the scene tests (checked)
+};
+
+inline constexpr int kMaxLights = 8;
+
+}  // namespace glint

@@ -1,0 +1,13 @@
+# glint_suite: scene loading, GL backends, comparison and tolerances, goldens, reports.
+file(GLOB glint_suite_sources CONFIGURE_DEPENDS src/*.cpp)
+add_library(glint_suite STATIC ${glint_suite_sources})
+target_include_directories(glint_suite PUBLIC include)
+target_link_libraries(glint_suite
+  PUBLIC glint_reference fmt::fmt
+  PRIVATE tomlplusplus::tomlplusplus PkgConfig::OIIO PkgConfig::OSMESA glint_warnings)
+target_compile_definitions(glint_suite PUBLIC GLINT_VERSION="${GLINT_GIT_DESCRIBE}"
+                                              GLINT_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+
+if(GLINT_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()

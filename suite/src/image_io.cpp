@@ -1,0 +1,76 @@
+#include "glint/suite/image_io.h"
+
+#include <OpenImageIO/imageio.h>
+
+#include <filesystem>
+#include <fmt/format.h>
+#include <unistd.h>
+
+namespace glint::suite {
+namespace fs = std::filesystem;
+
+namespace {
+
+bool endsWith(const std::string& s, const std::string& suffix) {
+    return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+}  // namespace
+
+void writeImage(const Image& image, const std::string& path) {
+    const bool png = endsWith(path, ".png");
+    if (!png && !endsWith(path, ".exr"))
+        throw ImageError(fmt::format("{}: expected an output name ending in .exr or .png", path));
+    // The temporary keeps the real extension last so OpenImageIO picks the right writer.
+    const fs::path target(path);
+    const fs::path tmp = target.parent_path() /
+                         fmt::format(".{}.tmp{}{}", target.stem().string(), getpid(), target.extension().string());
+    auto out = OIIO::ImageOutput::create(tmp.string());
+    if (!out) throw ImageError(fmt::format("{}: no writer: {}", path, OIIO::geterror()));
+    OIIO::ImageSpec spec(image.width, image.height, 4, png ? OIIO::TypeDesc::UINT8 : OIIO::TypeDesc::FLOAT);
+    if (!png) spec.attribute("compression", "zip");
+    if (!out->open(tmp.string(), spec)) throw ImageError(fmt::format("{}: {}", path, out->geterror()));
+    // Pass the bottom row first with a negative y stride: the file is written top-down.
+    const auto rowBytes = static_cast<OIIO::stride_t>(sizeof(glm::vec4)) * image.width;
+    const auto* lastRow = reinterpret_cast<const float*>(image.pixels.data() + std::size_t(image.height - 1) * std::size_t(image.width));
+    const bool ok = out->write_image(OIIO::TypeDesc::FLOAT, lastRow, OIIO::AutoStride, -rowBytes);
+    const bool closed = out->close();
+    if (!ok || !closed) {
+        std::error_code ec;
+        fs::remove(tmp, ec);
+        throw ImageError(fmt::format("{}: {}", path, out->geterror()));
+    }
+    std::error_code ec;
+    fs::rename(tmp, target, ec);
+    if (ec) {
+        fs::remove(tmp, ec);
+        throw ImageError(fmt::format("{}: cannot rename into place: {}", path, ec.message()));
+    }
+}
+
+Image readImage(const std::string& path) {
+    std::error_code ec;
+    if (!fs::exists(path, ec)) throw ImageError(fmt::format("{}: no such file", path));
+    if (fs::is_directory(path, ec)) throw ImageError(fmt::format("{}: is a directory, expected an image", path));
+    auto in = OIIO::ImageInput::open(path);
+    if (!in) throw ImageError(fmt::format("{}: not a readable image: {}", path, OIIO::geterror()));
+    const OIIO::ImageSpec& spec = in->spec();
+    if (spec.nchannels != 3 && spec.nchannels != 4)
+        throw ImageError(fmt::format("{}: expected 3 or 4 channels (RGB or RGBA), got {}", path, spec.nchannels));
+    Image image;
+    image.width = spec.width;
+    image.height = spec.height;
+    std::vector<float> data(std::size_t(spec.width) * std::size_t(spec.height) * std::size_t(spec.nchannels));
+    if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, data.data()))
+        throw ImageError(fmt::format("{}: truncated or corrupt: {}", path, in->geterror()));
+    image.pixels.resize(std::size_t(spec.width) * std::size_t(spec.height));
+    for (int y = 0; y < spec.height; ++y) {
+        for (int x = 0; x < spec.width; ++x) {
+            const float* p = &data[(std::size_t(spec.height - 1 - y) * std::size_t(spec.width) + std::size_t(x)) * std::size_t(spec.nchannels)];
+            image.at(x, y) = glm::vec4(p[0], p[1], p[2], spec.nchannels == 4 ? p[3] : 1.0f);
+        }
+    }
+    return image;
+}
+
+}  // namespace glint::suite

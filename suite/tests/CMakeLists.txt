@@ -1,0 +1,5 @@
+# Unit tests of the suite: scene loading, comparator, image I/O.
+file(GLOB glint_suite_tests_sources CONFIGURE_DEPENDS *_test.cpp)
+add_executable(glint_suite_tests ${glint_suite_tests_sources})
+target_link_libraries(glint_suite_tests PRIVATE glint_suite glint_test_main glint_warnings)
+catch_discover_tests(glint_suite_tests PROPERTIES LABELS unit)
