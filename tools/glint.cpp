@@ -1,11 +1,23 @@
-// The glint command line. Subcommands live in their own files; this one wires them up.
-#include <CLI/CLI.hpp>
+// The glint command line: wires up the subcommands (one file each) and maps errors to exit codes.
+#include "commands.h"
 
-#include <cstdio>
+#include <fmt/format.h>
+
+#include <exception>
 
 int main(int argc, char** argv) {
     CLI::App app{"glint: a conformance suite for OpenGL local illumination"};
     app.require_subcommand(1);
-    CLI11_PARSE(app, argc, argv);
-    return 0;
+    int exitCode = glint::cli::kPass;
+    glint::cli::addDiffCommand(app, exitCode);
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        const int rc = app.exit(e);
+        return rc == 0 ? 0 : glint::cli::kInputError;
+    } catch (const std::exception& e) {
+        fmt::print(stderr, "glint: {}\n", e.what());
+        return glint::cli::kInputError;
+    }
+    return exitCode;
 }

@@ -48,7 +48,7 @@ void writeImage(const Image& image, const std::string& path) {
     }
 }
 
-Image readImage(const std::string& path) {
+Image readImage(const std::string& path, int* channels) {
     std::error_code ec;
     if (!fs::exists(path, ec)) throw ImageError(fmt::format("{}: no such file", path));
     if (fs::is_directory(path, ec)) throw ImageError(fmt::format("{}: is a directory, expected an image", path));
@@ -57,6 +57,7 @@ Image readImage(const std::string& path) {
     const OIIO::ImageSpec& spec = in->spec();
     if (spec.nchannels != 3 && spec.nchannels != 4)
         throw ImageError(fmt::format("{}: expected 3 or 4 channels (RGB or RGBA), got {}", path, spec.nchannels));
+    if (channels) *channels = spec.nchannels;
     Image image;
     image.width = spec.width;
     image.height = spec.height;

@@ -17,7 +17,8 @@ public:
 
 // Row 0 of `image` is the bottom row (GL order); files are stored top-down as usual.
 void writeImage(const Image& image, const std::string& path);
-// Throws ImageError with the reason (missing, unreadable, truncated, not RGB/RGBA).
-[[nodiscard]] Image readImage(const std::string& path);
+// Throws ImageError with the reason (missing, unreadable, truncated, not RGB/RGBA). RGB files get
+// alpha 1; `channels`, when given, receives the file's own channel count.
+[[nodiscard]] Image readImage(const std::string& path, int* channels = nullptr);
 
 }  // namespace glint::suite
