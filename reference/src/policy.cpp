@@ -25,6 +25,18 @@ std::optional<Policy> Policy::profile(std::string_view name) {
     return std::nullopt;
 }
 
+Policy Policy::conformant(const Policy& implementation) {
+    Policy p;  // the spec's lighting answers
+    p.name = implementation.name + "+spec-lighting";
+    p.quadSplit = implementation.quadSplit;
+    p.polygonMode = implementation.polygonMode;
+    p.colorInterpolation = implementation.colorInterpolation;
+    p.provokingVertex = implementation.provokingVertex;
+    p.fillConvention = implementation.fillConvention;
+    p.subpixelBits = implementation.subpixelBits;
+    return p;
+}
+
 std::vector<std::string> Policy::profileNames() { return {"spec", "mesa-llvmpipe", "mesa-softpipe"}; }
 
 }  // namespace glint

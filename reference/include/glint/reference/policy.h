@@ -70,6 +70,13 @@ struct Policy {
     // Profiles: "spec", "mesa-llvmpipe", "mesa-softpipe".
     [[nodiscard]] static std::optional<Policy> profile(std::string_view name);
     [[nodiscard]] static std::vector<std::string> profileNames();
+
+    // The spec's answer wherever the spec has one (lighting: spot boundary and clamping, spot on
+    // directional lights, 0^0, the specular model) combined with `implementation`'s choices where
+    // the spec leaves them open (quad split, polygon decomposition, colour interpolation, provoking
+    // vertex, fill convention, subpixel bits). A conformance run compares against this; a
+    // deviation from it is recorded as an expectation and checked under the full profile.
+    [[nodiscard]] static Policy conformant(const Policy& implementation);
 };
 
 }  // namespace glint
