@@ -20,9 +20,7 @@
 #include <fstream>
 #include <initializer_list>
 #include <iterator>
-#include <set>
 #include <span>
-#include <sstream>
 #include <system_error>
 #include <utility>
 #include <vector>
