@@ -51,6 +51,8 @@ enum class ProvokingVertex { last, first };
 enum class FillConvention {
     topLeft,     // D3D/most GL implementations in a y-down frame
     bottomLeft,  // the same rule seen in GL's y-up window frame (llvmpipe with a y-flipped FB)
+    topRight,    // softpipe through OSMesa, as measured by suite/fill_convention.h (Mesa 22.3.6)
+    bottomRight,
 };
 
 struct Policy {

@@ -1,0 +1,298 @@
+#include "glint/suite/compare.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace glint::suite {
+namespace {
+
+// GL's value as the framebuffer holds it, in double: an rgba8 value is a level k/255 (recovered
+// from whatever float the reader produced), a float32 value is itself.
+double stored(float v, FramebufferFormat format) {
+    if (format == FramebufferFormat::float32) return double(v);
+    return std::round(double(v) * 255.0) / 255.0;
+}
+
+// How far `gl` is from `ref`, and how far beyond the allowance: each channel may differ by τ plus
+// one ulp of the reference value, which is known to its float precision only (without that ulp a
+// GL value exactly 1 LSB from an rgba8 reference level could fail on the float rounding of k/255).
+// NaN anywhere gives +∞ for both, so it fails every rule.
+struct Distance {
+    double error = 0;   // max over channels of |gl − ref|
+    double excess = 0;  // max over channels of |gl − ref| − (τ + ulp(ref))
+};
+Distance distance(const glm::vec4& gl, const glm::vec4& ref, float tau, FramebufferFormat format) {
+    Distance d{0, -std::numeric_limits<double>::infinity()};
+    for (int c = 0; c < 4; ++c) {
+        const double e = std::abs(stored(gl[c], format) - double(ref[c]));
+        if (std::isnan(e)) return {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
+        const float r = std::abs(ref[c]);
+        const double ulp = double(std::nextafter(r, std::numeric_limits<float>::infinity()) - r);
+        d.error = std::max(d.error, e);
+        d.excess = std::max(d.excess, e - (double(tau) + ulp));
+    }
+    return d;
+}
+
+// Background is exact: float32 bit for bit (up to the sign of zero), rgba8 level for level, the
+// reference's background rounded to nearest as GL stores it (GL-FACTS: float → unorm rounds to
+// nearest).
+glm::vec4 storedBackground(const glm::vec4& c, FramebufferFormat format) {
+    if (format == FramebufferFormat::float32) return c;
+    glm::vec4 q;
+    for (int i = 0; i < 4; ++i) q[i] = float(std::round(std::clamp(double(c[i]), 0.0, 1.0) * 255.0) / 255.0);
+    return q;
+}
+double backgroundError(const glm::vec4& gl, const glm::vec4& bg, FramebufferFormat format) {
+    double e = 0;
+    for (int c = 0; c < 4; ++c) {
+        const double d = format == FramebufferFormat::float32
+                             ? std::abs(double(gl[c]) - double(bg[c]))
+                             : std::abs(std::round(double(gl[c]) * 255.0) - std::round(double(bg[c]) * 255.0)) / 255.0;
+        if (std::isnan(d)) return std::numeric_limits<double>::infinity();
+        e = std::max(e, d);
+    }
+    return e;
+}
+
+std::string vec(const glm::vec4& v) { return fmt::format("({:.9g}, {:.9g}, {:.9g}, {:.9g})", v.r, v.g, v.b, v.a); }
+
+}  // namespace
+
+const char* toString(Verdict v) {
+    switch (v) {
+        case Verdict::pass: return "PASS";
+        case Verdict::fail: return "FAIL";
+        case Verdict::sizeMismatch: return "SIZE MISMATCH";
+    }
+    return "?";
+}
+
+const char* toString(Coverage c) {
+    switch (c) {
+        case Coverage::background: return "background";
+        case Coverage::interior: return "interior";
+        case Coverage::ambiguous: return "ambiguous";
+    }
+    return "?";
+}
+
+CompareResult compare(const RefImage& ref, const Image& gl, const PixelTolerance& tol) {
+    CompareResult r;
+    r.refWidth = ref.color.width;
+    r.refHeight = ref.color.height;
+    r.glWidth = gl.width;
+    r.glHeight = gl.height;
+    r.tolerance = tol.abs;
+    r.reason = tol.reason;
+    if (ref.color.width != gl.width || ref.color.height != gl.height) {
+        r.verdict = Verdict::sizeMismatch;
+        return r;
+    }
+    const std::size_t n = std::size_t(gl.width) * std::size_t(gl.height);
+    if (ref.color.pixels.size() != n || gl.pixels.size() != n || ref.coverage.size() != n)
+        throw std::invalid_argument(fmt::format(
+            "compare: {}×{} image with {} reference pixels, {} GL pixels and {} coverage entries", gl.width,
+            gl.height, ref.color.pixels.size(), gl.pixels.size(), ref.coverage.size()));
+    const std::size_t ambiguousCount =
+        std::size_t(std::count(ref.coverage.begin(), ref.coverage.end(), Coverage::ambiguous));
+    const bool byPixel = ref.candidateBegin.size() == n + 1;
+    if (ambiguousCount > 0 && !byPixel && ref.candidateBegin.size() != ambiguousCount + 1)
+        throw std::invalid_argument(fmt::format(
+            "compare: candidateBegin has {} entries; expected {} (per pixel) or {} (per ambiguous pixel)",
+            ref.candidateBegin.size(), n + 1, ambiguousCount + 1));
+    if (!ref.candidateBegin.empty() && ref.candidateBegin.back() > ref.candidates.size())
+        throw std::invalid_argument("compare: candidateBegin points past the candidate list");
+
+    const float tau = tol.abs;
+    std::size_t ambiguousOrdinal = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+        const int x = int(i % std::size_t(gl.width)), y = int(i / std::size_t(gl.width));
+        const glm::vec4& g = gl.pixels[i];
+        const glm::vec4& f = ref.color.pixels[i];
+        WorstPixel p;
+        p.x = x;
+        p.y = y;
+        p.coverage = ref.coverage[i];
+        p.ref = f;
+        p.gl = g;
+        switch (p.coverage) {
+            case Coverage::interior: {
+                ++r.pixels.interior;
+                const Distance d = distance(g, f, tau, tol.framebuffer);
+                p.error = float(d.error);
+                p.excess = float(d.excess);
+                p.allowedLow = f - glm::vec4(tau);
+                p.allowedHigh = f + glm::vec4(tau);
+                if (!(d.excess <= 0)) ++r.failing.interior;
+                break;
+            }
+            case Coverage::background: {
+                ++r.pixels.background;
+                const double e = backgroundError(g, f, tol.framebuffer);
+                p.error = float(e);
+                p.excess = float(e);
+                p.allowedLow = p.allowedHigh = storedBackground(f, tol.framebuffer);
+                if (!(e == 0)) ++r.failing.background;
+                break;
+            }
+            case Coverage::ambiguous: {
+                ++r.pixels.ambiguous;
+                const std::size_t slot = byPixel ? i : ambiguousOrdinal;
+                ++ambiguousOrdinal;
+                if (!ref.candidateBegin.empty()) {
+                    const std::uint32_t b = ref.candidateBegin[slot], e = ref.candidateBegin[slot + 1];
+                    if (b > e) throw std::invalid_argument("compare: candidateBegin is not non-decreasing");
+                    p.candidates.assign(ref.candidates.begin() + b, ref.candidates.begin() + e);
+                }
+                // render.h: the pixel's own colour is always a candidate.
+                if (std::find(p.candidates.begin(), p.candidates.end(), f) == p.candidates.end())
+                    p.candidates.push_back(f);
+                Distance best{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
+                glm::vec4 nearest = f;
+                for (const glm::vec4& c : p.candidates) {
+                    const Distance d = distance(g, c, tau, tol.framebuffer);
+                    if (d.excess < best.excess) {
+                        best = d;
+                        nearest = c;
+                    }
+                }
+                p.error = float(best.error);
+                p.excess = float(best.excess);
+                p.allowedLow = nearest - glm::vec4(tau);
+                p.allowedHigh = nearest + glm::vec4(tau);
+                if (!(best.excess <= 0)) ++r.failing.ambiguous;
+                break;
+            }
+        }
+        if (!r.worst || p.excess > r.worst->excess) r.worst = std::move(p);
+    }
+    r.verdict = r.failing.total() == 0 ? Verdict::pass : Verdict::fail;
+    return r;
+}
+
+std::string describe(const CompareResult& r) {
+    if (r.verdict == Verdict::sizeMismatch)
+        return fmt::format("SIZE MISMATCH: reference {}×{}, GL {}×{}", r.refWidth, r.refHeight, r.glWidth,
+                           r.glHeight);
+    std::string s = fmt::format(
+        "{}: {} interior ({} failing), {} ambiguous ({} failing), {} background ({} failing)", toString(r.verdict),
+        r.pixels.interior, r.failing.interior, r.pixels.ambiguous, r.failing.ambiguous, r.pixels.background,
+        r.failing.background);
+    if (r.worst) {
+        const WorstPixel& w = *r.worst;
+        s += fmt::format("; worst pixel ({}, {}) {}: GL {} ref {} allowed [{} .. {}], off by {:.3g}", w.x, w.y,
+                         toString(w.coverage), vec(w.gl), vec(w.ref), vec(w.allowedLow), vec(w.allowedHigh),
+                         w.error);
+        if (w.coverage == Coverage::ambiguous) {
+            s += "; candidates";
+            for (const glm::vec4& c : w.candidates) s += " " + vec(c);
+        }
+    }
+    s += fmt::format("; τ = {:.3g}: {}", r.tolerance, r.reason);
+    return s;
+}
+
+// --- The error budget ---------------------------------------------------------------------------
+//
+// rgba8: GL rounds its float result to the nearest of 256 levels, so a GL value within ½ LSB of
+// the exact one can land one level away from the reference's rounding (or ½ LSB from its float
+// value); τ = 1 LSB = 1/255 covers both, and the float-level errors below are far smaller than ½
+// LSB, so nothing is added.
+//
+// float32: the sum of the terms the scene uses, each an upper estimate of that feature's error
+// relative to a double-precision evaluation:
+//  - lighting rounding: single-precision evaluation carries ~1e-6 relative error per term of the
+//    equation (a few ulps from each product, normalization and rsqrt approximation); the terms are
+//    e_cm and a_cm·a_cs, then per light ambient, diffuse and specular, plus the attenuation and spot
+//    factors where they are not 1. Every term is ≤ 1 after clamping, so 1e-6 × terms is absolute.
+//  - pow near the highlight (mesa-* policies): llvmpipe evaluates x^s as exp2(s·log2 x) from
+//    polynomial approximations (lp_bld_arit.c), whose absolute error in the exponent is multiplied
+//    by s. GL-FACTS observed 3e-7 at s = 1 and 1.3e-5 at s = 128 over 65 536 random points, ≈ 1e-7·s;
+//    that is a sampled maximum, not a bound, so the budget doubles it: 2e-7·s per light, for the
+//    shininess (when specular is lit) and for the spot exponent (spot lights). The spec policy uses
+//    C pow (≤ 1 ulp), which the lighting term already covers.
+//  - interpolation rounding (smooth and Phong, not points): llvmpipe evaluates each attribute's
+//    plane a0 + x·∂a/∂x + y·∂a/∂y in float; with gradients up to one colour unit per pixel the
+//    terms reach max(width, height), each rounded once: 3 × max(w, h) × 2⁻²⁴. Phong interpolates
+//    the normal instead, and the specular term's slope in n·ĥ is up to s, so the term is scaled by
+//    (1 + s).
+//  - float storage: the double → float conversions of the inputs, 2 ulp of 1 (2⁻²²).
+PixelTolerance deriveTolerance(const SceneDesc& scene, const Policy& policy) {
+    if (scene.tolerance) {
+        PixelTolerance t;
+        t.abs = float(scene.tolerance->abs);
+        t.reason = "scene override: " + scene.tolerance->reason;
+        t.framebuffer = scene.framebuffer;
+        return t;
+    }
+    if (scene.framebuffer == FramebufferFormat::rgba8)
+        return {1.0f / 255.0f, "rgba8 framebuffer: 1 LSB = 1/255 (GL and the reference may round to adjacent levels)",
+                FramebufferFormat::rgba8};
+
+    // The largest shininess any face may be lit with, and whether any specular term is non-zero.
+    double shininess = std::max(scene.frontMaterial.shininess.value(), scene.backMaterial.shininess.value());
+    const auto hasSpecular = [](const Material& m) {
+        return m.specular.r != 0 || m.specular.g != 0 || m.specular.b != 0;
+    };
+    bool materialSpecular = hasSpecular(scene.frontMaterial) || hasSpecular(scene.backMaterial) ||
+                            (scene.colorMaterial.enabled && scene.colorMaterial.mode == ColorMaterialMode::specular);
+    bool anyRasterized = false;
+    for (const ObjectDesc& o : scene.objects) {
+        for (const auto& m : {o.frontMaterial, o.backMaterial})
+            if (m) {
+                shininess = std::max(shininess, m->shininess.value());
+                materialSpecular = materialSpecular || hasSpecular(*m);
+            }
+        anyRasterized = anyRasterized || (o.draw != DrawMode::points && o.primitive != Primitive::points);
+    }
+
+    int terms = 0;
+    double powTerm = 0;
+    double maxSpotExponent = 0;
+    const bool approximatePow = policy.name.rfind("mesa-", 0) == 0;
+    if (scene.lighting) {
+        terms = 2;
+        for (const LightDesc& d : scene.lights) {
+            const Light& l = d.light;
+            terms += 3;
+            const bool spot = !l.spotCutoff.isOmni();
+            if (l.positionEye.w != 0 && !l.attenuation.isDefault()) ++terms;
+            if (spot) ++terms;
+            if (!approximatePow) continue;
+            const bool lightSpecular = l.specular.r != 0 || l.specular.g != 0 || l.specular.b != 0;
+            if (lightSpecular && materialSpecular) powTerm += 2e-7 * shininess;
+            if (spot) {
+                powTerm += 2e-7 * l.spotExponent.value();
+                maxSpotExponent = std::max(maxSpotExponent, l.spotExponent.value());
+            }
+        }
+    }
+    const double lightingTerm = 1e-6 * terms;
+    double interpolationTerm = 0;
+    if (anyRasterized && scene.shadeModel != ShadeModel::flat) {
+        interpolationTerm = 3.0 * std::max(scene.width, scene.height) * std::ldexp(1.0, -24);
+        if (scene.shadeModel == ShadeModel::phong && scene.lighting) interpolationTerm *= 1.0 + shininess;
+    }
+    const double storageTerm = std::ldexp(1.0, -22);
+    const double tau = lightingTerm + powTerm + interpolationTerm + storageTerm;
+
+    std::string reason = fmt::format("float32 framebuffer: τ = {:.3g} = lighting rounding 1e-6 × {} terms ({:.3g})",
+                                     tau, terms, lightingTerm);
+    if (approximatePow)
+        reason += fmt::format(" + {} exp2/log2 pow, 2e-7 × exponent per light (shininess {:g}, spot exponent ≤ {:g}: {:.3g})",
+                              policy.name, shininess, maxSpotExponent, powTerm);
+    if (interpolationTerm > 0)
+        reason += fmt::format(" + interpolation rounding 3 × {} px × 2^-24{} ({:.3g})",
+                              std::max(scene.width, scene.height),
+                              scene.shadeModel == ShadeModel::phong && scene.lighting ? " × (1 + shininess)" : "",
+                              interpolationTerm);
+    reason += fmt::format(" + float storage 2^-22 ({:.3g})", storageTerm);
+    return {float(tau), reason, FramebufferFormat::float32};
+}
+
+}  // namespace glint::suite

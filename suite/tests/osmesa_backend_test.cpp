@@ -1,0 +1,262 @@
+// The OSMesa backend against hand-computed values. OSMesa is installed on every machine this
+// project builds on, so a context that cannot be created is a FAILURE with its reason, not a skip.
+#include "glint/suite/backend.h"
+#include "glint/suite/fill_convention.h"
+
+#include <catch2/catch.hpp>
+#include <glm/gtc/matrix_transform.hpp>
+
+using namespace glint;
+using namespace glint::suite;
+
+namespace {
+
+std::unique_ptr<Backend> llvmpipe(BackendOptions options = {}) {
+    try {
+        return makeBackend("osmesa", options);
+    } catch (const BackendUnavailable& e) {
+        FAIL("OSMesa is installed here, so its context must be created: " << e.what());
+    }
+    return nullptr;
+}
+
+// One lit point at eye (1.5, 1.5, 0) in a 4×4 float framebuffer under glOrtho(0, 4, 0, 4, −10, 10):
+// window (1.5, 1.5), pixel (1, 1), which is not its mirror image (1, 2), so the row order counts.
+struct PointScene {
+    SceneDesc scene;
+    ExpandedScene expanded;
+};
+
+PointScene litPoint(ShadeModel shade) {
+    PointScene p;
+    SceneDesc& s = p.scene;
+    s.width = s.height = 4;
+    s.framebuffer = FramebufferFormat::float32;
+    s.background = Color(0, 0, 0, 1);
+    s.shadeModel = shade;
+    s.lighting = true;
+    Light light = Light::defaults(0);
+    light.ambient = Color(0.1, 0.2, 0.3, 1);
+    light.diffuse = Color(0.9, 0.6, 0.3, 1);
+    light.specular = Color(0.5, 0.5, 0.5, 1);
+    light.positionEye = glm::dvec4(1.5, 1.5, 2, 1);    // 2 above the point: VP = (0, 0, 1), d = 2
+    light.spotDirectionEye = glm::dvec3(0, 0.6, -0.8);  // −VP·ŝ = 0.8 > cos 45° = 0.707: inside
+    light.spotCutoff = SpotCutoff(45);
+    light.spotExponent = Exponent(2);
+    light.attenuation = Attenuation(1, 0.5, 0.25);
+    s.lights.push_back({light, LightSpace::eye});
+    Material m;
+    m.ambient = Color(0.2, 0.2, 0.2, 1);
+    m.diffuse = Color(0.8, 0.8, 0.8, 0.7);
+    m.specular = Color(1, 1, 1, 1);
+    m.emission = Color(0.05, 0, 0, 1);
+    m.shininess = Exponent(2);
+    s.frontMaterial = s.backMaterial = m;
+
+    p.expanded.projection = glm::ortho(0.0, 4.0, 0.0, 4.0, -10.0, 10.0);
+    p.expanded.lightsEye = {light};
+    DrawBatch b;
+    b.primitive = Primitive::points;
+    b.draw = DrawMode::points;
+    b.front = b.back = m;
+    b.vertices.push_back(Vertex{{1.5, 1.5, 0}, {0.6, 0, 0.8}, Color(1, 1, 1, 1)});
+    p.expanded.batches.push_back(b);
+    return p;
+}
+
+// The GL 2.1 §2.14.1 value of litPoint, by hand. n = (0.6, 0, 0.8), VP = (0, 0, 1), infinite
+// viewer: ĥ = normalize(VP + (0,0,1)) = (0, 0, 1).
+//   e_cm + a_cm·a_cs            = (0.05, 0, 0) + 0.2·0.2          = (0.09, 0.04, 0.04)
+//   a_cm·a_cl                   = 0.2·(0.1, 0.2, 0.3)             = (0.02, 0.04, 0.06)
+//   (n ⊙ VP)·d_cm·d_cl          = 0.8·0.8·(0.9, 0.6, 0.3)         = (0.576, 0.384, 0.192)
+//   (n ⊙ ĥ)^2·s_cm·s_cl         = 0.8²·1·0.5                      = 0.32
+//   bracket                     = (0.916, 0.744, 0.572)
+//   att = 1/(1 + 0.5·2 + 0.25·2²) = 1/3;  spot = 0.8² = 0.64;  att·spot = 0.64/3
+//   c = (0.09 + 0.916·0.64/3, 0.04 + 0.744·0.64/3, 0.04 + 0.572·0.64/3), alpha = d_cm alpha 0.7
+const glm::vec4 kLitPoint{0.09f + 0.58624f / 3.0f, 0.04f + 0.15872f, 0.04f + 0.36608f / 3.0f, 0.7f};
+
+void requireOnlyPixel(const Image& img, int px, int py, glm::vec4 expected, float tol, glm::vec4 background) {
+    for (int y = 0; y < img.height; ++y)
+        for (int x = 0; x < img.width; ++x) {
+            const glm::vec4 got = img.at(x, y);
+            INFO("pixel (" << x << ", " << y << "): got (" << got.r << ", " << got.g << ", " << got.b << ", "
+                           << got.a << ")");
+            if (x == px && y == py) {
+                INFO("expected (" << expected.r << ", " << expected.g << ", " << expected.b << ", " << expected.a
+                                  << ") within " << tol);
+                for (int c = 0; c < 4; ++c) CHECK(std::abs(got[c] - expected[c]) <= tol);
+            } else {
+                CHECK(got == background);
+            }
+        }
+}
+
+}  // namespace
+
+TEST_CASE("suite.osmesa.context_is_llvmpipe_and_reports_subpixel_bits", "[unit]") {
+    auto gl = llvmpipe();
+    const PointScene p = litPoint(ShadeModel::smooth);
+    const GlImage out = gl->render(p.scene, p.expanded);
+    WARN("GL_RENDERER: " << out.renderer << " | GL_VERSION: " << out.version
+                         << " | GL_SUBPIXEL_BITS: " << out.subpixelBits);
+    CHECK_THAT(out.renderer, Catch::Contains("llvmpipe"));
+    CHECK_THAT(out.version, Catch::Contains("Mesa"));
+    CHECK(out.subpixelBits > 0);
+    CHECK(gl->name() == "osmesa");
+}
+
+TEST_CASE("suite.osmesa.lit_point_matches_the_hand_computed_equation", "[unit]") {
+    auto gl = llvmpipe();
+    const PointScene p = litPoint(ShadeModel::smooth);
+    const GlImage out = gl->render(p.scene, p.expanded);
+    requireOnlyPixel(out.color, 1, 1, kLitPoint, 2e-5f, glm::vec4(0, 0, 0, 1));
+}
+
+TEST_CASE("suite.osmesa.phong_program_matches_the_hand_computed_equation_on_a_point", "[unit]") {
+    // A point's fragment sees the vertex's own eye position and normal, so the per-fragment
+    // program must give the per-vertex value.
+    auto gl = llvmpipe();
+    const PointScene p = litPoint(ShadeModel::phong);
+    const GlImage out = gl->render(p.scene, p.expanded);
+    requireOnlyPixel(out.color, 1, 1, kLitPoint, 2e-5f, glm::vec4(0, 0, 0, 1));
+}
+
+TEST_CASE("suite.osmesa.phong_quad_with_constant_normal_is_uniform", "[unit]") {
+    // Directional default light 0 along +z, normal +z, infinite viewer, default material:
+    //   c = a_cm·a_cs + d_cm·d_cl·(n ⊙ VP) = 0.2·0.2 + 0.8·1·1 = 0.84 (light 0 ambient is black,
+    //   material specular black), alpha = d_cm alpha = 1 — the same at every fragment.
+    auto gl = llvmpipe();
+    SceneDesc s;
+    s.width = s.height = 8;
+    s.shadeModel = ShadeModel::phong;
+    s.lights.push_back({Light::defaults(0), LightSpace::eye});
+    ExpandedScene e;
+    e.projection = glm::ortho(-1.0, 1.0, -1.0, 1.0, -10.0, 10.0);
+    e.lightsEye = {Light::defaults(0)};
+    DrawBatch b;
+    b.primitive = Primitive::quads;
+    for (glm::dvec3 v : {glm::dvec3(-1, -1, 0), {1, -1, 0}, {1, 1, 0}, {-1, 1, 0}})
+        b.vertices.push_back(Vertex{v, {0, 0, 1}, Color(1, 1, 1, 1)});
+    e.batches.push_back(b);
+    const GlImage out = gl->render(s, e);
+    for (const glm::vec4& c : out.color.pixels) {
+        INFO("got (" << c.r << ", " << c.g << ", " << c.b << ", " << c.a << ")");
+        CHECK(std::abs(c.r - 0.84f) <= 2e-5f);
+        CHECK(std::abs(c.g - 0.84f) <= 2e-5f);
+        CHECK(std::abs(c.b - 0.84f) <= 2e-5f);
+        CHECK(c.a == 1.0f);
+    }
+}
+
+TEST_CASE("suite.osmesa.unlit_full_viewport_quad_is_its_colour_everywhere", "[unit]") {
+    auto gl = llvmpipe();
+    SceneDesc s;
+    s.width = 16;
+    s.height = 12;  // not square: a swapped width and height would show
+    s.lighting = false;
+    s.background = Color(1, 0, 1, 1);
+    ExpandedScene e;
+    e.projection = glm::ortho(-1.0, 1.0, -1.0, 1.0, -10.0, 10.0);
+    DrawBatch b;
+    b.primitive = Primitive::quads;
+    const Color colour(0.2, 0.4, 0.6, 0.8);
+    for (glm::dvec3 v : {glm::dvec3(-1, -1, 0), {1, -1, 0}, {1, 1, 0}, {-1, 1, 0}})
+        b.vertices.push_back(Vertex{v, {0, 0, 1}, colour});
+    e.batches.push_back(b);
+
+    SECTION("float32 holds the colour as float") {
+        const GlImage out = gl->render(s, e);
+        REQUIRE(out.color.width == 16);
+        REQUIRE(out.color.height == 12);
+        const glm::vec4 want(colour);
+        for (const glm::vec4& c : out.color.pixels) {
+            INFO("got (" << c.r << ", " << c.g << ", " << c.b << ", " << c.a << ")");
+            CHECK(c == want);
+        }
+    }
+    SECTION("rgba8 holds round(255·c): 0.2, 0.4, 0.6, 0.8 → 51, 102, 153, 204") {
+        s.framebuffer = FramebufferFormat::rgba8;
+        const GlImage out = gl->render(s, e);
+        const glm::vec4 want(51.0f / 255.0f, 102.0f / 255.0f, 153.0f / 255.0f, 204.0f / 255.0f);
+        for (const glm::vec4& c : out.color.pixels) {
+            INFO("got (" << c.r * 255 << ", " << c.g * 255 << ", " << c.b * 255 << ", " << c.a * 255 << ")/255");
+            CHECK(c == want);
+        }
+    }
+}
+
+TEST_CASE("suite.osmesa.gl_error_raises_backend_error_naming_code_and_site", "[unit]") {
+    auto gl = llvmpipe({.injectInvalidEnum = true});
+    const PointScene p = litPoint(ShadeModel::smooth);
+    CHECK_THROWS_MATCHES(gl->render(p.scene, p.expanded), BackendError,
+                         Catch::Matchers::Predicate<BackendError>(
+                             [](const BackendError& e) {
+                                 const std::string m = e.what();
+                                 return m.find("GL_INVALID_ENUM") != std::string::npos &&
+                                        m.find("state setup") != std::string::npos;
+                             },
+                             "names GL_INVALID_ENUM and the state-setup call site"));
+    // The context survives the error: the next scene renders and is right.
+    auto clean = llvmpipe();
+    requireOnlyPixel(clean->render(p.scene, p.expanded).color, 1, 1, kLitPoint, 2e-5f, glm::vec4(0, 0, 0, 1));
+}
+
+TEST_CASE("suite.osmesa.second_driver_in_one_process_is_unavailable", "[unit]") {
+    auto gl = llvmpipe();
+    CHECK_THROWS_AS(makeBackend("osmesa-softpipe"), BackendUnavailable);
+    CHECK_THROWS_WITH(makeBackend("osmesa-softpipe"), Catch::Contains("one driver per process"));
+    CHECK_THROWS_AS(makeBackend("vulkan"), std::invalid_argument);
+}
+
+TEST_CASE("suite.osmesa.fill_convention_of_llvmpipe", "[unit]") {
+    auto gl = llvmpipe();
+    const FillConventionProbe p = detectFillConvention(*gl);
+    WARN(p.describe());
+    CHECK(p.windingIndependent);
+    // Two triangles sharing an edge through a centre produce that fragment exactly once.
+    CHECK(p.left != p.right);
+    CHECK(p.top != p.bottom);
+    REQUIRE(p.convention.has_value());
+    // What the mesa-llvmpipe profile must declare: measured on Mesa 22.3.6, the rule GL-FACTS
+    // derives from st_atom_rasterizer.c (top-left flipped into the y-up window frame).
+    CHECK(*p.convention == FillConvention::bottomLeft);
+}
+
+// softpipe needs a process of its own (gallium's one driver per process): hidden from the
+// all-tests run, registered by CMake as separate ctest entries (TEST_SPEC "[softpipe]"), each of
+// which runs in a fresh process.
+namespace {
+
+std::unique_ptr<Backend> softpipe() {
+    try {
+        return makeBackend("osmesa-softpipe");
+    } catch (const BackendUnavailable& e) {
+        FAIL("run [softpipe] tests in their own process (ctest does): " << e.what());
+    }
+    return nullptr;
+}
+
+}  // namespace
+
+TEST_CASE("suite.osmesa_softpipe.context_is_softpipe_and_lights_the_point", "[.][softpipe][unit]") {
+    auto gl = softpipe();
+    const PointScene p = litPoint(ShadeModel::smooth);
+    const GlImage out = gl->render(p.scene, p.expanded);
+    WARN("GL_RENDERER: " << out.renderer << " | GL_VERSION: " << out.version
+                         << " | GL_SUBPIXEL_BITS: " << out.subpixelBits);
+    CHECK_THAT(out.renderer, Catch::Contains("softpipe"));
+    CHECK(out.subpixelBits > 0);
+    requireOnlyPixel(out.color, 1, 1, kLitPoint, 2e-5f, glm::vec4(0, 0, 0, 1));
+    const PointScene phong = litPoint(ShadeModel::phong);
+    requireOnlyPixel(gl->render(phong.scene, phong.expanded).color, 1, 1, kLitPoint, 2e-5f, glm::vec4(0, 0, 0, 1));
+}
+
+TEST_CASE("suite.osmesa_softpipe.fill_convention_of_softpipe", "[.][softpipe][unit]") {
+    auto gl = softpipe();
+    const FillConventionProbe p = detectFillConvention(*gl);
+    WARN(p.describe());
+    CHECK(p.windingIndependent);
+    CHECK(p.left != p.right);
+    CHECK(p.top != p.bottom);
+    CHECK(p.convention.has_value());  // measured on Mesa 22.3.6: topRight
+}
