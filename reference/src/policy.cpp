@@ -12,14 +12,20 @@ std::optional<Policy> Policy::profile(std::string_view name) {
     p.quadSplit = QuadSplit::mesa;
     p.polygonMode = PolygonMode::fanFromV0;
     p.subpixelBits = 8;
+    // Fill conventions and subpixel bits as measured by detectFillConvention() and
+    // GL_SUBPIXEL_BITS on Mesa 22.3.6 (suite/tests/osmesa_backend_test.cpp asserts them).
     if (name == "mesa-llvmpipe") {
         p.name = "mesa-llvmpipe";
         p.colorInterpolation = Interpolation::perspective;
+        p.fillConvention = FillConvention::bottomLeft;  // top-left in llvmpipe's y-down raster
+        p.subpixelBits = 8;                             // FIXED_ORDER 8 (lp_rast.h)
         return p;
     }
     if (name == "mesa-softpipe") {
         p.name = "mesa-softpipe";
         p.colorInterpolation = Interpolation::linear;
+        p.fillConvention = FillConvention::topRight;
+        p.subpixelBits = 4;
         return p;
     }
     return std::nullopt;
