@@ -12,6 +12,7 @@ std::optional<Policy> Policy::profile(std::string_view name) {
     p.quadSplit = QuadSplit::mesa;
     p.polygonMode = PolygonMode::fanFromV0;
     p.subpixelBits = 8;
+    p.quadsFollowProvokingVertex = false;
     if (name == "mesa-llvmpipe") {
         p.name = "mesa-llvmpipe";
         p.colorInterpolation = Interpolation::perspective;

@@ -66,6 +66,10 @@ struct Policy {
     ProvokingVertex provokingVertex = ProvokingVertex::last;
     FillConvention fillConvention = FillConvention::topLeft;
     int subpixelBits = 8;
+    // GL_QUADS_FOLLOW_PROVOKING_VERTEX_CONVENTION (ARB_provoking_vertex): false makes quads and
+    // quad strips use their last vertex under both conventions (Mesa's gallium drivers report
+    // false: "GL quads don't follow provoking vertex convention", draw/draw_pipe_vbuf.c).
+    bool quadsFollowProvokingVertex = true;
 
     // Profiles: "spec", "mesa-llvmpipe", "mesa-softpipe".
     [[nodiscard]] static std::optional<Policy> profile(std::string_view name);

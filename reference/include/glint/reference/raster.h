@@ -1,0 +1,198 @@
+// Triangle and point rasterization with GL's rules, and the set of pixels whose coverage GL may
+// decide either way.
+//
+// A vertex reaches this stage as a window position (x, y) in double, computed without rounding
+// error worth speaking of, plus `err`: a bound on how far the implementation's *snapped* vertex
+// may lie from it (its float transform error plus the rounding to the subpixel grid; 0 when the
+// vertex is exactly on the grid and the implementation computes it exactly). The reference makes
+// its own decision the way GL does (vertices rounded to a 1/2^b grid, int64 edge functions, pixel
+// centres at +0.5, ties on an edge broken by the fill convention) and, beside it, classifies each
+// pixel centre against the triangle dilated and eroded by `err`: a centre in the dilated but not
+// the eroded triangle may or may not be covered by GL (`certain` false), one in the eroded
+// triangle must be covered.
+//
+// Edges whose two vertices are both exact (err 0) are decided by the fixed-point test alone,
+// fill convention included: nothing about them is uncertain once the convention is known.
+//
+// Not implemented: lines, wide points, multisampling, polygon offset, polygon stipple.
+#pragma once
+
+#include "glint/reference/policy.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+
+namespace glint::raster {
+
+struct WindowVertex {
+    double x = 0, y = 0;  // window coordinates, y up, pixel (i, j) covers [i, i+1) × [j, j+1)
+    double err = 0;       // bound on |GL's snapped vertex − (x, y)|, in pixels
+};
+
+struct Grid {
+    int subpixelBits = 8;
+    FillConvention fill = FillConvention::topLeft;
+};
+
+// The pixels a call may touch: columns [0, width), rows [yBegin, yEnd).
+struct Window {
+    int width = 0, height = 0;
+    int yBegin = 0, yEnd = 0;
+};
+
+struct Fragment {
+    int x = 0, y = 0;
+    bool covered = false;  // the reference's own decision (snapped vertices, fill convention)
+    bool certain = false;  // GL must cover it too; false: GL may or may not
+    // Screen-space barycentrics of the pixel centre with respect to the unsnapped vertices; they
+    // sum to 1 and are negative outside the triangle (values extrapolate there, as GL's plane
+    // equations do for a pixel GL covers and the reference does not).
+    std::array<double, 3> lambda{};
+};
+
+// Rounding to the grid, as llvmpipe's subpixel_snap (round to nearest, ties to even: lrint).
+[[nodiscard]] inline std::int64_t snap(double v, int bits) {
+    return std::int64_t(std::nearbyint(std::ldexp(v, bits)));
+}
+
+// A vertex rounded to the 1/2^b grid moves by at most 2^−(b+1) on each axis: √2·2^−(b+1) in all.
+[[nodiscard]] inline double snapError(int bits) { return std::sqrt(2.0) * std::ldexp(1.0, -(bits + 1)); }
+
+// Whether an edge, directed so that the interior is on its left (counter-clockwise in the y-up
+// window frame), owns the pixel centres that lie exactly on it.
+[[nodiscard]] inline bool ownsCentres(std::int64_t dx, std::int64_t dy, FillConvention fill) {
+    // dy < 0: the edge goes down with the interior to its right, a left edge. dy = 0 and dx < 0:
+    // a horizontal edge with the interior below, the top edge in the y-up frame; dx > 0: the
+    // bottom edge, which is the top edge of the same picture stored y-down.
+    if (dy < 0) return true;
+    if (dy > 0) return false;
+    return fill == FillConvention::topLeft ? dx < 0 : dx > 0;
+}
+
+// Calls emit(Fragment) for every pixel of `window` that the triangle may cover, row by row.
+template <class Emit>
+void triangle(const std::array<WindowVertex, 3>& v, const Grid& grid, const Window& window, Emit&& emit) {
+    const int b = grid.subpixelBits;
+    std::array<std::int64_t, 3> X{}, Y{};
+    for (int i = 0; i < 3; ++i) {
+        X[std::size_t(i)] = snap(v[std::size_t(i)].x, b);
+        Y[std::size_t(i)] = snap(v[std::size_t(i)].y, b);
+    }
+    const std::int64_t areaFixed = (X[1] - X[0]) * (Y[2] - Y[0]) - (Y[1] - Y[0]) * (X[2] - X[0]);
+    const double areaDouble = (v[1].x - v[0].x) * (v[2].y - v[0].y) - (v[1].y - v[0].y) * (v[2].x - v[0].x);
+    const double maxErr = std::max({v[0].err, v[1].err, v[2].err});
+    int orient = areaFixed > 0 ? 1 : areaFixed < 0 ? -1 : (areaDouble > 0 ? 1 : areaDouble < 0 ? -1 : 0);
+    if (orient == 0 && maxErr == 0) return;  // exactly degenerate: GL draws nothing either
+    if (orient == 0) orient = 1;
+    const bool degenerateFixed = areaFixed == 0;
+
+    // Edge k runs from vertex k+1 to vertex k+2 (opposite vertex k), multiplied by `orient` so
+    // that the interior is where every edge function is positive.
+    struct Edge {
+        std::int64_t dx, dy, x0, y0;  // fixed point, oriented
+        bool owns;
+        double ddx, ddy, dx0, dy0;  // double, oriented
+        double invLen, err;
+    };
+    std::array<Edge, 3> e{};
+    for (std::size_t k = 0; k < 3; ++k) {
+        const std::size_t a = (k + 1) % 3, c = (k + 2) % 3;
+        Edge& g = e[k];
+        g.dx = orient * (X[c] - X[a]);
+        g.dy = orient * (Y[c] - Y[a]);
+        g.x0 = X[a];
+        g.y0 = Y[a];
+        g.owns = ownsCentres(g.dx, g.dy, grid.fill);
+        g.ddx = orient * (v[c].x - v[a].x);
+        g.ddy = orient * (v[c].y - v[a].y);
+        g.dx0 = v[a].x;
+        g.dy0 = v[a].y;
+        const double len = std::hypot(g.ddx, g.ddy);
+        g.invLen = len > 0 ? 1.0 / len : 0.0;
+        g.err = std::max(v[a].err, v[c].err);
+    }
+
+    const double minX = std::min({v[0].x, v[1].x, v[2].x}) - maxErr;
+    const double maxX = std::max({v[0].x, v[1].x, v[2].x}) + maxErr;
+    const double minY = std::min({v[0].y, v[1].y, v[2].y}) - maxErr;
+    const double maxY = std::max({v[0].y, v[1].y, v[2].y}) + maxErr;
+    // Centres (i + 0.5) inside [min, max], one pixel of margin for the snapped positions.
+    const int x0 = std::max(0, int(std::floor(minX - 0.5)) - 1);
+    const int x1 = std::min(window.width - 1, int(std::ceil(maxX - 0.5)) + 1);
+    const int y0 = std::max(window.yBegin, int(std::floor(minY - 0.5)) - 1);
+    const int y1 = std::min(window.yEnd - 1, int(std::ceil(maxY - 0.5)) + 1);
+    if (x0 > x1 || y0 > y1) return;
+
+    const std::int64_t half = std::int64_t(1) << (b - 1);
+    const bool haveArea = areaDouble != 0;
+    for (int y = y0; y <= y1; ++y) {
+        const std::int64_t py = (std::int64_t(y) << b) + half;
+        const double cy = y + 0.5;
+        for (int x = x0; x <= x1; ++x) {
+            const std::int64_t px = (std::int64_t(x) << b) + half;
+            const double cx = x + 0.5;
+            bool covered = !degenerateFixed, certain = !degenerateFixed, maybe = true;
+            std::array<double, 3> ed{};
+            for (std::size_t k = 0; k < 3; ++k) {
+                const Edge& g = e[k];
+                const std::int64_t ef = g.dx * (py - g.y0) - g.dy * (px - g.x0);
+                // The side of this edge is meaningful even when the snapped triangle has no area.
+                const bool inside = ef > 0 || (ef == 0 && g.owns);
+                ed[k] = g.ddx * (cy - g.dy0) - g.ddy * (cx - g.dx0);
+                bool c = inside, m = inside;
+                if (g.err > 0) {
+                    const double dist = ed[k] * g.invLen;
+                    c = inside && dist > g.err;
+                    m = inside || dist > -g.err;
+                }
+                covered = covered && inside;
+                certain = certain && c;
+                maybe = maybe && m;
+                if (!maybe) break;
+            }
+            if (!maybe) continue;
+            Fragment f;
+            f.x = x;
+            f.y = y;
+            f.covered = covered;
+            f.certain = certain;
+            if (haveArea) {
+                // ed[k] = orient · (twice the signed area of (centre, edge k)): λ_k = ed[k] / (orient · A).
+                const double inv = 1.0 / (orient * areaDouble);
+                f.lambda = {ed[0] * inv, ed[1] * inv, ed[2] * inv};
+            } else {
+                f.lambda = {1.0 / 3, 1.0 / 3, 1.0 / 3};
+            }
+            emit(f);
+        }
+    }
+}
+
+// A point of size 1: GL covers the pixel whose centre lies in the unit square around the vertex,
+// i.e. pixel (⌊x⌋, ⌊y⌋). Where x or y is within `err` of an integer the neighbour may be it instead.
+template <class Emit> void point(const WindowVertex& v, const Window& window, Emit&& emit) {
+    const int rx = int(std::floor(v.x)), ry = int(std::floor(v.y));
+    auto nearBoundary = [&](double c) {
+        const double d = std::abs(c - std::round(c));
+        return d <= v.err || d == 0.0;
+    };
+    const bool ax = nearBoundary(v.x), ay = nearBoundary(v.y);
+    const int cx = int(std::round(v.x)), cy = int(std::round(v.y));  // the boundary nearest
+    for (int y = ay ? cy - 1 : ry; y <= (ay ? cy : ry); ++y) {
+        if (y < window.yBegin || y >= window.yEnd) continue;
+        for (int x = ax ? cx - 1 : rx; x <= (ax ? cx : rx); ++x) {
+            if (x < 0 || x >= window.width) continue;
+            Fragment f;
+            f.x = x;
+            f.y = y;
+            f.covered = x == rx && y == ry;
+            f.certain = !ax && !ay;
+            f.lambda = {1.0, 0.0, 0.0};
+            emit(f);
+        }
+    }
+}
+
+}  // namespace glint::raster

@@ -1,0 +1,672 @@
+// The reference pipeline: per-vertex (or per-pixel) lighting in float, clipping, primitive
+// assembly, rasterization (raster.h) and the depth test, keeping for every pixel the set of
+// values GL may legally produce there.
+//
+// Not implemented: lines, texturing, fog, blending, alpha/stencil tests, user clip planes,
+// glPolygonMode other than FILL, depth functions other than GL_LESS, multisampling.
+#include "glint/reference/render.h"
+
+#include "glint/reference/geometry.h"
+#include "glint/reference/lighting.h"
+#include "glint/reference/raster.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <span>
+#include <stdexcept>
+#include <thread>
+#include <vector>
+
+namespace glint {
+namespace {
+
+// Float's unit roundoff: GL computes vertex transforms, lighting and interpolation in float.
+constexpr double kFloatEps = 0x1p-24;
+
+// Attributes carried per vertex and interpolated across a primitive. Gouraud: the front and back
+// primary and secondary colours; Phong: eye position, eye normal and the current colour (for
+// colour material).
+constexpr std::size_t kAttrs = 16;
+using Attrs = std::array<float, kAttrs>;
+namespace gouraud { constexpr std::size_t frontPrimary = 0, frontSecondary = 4, backPrimary = 8, backSecondary = 12; }
+namespace phong { constexpr std::size_t position = 0, normal = 3, color = 6; }
+
+enum class Shading { flat, smooth, phong };
+
+struct ClipVertex {
+    glm::dvec4 clip{0.0};
+    Attrs a{};
+    double err = 0;   // window position error bound (pixels); 0: exact
+    double zErr = 0;  // window depth error bound
+};
+
+// What one batch needs at the pixel.
+struct BatchContext {
+    Material front, back;
+};
+
+struct Polygon {  // a polygon kept whole for the scanline-trapezoid method
+    std::vector<glm::dvec2> win;
+    std::vector<Attrs> a;
+};
+
+struct Prim {
+    std::array<raster::WindowVertex, 3> win{};
+    std::array<double, 3> z{}, invW{};
+    std::array<Attrs, 3> a{};
+    double zErr = 0;
+    bool back = false;   // the back face is showing and two-sided lighting is on: use back values
+    glm::vec4 flatColor{0.0f};
+    int polygon = -1;    // index into polygons: colours by the scanline-trapezoid method
+    int batch = 0;
+    bool point = false;
+    int yMin = 0, yMax = -1;  // rows it may touch
+};
+
+struct Pipeline {
+    const SceneDesc& scene;
+    const Policy& policy;
+    ExpandedScene ex;
+    Shading shading = Shading::smooth;
+    std::vector<BatchContext> batches;
+    std::vector<Polygon> polygons;
+    std::vector<Prim> prims;
+};
+
+glm::vec4 toVec4(const Vec4<float>& v) { return glm::vec4(v.x, v.y, v.z, v.w); }
+
+void store(Attrs& a, std::size_t at, const Vec4<float>& v) {
+    for (int i = 0; i < 4; ++i) a[at + std::size_t(i)] = v[i];
+}
+Vec4<float> load4(const Attrs& a, std::size_t at) { return {a[at], a[at + 1], a[at + 2], a[at + 3]}; }
+Vec3<float> load3(const Attrs& a, std::size_t at) { return {a[at], a[at + 1], a[at + 2]}; }
+
+// --- Vertex stage --------------------------------------------------------------------------------
+
+// GL's window position and depth of a vertex may differ from the double evaluation here by the
+// float rounding of its transform. With P·MV and v rounded to float, each clip coordinate is a
+// dot product of four terms after a matrix product of four-term dot products: its error is below
+// γ·Σ_j |m_ij v_j| with γ = 16·ε (8ε covers both products, doubled for evaluation orders and for
+// the float rounding of the inputs). Dividing by w adds |ndc|·γ·S_w/|w| and ε·|ndc|; the viewport
+// adds ε·(|x_w| + W). Exactness (bound 0) is granted only when a float evaluation in both orders,
+// P·(MV·v) and (P·MV)·v, reproduces the double result exactly and the result is on the grid.
+struct VertexErrors {
+    double position = 0, depth = 0;
+};
+
+VertexErrors vertexErrors(const glm::dmat4& projection, const glm::dmat4& modelview, const glm::dvec3& p,
+                          const glm::dvec4& clip, int width, int height, int subpixelBits) {
+    const glm::dmat4 mvp = projection * modelview;
+    const glm::dvec4 v(p, 1.0);
+    std::array<double, 4> sum{};
+    for (int r = 0; r < 4; ++r)
+        for (int c = 0; c < 4; ++c) sum[std::size_t(r)] += std::abs(mvp[c][r] * v[c]);
+    const double gamma = 16 * kFloatEps;
+    const double w = std::abs(clip.w);
+    const glm::dvec3 ndc = glm::dvec3(clip) / clip.w;
+    auto axis = [&](int i, double size) {
+        const double ndcErr = (gamma * sum[std::size_t(i)] + std::abs(ndc[i]) * gamma * sum[3]) / w +
+                              kFloatEps * std::abs(ndc[i]);
+        const double win = (ndc[i] + 1) * size / 2;
+        return size / 2 * ndcErr + kFloatEps * (std::abs(win) + size);
+    };
+    VertexErrors e;
+    const double ex = axis(0, width), ey = axis(1, height);
+    // Depth: the transform bound, float interpolation across the primitive (4ε) and a 24-bit
+    // depth buffer's rounding (2^−25, doubled for a comparison between two rounded values).
+    e.depth = axis(2, 1.0) + 4 * kFloatEps + 0x1p-24;
+
+    // The exactness test.
+    const glm::mat4 pf(projection), mvf(modelview);
+    const glm::vec4 vf(glm::vec3(p), 1.0f);
+    const glm::vec4 c1 = pf * (mvf * vf), c2 = (pf * mvf) * vf;
+    const glm::dvec2 winD((ndc.x + 1) * width / 2, (ndc.y + 1) * height / 2);
+    auto winOf = [&](const glm::vec4& c) {
+        return glm::dvec2((c.x / c.w + 1.0f) * float(width) / 2.0f, (c.y / c.w + 1.0f) * float(height) / 2.0f);
+    };
+    const double scale = std::ldexp(1.0, subpixelBits);
+    const bool onGrid = std::floor(winD.x * scale) == winD.x * scale && std::floor(winD.y * scale) == winD.y * scale;
+    const bool exact = glm::dvec3(vf) == p && winOf(c1) == winD && winOf(c2) == winD && onGrid;
+    e.position = exact ? 0.0 : raster::snapError(subpixelBits) + std::hypot(ex, ey);
+    return e;
+}
+
+struct LitVertex {
+    ClipVertex cv;
+    glm::vec4 flatFront{0.0f}, flatBack{0.0f};
+};
+
+std::vector<LitVertex> shadeVertices(const Pipeline& pl, const DrawBatch& batch) {
+    const SceneDesc& s = pl.scene;
+    const Mat3<float> nm = normalMatrix<float>(batch.modelview);
+    const float rescale = rescaleFactor<float>(batch.modelview);
+    const NormalOptions no{s.rescaleNormal, s.normalize};
+    const std::span<const Light> lights(pl.ex.lightsEye);
+    std::vector<LitVertex> out;
+    out.reserve(batch.vertices.size());
+    for (const Vertex& vx : batch.vertices) {
+        LitVertex lv;
+        const glm::dvec4 eye = batch.modelview * glm::dvec4(vx.position, 1.0);
+        lv.cv.clip = pl.ex.projection * eye;
+        const VertexErrors e = vertexErrors(pl.ex.projection, batch.modelview, vx.position, lv.cv.clip,
+                                            s.width, s.height, pl.policy.subpixelBits);
+        lv.cv.err = e.position;
+        lv.cv.zErr = e.depth;
+        const Vec3<float> vEye(float(eye.x / eye.w), float(eye.y / eye.w), float(eye.z / eye.w));
+        const Vec3<float> n = normalEye<float>(nm, rescale, vec3Of<float>(vx.normal), no);
+        const Vec4<float> color = vec4Of<float>(vx.color);
+        if (pl.shading == Shading::phong) {
+            for (int i = 0; i < 3; ++i) {
+                lv.cv.a[phong::position + std::size_t(i)] = vEye[i];
+                lv.cv.a[phong::normal + std::size_t(i)] = n[i];
+            }
+            store(lv.cv.a, phong::color, color);
+            out.push_back(lv);  // flat colours are unused under Phong shading
+            continue;
+        }
+        LitColor<float> front, back;
+        if (s.lighting) {
+            const Material fm = applyColorMaterial(batch.front, s.colorMaterial, Face::front, vx.color);
+            front = lightVertex<float>(vEye, n, fm, s.lightModel, lights, pl.policy);
+            if (s.lightModel.twoSide) {
+                const Material bm = applyColorMaterial(batch.back, s.colorMaterial, Face::back, vx.color);
+                back = lightVertex<float>(vEye, -n, bm, s.lightModel, lights, pl.policy);
+            } else {
+                back = front;
+            }
+        } else {
+            front.primary = clampColor(color);
+            back = front;
+        }
+        store(lv.cv.a, gouraud::frontPrimary, front.primary);
+        store(lv.cv.a, gouraud::frontSecondary, front.secondary);
+        store(lv.cv.a, gouraud::backPrimary, back.primary);
+        store(lv.cv.a, gouraud::backSecondary, back.secondary);
+        lv.flatFront = toVec4(colorSum(front));
+        lv.flatBack = toVec4(colorSum(back));
+        out.push_back(lv);
+    }
+    return out;
+}
+
+// --- Primitive assembly --------------------------------------------------------------------------
+
+struct Unit {
+    std::vector<std::size_t> v;  // polygon order (the winding GL sees)
+    std::size_t provoking = 0;
+    bool wholePolygon = false;   // rasterized whole by the scanline-trapezoid method
+};
+
+// GL 2.1 Table 2.12 and ARB_provoking_vertex, vertices counted from 0.
+std::vector<Unit> assemble(Primitive p, std::size_t n, const SceneDesc& s, const Policy& policy) {
+    std::vector<Unit> out;
+    const bool last = s.provokingVertex == ProvokingVertex::last;
+    const bool quadsLast = last || !policy.quadsFollowProvokingVertex;
+    auto quad = [&](std::array<std::size_t, 4> q, std::size_t provoking) {
+        if (policy.quadSplit == QuadSplit::mesa) {
+            out.push_back({{q[0], q[1], q[3]}, provoking, false});
+            out.push_back({{q[1], q[2], q[3]}, provoking, false});
+        } else {
+            out.push_back({{q[0], q[1], q[2]}, provoking, false});
+            out.push_back({{q[0], q[2], q[3]}, provoking, false});
+        }
+    };
+    switch (p) {
+        case Primitive::points:
+            for (std::size_t i = 0; i < n; ++i) out.push_back({{i}, i, false});
+            break;
+        case Primitive::triangles:
+            for (std::size_t i = 0; i + 2 < n; i += 3) out.push_back({{i, i + 1, i + 2}, last ? i + 2 : i, false});
+            break;
+        case Primitive::triangleStrip:
+            for (std::size_t i = 0; i + 2 < n; ++i) {
+                // Odd triangles are wound (i+1, i, i+2) so that all faces of a strip agree.
+                std::vector<std::size_t> t = i % 2 == 0 ? std::vector<std::size_t>{i, i + 1, i + 2}
+                                                        : std::vector<std::size_t>{i + 1, i, i + 2};
+                out.push_back({t, last ? i + 2 : i, false});
+            }
+            break;
+        case Primitive::triangleFan:
+            for (std::size_t i = 0; i + 2 < n; ++i) out.push_back({{0, i + 1, i + 2}, last ? i + 2 : i + 1, false});
+            break;
+        case Primitive::quads:
+            for (std::size_t i = 0; i + 3 < n; i += 4) quad({i, i + 1, i + 2, i + 3}, quadsLast ? i + 3 : i);
+            break;
+        case Primitive::quadStrip:
+            // Quad k is (v2k, v2k+1, v2k+3, v2k+2). Under `last` it is split as the draw module
+            // does after rotating it to end at its provoking vertex v2k+3 — the order geometry.cpp
+            // uses when it expands a quad strip into quads.
+            for (std::size_t i = 0; i + 3 < n; i += 2) {
+                if (quadsLast) quad({i + 2, i, i + 1, i + 3}, i + 3);
+                else quad({i, i + 1, i + 3, i + 2}, i);
+            }
+            break;
+        case Primitive::polygon:
+            if (n < 3) break;
+            // The polygon's provoking vertex is its first under both conventions.
+            if (policy.polygonMode == PolygonMode::scanlineTrapezoid) {
+                Unit u;
+                for (std::size_t i = 0; i < n; ++i) u.v.push_back(i);
+                u.provoking = 0;
+                u.wholePolygon = true;
+                out.push_back(u);
+            } else {
+                for (std::size_t i = 1; i + 1 < n; ++i) out.push_back({{0, i, i + 1}, 0, false});
+            }
+            break;
+    }
+    return out;
+}
+
+// --- Clipping ------------------------------------------------------------------------------------
+
+ClipVertex lerp(const ClipVertex& a, const ClipVertex& b, double t) {
+    ClipVertex r;
+    r.clip = a.clip + t * (b.clip - a.clip);
+    for (std::size_t i = 0; i < kAttrs; ++i) r.a[i] = float(double(a.a[i]) + t * (double(b.a[i]) - double(a.a[i])));
+    return r;
+}
+
+// Sutherland–Hodgman against the near and far planes (−w ≤ z ≤ w) and a guard band on x and y
+// far outside the viewport (|x|, |y| ≤ g·w), which only keeps window coordinates small enough for
+// int64 edge functions and changes no pixel. Attributes are interpolated linearly in clip space,
+// which is exact for perspective-correct interpolation afterwards. A vertex the clipper creates is
+// never exact: to its parents' bound it adds the snapping error and GL's float rounding of t and of
+// the interpolated clip coordinates, 32ε relative to the window coordinates' magnitude (with the
+// viewport size, since x_w = (x/w + 1)·W/2 loses ε·W/2 near the centre).
+std::vector<ClipVertex> clipPolygon(std::vector<ClipVertex> poly, double guard, int width, int height,
+                                    int subpixelBits) {
+    auto created = [&](const ClipVertex& a, const ClipVertex& b, double t) {
+        ClipVertex r = lerp(a, b, t);
+        const double xw = (r.clip.x / r.clip.w + 1) * width / 2, yw = (r.clip.y / r.clip.w + 1) * height / 2;
+        r.err = std::max(a.err, b.err) + raster::snapError(subpixelBits) +
+                32 * kFloatEps * (std::abs(xw) + std::abs(yw) + width + height);
+        r.zErr = std::max(a.zErr, b.zErr) + 32 * kFloatEps;
+        return r;
+    };
+    const std::array<glm::dvec4, 6> planes = {glm::dvec4(0, 0, 1, 1),     glm::dvec4(0, 0, -1, 1),
+                                              glm::dvec4(1, 0, 0, guard), glm::dvec4(-1, 0, 0, guard),
+                                              glm::dvec4(0, 1, 0, guard), glm::dvec4(0, -1, 0, guard)};
+    for (const glm::dvec4& plane : planes) {
+        bool allInside = true;
+        for (const ClipVertex& v : poly) allInside = allInside && glm::dot(plane, v.clip) >= 0;
+        if (allInside) continue;
+        std::vector<ClipVertex> out;
+        for (std::size_t i = 0; i < poly.size(); ++i) {
+            const ClipVertex& a = poly[i];
+            const ClipVertex& b = poly[(i + 1) % poly.size()];
+            const double da = glm::dot(plane, a.clip), db = glm::dot(plane, b.clip);
+            if (da >= 0) out.push_back(a);
+            if ((da >= 0) != (db >= 0)) out.push_back(created(a, b, da / (da - db)));
+        }
+        poly = std::move(out);
+        if (poly.size() < 3) return {};
+    }
+    return poly;
+}
+
+// --- Setup ---------------------------------------------------------------------------------------
+
+struct WindowOf {
+    int width, height;
+    raster::WindowVertex xy(const ClipVertex& v) const {
+        return {(v.clip.x / v.clip.w + 1) * width / 2, (v.clip.y / v.clip.w + 1) * height / 2, v.err};
+    }
+    double z(const ClipVertex& v) const { return (v.clip.z / v.clip.w + 1) / 2; }
+};
+
+bool culled(bool front, CullFace cull) {
+    switch (cull) {
+        case CullFace::none: return false;
+        case CullFace::front: return front;
+        case CullFace::back: return !front;
+        case CullFace::frontAndBack: return true;
+    }
+    return false;
+}
+
+void setupBatch(Pipeline& pl, const DrawBatch& batch, int batchIndex) {
+    const SceneDesc& s = pl.scene;
+    const std::vector<LitVertex> lit = shadeVertices(pl, batch);
+    const WindowOf wo{s.width, s.height};
+    // Window coordinates stay within ±2^20 pixels: fixed point below 2^28, edge products below 2^59.
+    const double guard = std::ldexp(1.0, 21) / std::max(s.width, s.height) - 1;
+    const bool twoSide = s.lighting && s.lightModel.twoSide;
+
+    for (const Unit& u : assemble(batch.primitive, lit.size(), s, pl.policy)) {
+        if (batch.primitive == Primitive::points) {
+            const ClipVertex& v = lit[u.v[0]].cv;
+            // A point is discarded when its vertex is outside the clip volume (§2.12).
+            if (!(v.clip.w > 0) || v.clip.z < -v.clip.w || v.clip.z > v.clip.w) continue;
+            Prim pr;
+            pr.point = true;
+            pr.batch = batchIndex;
+            pr.win = {wo.xy(v), wo.xy(v), wo.xy(v)};
+            pr.z = {wo.z(v), wo.z(v), wo.z(v)};
+            pr.invW = {1 / v.clip.w, 1 / v.clip.w, 1 / v.clip.w};
+            pr.a = {v.a, v.a, v.a};
+            pr.zErr = v.zErr;
+            pr.flatColor = lit[u.v[0]].flatFront;  // points always take the front colour
+            pr.yMin = int(std::floor(pr.win[0].y)) - 1;
+            pr.yMax = int(std::floor(pr.win[0].y)) + 1;
+            pl.prims.push_back(pr);
+            continue;
+        }
+        std::vector<ClipVertex> poly;
+        for (std::size_t i : u.v) poly.push_back(lit[i].cv);
+        poly = clipPolygon(std::move(poly), guard, s.width, s.height, pl.policy.subpixelBits);
+        if (poly.empty()) continue;
+        bool positiveW = true;
+        for (const ClipVertex& v : poly) positiveW = positiveW && v.clip.w > 0;
+        if (!positiveW) continue;
+
+        // Face: the sign of the polygon's window-space area (§2.14.1, eq. 2.6), per glFrontFace.
+        std::vector<raster::WindowVertex> win;
+        for (const ClipVertex& v : poly) win.push_back(wo.xy(v));
+        double area = 0;
+        for (std::size_t i = 0; i < win.size(); ++i) {
+            const auto& a = win[i];
+            const auto& b = win[(i + 1) % win.size()];
+            area += a.x * b.y - b.x * a.y;
+        }
+        const bool front = s.frontFace == FrontFace::ccw ? area >= 0 : area <= 0;
+        if (culled(front, s.cullFace)) continue;
+        const bool useBack = twoSide && !front;
+        const glm::vec4 flat = useBack ? lit[u.provoking].flatBack : lit[u.provoking].flatFront;
+
+        int polygonIndex = -1;
+        if (u.wholePolygon) {
+            Polygon pg;
+            for (std::size_t i = 0; i < poly.size(); ++i) {
+                pg.win.emplace_back(win[i].x, win[i].y);
+                pg.a.push_back(poly[i].a);
+            }
+            polygonIndex = int(pl.polygons.size());
+            pl.polygons.push_back(std::move(pg));
+        }
+        // The clipped polygon is convex: a fan from its first vertex covers it exactly once.
+        for (std::size_t k = 1; k + 1 < poly.size(); ++k) {
+            const std::array<std::size_t, 3> idx = {0, k, k + 1};
+            Prim pr;
+            pr.batch = batchIndex;
+            pr.back = useBack;
+            pr.flatColor = flat;
+            pr.polygon = polygonIndex;
+            double yMin = 1e300, yMax = -1e300;
+            for (std::size_t c = 0; c < 3; ++c) {
+                const ClipVertex& v = poly[idx[c]];
+                pr.win[c] = win[idx[c]];
+                pr.z[c] = wo.z(v);
+                pr.invW[c] = 1 / v.clip.w;
+                pr.a[c] = v.a;
+                pr.zErr = std::max(pr.zErr, v.zErr);
+                yMin = std::min(yMin, pr.win[c].y - v.err);
+                yMax = std::max(yMax, pr.win[c].y + v.err);
+            }
+            pr.yMin = int(std::floor(yMin - 0.5)) - 1;
+            pr.yMax = int(std::ceil(yMax - 0.5)) + 1;
+            pl.prims.push_back(pr);
+        }
+    }
+}
+
+// --- Fragment colour -----------------------------------------------------------------------------
+
+// The lecture's Gouraud for an n-gon: the scanline through the centre meets the polygon's edges;
+// attributes are interpolated along each edge in y, then along the span in x. Not invariant under
+// rotation of the polygon (GL allows any convex combination for n > 3: §3.5.1). A centre above or
+// below the polygon (a pixel GL may cover near a vertex) takes the nearest scanline inside.
+Attrs scanlineAttrs(const Polygon& pg, double cx, double cy) {
+    double yLo = 1e300, yHi = -1e300;
+    for (const glm::dvec2& p : pg.win) {
+        yLo = std::min(yLo, p.y);
+        yHi = std::max(yHi, p.y);
+    }
+    const double y = std::clamp(cy, yLo, yHi);
+    double xl = 1e300, xr = -1e300;
+    Attrs al{}, ar{};
+    const std::size_t n = pg.win.size();
+    for (std::size_t i = 0; i < n; ++i) {
+        const glm::dvec2 &a = pg.win[i], &b = pg.win[(i + 1) % n];
+        if (a.y == b.y) {
+            if (a.y != y) continue;
+            // A horizontal edge on the scanline: both endpoints are span ends.
+            for (int end = 0; end < 2; ++end) {
+                const glm::dvec2& p = end == 0 ? a : b;
+                const Attrs& pa = end == 0 ? pg.a[i] : pg.a[(i + 1) % n];
+                if (p.x < xl) { xl = p.x; al = pa; }
+                if (p.x > xr) { xr = p.x; ar = pa; }
+            }
+            continue;
+        }
+        if (y < std::min(a.y, b.y) || y > std::max(a.y, b.y)) continue;
+        const double t = (y - a.y) / (b.y - a.y);
+        const double x = a.x + t * (b.x - a.x);
+        Attrs e{};
+        for (std::size_t k = 0; k < kAttrs; ++k)
+            e[k] = float(pg.a[i][k] + t * (pg.a[(i + 1) % n][k] - pg.a[i][k]));
+        if (x < xl) { xl = x; al = e; }
+        if (x > xr) { xr = x; ar = e; }
+    }
+    if (!(xr > xl)) return al;
+    const double t = (cx - xl) / (xr - xl);
+    Attrs out{};
+    for (std::size_t k = 0; k < kAttrs; ++k) out[k] = float(al[k] + t * (ar[k] - al[k]));
+    return out;
+}
+
+glm::vec4 shadeFragment(const Pipeline& pl, const Prim& pr, const raster::Fragment& f) {
+    if (pl.shading == Shading::flat || pr.point) {
+        if (!(pr.point && pl.shading == Shading::phong)) return pr.flatColor;
+    }
+    Attrs a{};
+    if (pr.polygon >= 0) {
+        a = scanlineAttrs(pl.polygons[std::size_t(pr.polygon)], f.x + 0.5, f.y + 0.5);
+    } else {
+        std::array<double, 3> mu = f.lambda;
+        const bool perspective = pl.shading == Shading::phong ||
+                                 pl.policy.colorInterpolation == Interpolation::perspective;
+        if (perspective) {
+            // λ_i/w_i normalized: barycentrics in clip space (§3.5.1, eq. 3.6).
+            double sum = 0;
+            for (std::size_t i = 0; i < 3; ++i) sum += (mu[i] *= pr.invW[i]);
+            for (double& m : mu) m /= sum;
+        }
+        for (std::size_t k = 0; k < kAttrs; ++k)
+            a[k] = float(mu[0] * pr.a[0][k] + mu[1] * pr.a[1][k] + mu[2] * pr.a[2][k]);
+    }
+    if (pl.shading != Shading::phong) {
+        LitColor<float> c;
+        c.primary = clampColor(load4(a, pr.back ? gouraud::backPrimary : gouraud::frontPrimary));
+        c.secondary = clampColor(load4(a, pr.back ? gouraud::backSecondary : gouraud::frontSecondary));
+        return toVec4(colorSum(c));
+    }
+    // Phong: the equation per pixel at the interpolated position with the renormalized normal.
+    const SceneDesc& s = pl.scene;
+    const Vec3<float> pos = load3(a, phong::position);
+    Vec3<float> n = safeNormalize(load3(a, phong::normal));
+    const Vec4<float> color = load4(a, phong::color);
+    const Color current(color.x, color.y, color.z, color.w);
+    const BatchContext& bc = pl.batches[std::size_t(pr.batch)];
+    const Face face = pr.back ? Face::back : Face::front;
+    const Material m = applyColorMaterial(pr.back ? bc.back : bc.front, s.colorMaterial, face, current);
+    if (pr.back) n = -n;
+    const LitColor<float> c = lightVertex<float>(pos, n, m, s.lightModel, std::span<const Light>(pl.ex.lightsEye), pl.policy);
+    return toVec4(colorSum(c));
+}
+
+// --- Pixels --------------------------------------------------------------------------------------
+
+struct Candidate {
+    glm::vec4 color{0.0f};
+    double z = 0;
+    float e = 0;
+};
+
+// Candidates of one pixel: nearly always one, so one lives inline.
+class Candidates {
+public:
+    [[nodiscard]] std::size_t size() const { return n_ + more_.size(); }
+    [[nodiscard]] const Candidate& operator[](std::size_t i) const { return i < n_ ? first_ : more_[i - n_]; }
+    void push(const Candidate& c) {
+        if (n_ == 0 && more_.empty()) { first_ = c; n_ = 1; }
+        else more_.push_back(c);
+    }
+    template <class Pred> void eraseIf(Pred pred) {
+        std::size_t w = 0;
+        const std::size_t total = size();
+        for (std::size_t r = 0; r < total; ++r) {
+            const Candidate c = (*this)[r];
+            if (!pred(c)) set(w++, c);
+        }
+        if (w == 0) { n_ = 0; more_.clear(); return; }
+        n_ = 1;
+        more_.resize(w - 1);
+    }
+
+private:
+    void set(std::size_t i, const Candidate& c) {
+        if (i == 0) { first_ = c; n_ = 1; return; }
+        const std::size_t j = i - 1;
+        if (j < more_.size()) more_[j] = c;  // shifts left only; index j exists
+    }
+    Candidate first_;
+    std::uint8_t n_ = 0;
+    std::vector<Candidate> more_;
+};
+
+struct PixelState {
+    glm::vec4 refColor{0.0f};
+    double refDepth = 1.0;
+    double certainMin = std::numeric_limits<double>::infinity();  // min z + e over certain fragments
+    bool refSet = false;
+    bool backgroundPossible = true;
+    Candidates candidates;
+};
+
+// A fragment's possible fates under GL_LESS with depth values known to ±e: it cannot be the final
+// colour when a certain fragment drawn before it is surely no farther (z_f − e_f ≥ z_g + e_g), or
+// one drawn after it is surely nearer (z_g + e_g < z_f − e_f); everything else stays a candidate.
+// The reference's own result is the exact depth test over the fragments it covers.
+void processFragment(const Pipeline& pl, const Prim& pr, const raster::Fragment& f, PixelState& px) {
+    const double z = f.lambda[0] * pr.z[0] + f.lambda[1] * pr.z[1] + f.lambda[2] * pr.z[2];
+    const double e = pr.zErr;
+    const bool depthTest = pl.scene.depthTest;
+    if (depthTest) {
+        const bool refPasses = f.covered && z < px.refDepth;
+        const bool candidate = z - e < px.certainMin && z - e < 1.0;
+        if (!refPasses && !candidate) return;
+        const glm::vec4 color = shadeFragment(pl, pr, f);
+        if (refPasses) {
+            px.refDepth = z;
+            px.refColor = color;
+            px.refSet = true;
+        }
+        if (!candidate) return;
+        if (f.certain) {
+            px.candidates.eraseIf([&](const Candidate& c) { return c.z - double(c.e) > z + e; });
+            px.certainMin = std::min(px.certainMin, z + e);
+            if (z + e < 1.0) px.backgroundPossible = false;
+        }
+        px.candidates.push({color, z, float(e)});
+        return;
+    }
+    const glm::vec4 color = shadeFragment(pl, pr, f);
+    if (f.covered) {
+        px.refColor = color;
+        px.refSet = true;
+    }
+    if (f.certain) {
+        px.candidates.eraseIf([](const Candidate&) { return true; });
+        px.backgroundPossible = false;
+    }
+    px.candidates.push({color, z, float(e)});
+}
+
+glm::vec4 quantize(glm::vec4 c, FramebufferFormat fb) {
+    if (fb == FramebufferFormat::float32) return c;
+    // Float → unorm8 rounds to nearest (§2.1.5).
+    for (int i = 0; i < 4; ++i) c[i] = std::nearbyint(std::clamp(c[i], 0.0f, 1.0f) * 255.0f) / 255.0f;
+    return c;
+}
+
+}  // namespace
+
+RefImage render(const SceneDesc& scene, const Policy& policy, RenderOptions options) {
+    if (policy.subpixelBits < 1 || policy.subpixelBits > 16)
+        throw std::invalid_argument("policy: subpixel bits must be in [1, 16]");
+    Pipeline pl{scene, policy, expandScene(scene), Shading::smooth, {}, {}, {}};
+    pl.shading = scene.shadeModel == ShadeModel::flat ? Shading::flat
+                 : scene.shadeModel == ShadeModel::phong && scene.lighting ? Shading::phong
+                                                                           : Shading::smooth;
+    for (std::size_t i = 0; i < pl.ex.batches.size(); ++i) {
+        pl.batches.push_back({pl.ex.batches[i].front, pl.ex.batches[i].back});
+        setupBatch(pl, pl.ex.batches[i], int(i));
+    }
+
+    const int W = scene.width, H = scene.height;
+    std::vector<PixelState> pixels(std::size_t(W) * std::size_t(H));
+    const raster::Grid grid{policy.subpixelBits, policy.fillConvention};
+
+    // Rows are dealt out in bands, round robin; each pixel sees the primitives in submission
+    // order whichever thread owns it, so the result does not depend on the thread count.
+    constexpr int kBand = 8;
+    const int bands = (H + kBand - 1) / kBand;
+    int threads = options.threads > 0 ? options.threads : int(std::max(1u, std::thread::hardware_concurrency()));
+    threads = std::clamp(threads, 1, std::max(1, bands));
+    auto work = [&](int t) {
+        for (const Prim& pr : pl.prims) {
+            const int b0 = std::max(0, pr.yMin) / kBand, b1 = std::min(H - 1, pr.yMax) / kBand;
+            if (pr.yMax < 0 || pr.yMin >= H) continue;
+            for (int b = b0 + ((t - b0 % threads) + threads) % threads; b <= b1; b += threads) {
+                const raster::Window window{W, H, b * kBand, std::min(H, (b + 1) * kBand)};
+                auto emit = [&](const raster::Fragment& f) {
+                    processFragment(pl, pr, f, pixels[std::size_t(f.y) * std::size_t(W) + std::size_t(f.x)]);
+                };
+                if (pr.point) raster::point(pr.win[0], window, emit);
+                else raster::triangle(pr.win, grid, window, emit);
+            }
+        }
+    };
+    if (threads == 1) {
+        work(0);
+    } else {
+        std::vector<std::thread> pool;
+        for (int t = 0; t < threads; ++t) pool.emplace_back(work, t);
+        for (std::thread& th : pool) th.join();
+    }
+
+    RefImage out;
+    out.color.width = W;
+    out.color.height = H;
+    out.color.pixels.resize(pixels.size());
+    out.coverage.resize(pixels.size());
+    out.candidateBegin.resize(pixels.size() + 1);
+    const glm::vec4 background = quantize(glm::vec4(scene.background), scene.framebuffer);
+    std::vector<glm::vec4> distinct;
+    for (std::size_t i = 0; i < pixels.size(); ++i) {
+        const PixelState& px = pixels[i];
+        const glm::vec4 own = px.refSet ? quantize(px.refColor, scene.framebuffer) : background;
+        out.color.pixels[i] = own;
+        distinct.assign(1, own);
+        auto add = [&](const glm::vec4& c) {
+            if (std::find(distinct.begin(), distinct.end(), c) == distinct.end()) distinct.push_back(c);
+        };
+        for (std::size_t k = 0; k < px.candidates.size(); ++k) add(quantize(px.candidates[k].color, scene.framebuffer));
+        if (px.backgroundPossible) add(background);
+        out.candidateBegin[i] = std::uint32_t(out.candidates.size());
+        if (distinct.size() > 1) {
+            out.coverage[i] = Coverage::ambiguous;
+            out.candidates.insert(out.candidates.end(), distinct.begin(), distinct.end());
+        } else {
+            out.coverage[i] = px.refSet ? Coverage::interior : Coverage::background;
+        }
+    }
+    out.candidateBegin[pixels.size()] = std::uint32_t(out.candidates.size());
+    return out;
+}
+
+}  // namespace glint
