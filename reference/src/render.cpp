@@ -552,7 +552,8 @@ struct PixelState {
 // one drawn after it is surely nearer (z_g + e_g < z_f − e_f); everything else stays a candidate.
 // The reference's own result is the exact depth test over the fragments it covers.
 void processFragment(const Pipeline& pl, const Prim& pr, const raster::Fragment& f, PixelState& px) {
-    const double z = f.lambda[0] * pr.z[0] + f.lambda[1] * pr.z[1] + f.lambda[2] * pr.z[2];
+    // Relative to z_0, so that a constant depth interpolates exactly (coplanar ties stay ties).
+    const double z = pr.z[0] + f.lambda[1] * (pr.z[1] - pr.z[0]) + f.lambda[2] * (pr.z[2] - pr.z[0]);
     const double e = pr.zErr;
     const bool depthTest = pl.scene.depthTest;
     if (depthTest) {

@@ -1,0 +1,202 @@
+// Rasterization rules: watertight tiling, the fill convention, near-plane clipping, ambiguity.
+#include "glint/reference/raster.h"
+
+#include "render_helpers.h"
+
+#include <catch2/catch.hpp>
+
+#include <array>
+#include <cmath>
+#include <vector>
+
+using namespace glint;
+
+namespace {
+
+constexpr int kSize = 32;
+
+// Counts, per pixel, how many of the triangles the reference itself covers it with.
+std::vector<int> hits(const std::vector<std::array<raster::WindowVertex, 3>>& tris, FillConvention fill) {
+    std::vector<int> count(kSize * kSize, 0);
+    const raster::Grid grid{8, fill};
+    const raster::Window window{kSize, kSize, 0, kSize};
+    for (const auto& t : tris)
+        raster::triangle(t, grid, window, [&](const raster::Fragment& f) {
+            if (f.covered) ++count[std::size_t(f.y * kSize + f.x)];
+        });
+    return count;
+}
+
+void requireEachPixelOnce(const std::vector<int>& count) {
+    for (int y = 0; y < kSize; ++y)
+        for (int x = 0; x < kSize; ++x) {
+            INFO("pixel " << x << "," << y);
+            REQUIRE(count[std::size_t(y * kSize + x)] == 1);
+        }
+}
+
+}  // namespace
+
+TEST_CASE("reference.raster.fan_tiles_viewport_once", "[unit]") {
+    // A fan around an interior centre whose rim runs along the viewport's border; the centre and
+    // several rim vertices sit exactly on pixel centres, so shared edges pass through centres.
+    const raster::WindowVertex c{13.5, 17.5, 0};
+    const std::vector<raster::WindowVertex> rim = {
+        {0, 0, 0},  {9.5, 0, 0},  {32, 0, 0},    {32, 11.5, 0}, {32, 32, 0},
+        {20.25, 32, 0}, {0, 32, 0}, {0, 17.5, 0}, {0, 0, 0}};
+    std::vector<std::array<raster::WindowVertex, 3>> tris;
+    for (std::size_t i = 0; i + 1 < rim.size(); ++i) tris.push_back({c, rim[i], rim[i + 1]});
+    for (FillConvention fill : {FillConvention::topLeft, FillConvention::bottomLeft}) {
+        INFO("fill " << int(fill));
+        requireEachPixelOnce(hits(tris, fill));
+    }
+}
+
+TEST_CASE("reference.raster.strip_tiles_viewport_once", "[unit]") {
+    // A zigzag strip over the full viewport: bottom vertices on y = 0, top on y = 32, with x at
+    // off-grid and on-centre positions; consecutive triangles alternate winding, as in a strip.
+    const std::vector<double> bottomX = {0, 5.5, 11.3, 16.5, 24.0, 32};
+    const std::vector<double> topX = {0, 3.7, 10.5, 19.5, 27.25, 32};
+    std::vector<raster::WindowVertex> strip;
+    for (std::size_t i = 0; i < bottomX.size(); ++i) {
+        strip.push_back({bottomX[i], 0, 0});
+        strip.push_back({topX[i], 32, 0});
+    }
+    std::vector<std::array<raster::WindowVertex, 3>> tris;
+    for (std::size_t i = 0; i + 2 < strip.size(); ++i) tris.push_back({strip[i], strip[i + 1], strip[i + 2]});
+    for (FillConvention fill : {FillConvention::topLeft, FillConvention::bottomLeft}) {
+        INFO("fill " << int(fill));
+        requireEachPixelOnce(hits(tris, fill));
+    }
+}
+
+TEST_CASE("reference.raster.fill_convention_decides_centres_on_edges", "[unit]") {
+    // Two 4×4 squares stacked, [2.5, 6.5] × [2.5, 6.5] and [2.5, 6.5] × [6.5, 10.5], every edge
+    // through a row or column of pixel centres. Left edges own their centres under both rules,
+    // right edges never; the horizontal edge at y = 6.5 (row 6) belongs to the square below it
+    // under topLeft (it is that square's top edge) and to the square above under bottomLeft.
+    auto square = [](double y0) {
+        const raster::WindowVertex a{2.5, y0, 0}, b{6.5, y0, 0}, c{6.5, y0 + 4, 0}, d{2.5, y0 + 4, 0};
+        return std::vector<std::array<raster::WindowVertex, 3>>{{a, b, c}, {a, c, d}};
+    };
+    struct Case {
+        FillConvention fill;
+        int lowRows[2], highRows[2];  // inclusive row ranges each square covers
+    };
+    for (const Case& k : {Case{FillConvention::topLeft, {3, 6}, {7, 10}},
+                          Case{FillConvention::bottomLeft, {2, 5}, {6, 9}}}) {
+        const std::vector<int> low = hits(square(2.5), k.fill), high = hits(square(6.5), k.fill);
+        for (int y = 0; y < kSize; ++y)
+            for (int x = 0; x < kSize; ++x) {
+                const bool col = x >= 2 && x <= 5;
+                const int expectLow = col && y >= k.lowRows[0] && y <= k.lowRows[1];
+                const int expectHigh = col && y >= k.highRows[0] && y <= k.highRows[1];
+                INFO("fill " << int(k.fill) << " pixel " << x << "," << y);
+                REQUIRE(low[std::size_t(y * kSize + x)] == expectLow);
+                REQUIRE(high[std::size_t(y * kSize + x)] == expectHigh);
+            }
+    }
+}
+
+TEST_CASE("reference.raster.exact_edges_are_not_ambiguous", "[unit]") {
+    // The same square through render(): vertices on the grid, an ortho camera that maps object to
+    // window coordinates exactly in float: every pixel is interior or background, none ambiguous,
+    // and the covered set follows the fill convention.
+    SceneDesc s = test::windowScene(16, 16);
+    s.objects.push_back(test::object(Primitive::quads, {{2.5, 2.5, 0}, {6.5, 2.5, 0}, {6.5, 6.5, 0}, {2.5, 6.5, 0}}));
+    for (FillConvention fill : {FillConvention::topLeft, FillConvention::bottomLeft}) {
+        Policy p;
+        p.fillConvention = fill;
+        const RefImage img = render(s, p);
+        const int rowLo = fill == FillConvention::topLeft ? 3 : 2;
+        for (int y = 0; y < 16; ++y)
+            for (int x = 0; x < 16; ++x) {
+                const bool in = x >= 2 && x <= 5 && y >= rowLo && y <= rowLo + 3;
+                INFO("pixel " << x << "," << y);
+                REQUIRE(img.coverage[test::index(img, x, y)] == (in ? Coverage::interior : Coverage::background));
+            }
+    }
+}
+
+TEST_CASE("reference.raster.inexact_edges_are_ambiguous_with_both_values", "[unit]") {
+    // A triangle whose vertices are off the float-exact lattice (ortho over [0, 3]): GL's float
+    // transform may move its edges by a few 1e-6 px plus the snapping. Pixels with a centre within
+    // that band carry the triangle's colour and the background; all others are decided.
+    SceneDesc s = test::windowScene(48, 48);
+    s.camera.params = {0, 3, 0, 3, -1, 1};
+    s.background = Color(0, 0, 0, 1);
+    ObjectDesc o = test::object(Primitive::triangles, {{0.1, 0.2, 0}, {2.9, 0.4, 0}, {1.3, 2.8, 0}});
+    o.color = Color(1, 0.5, 0.25, 1);
+    s.objects.push_back(o);
+    const RefImage img = render(s, Policy{});
+    int ambiguous = 0, covered = 0;
+    for (int y = 0; y < 48; ++y)
+        for (int x = 0; x < 48; ++x) {
+            const Coverage c = img.coverage[test::index(img, x, y)];
+            if (c == Coverage::interior) ++covered;
+            if (c != Coverage::ambiguous) continue;
+            ++ambiguous;
+            const auto cand = test::candidatesOf(img, x, y);
+            INFO("pixel " << x << "," << y);
+            REQUIRE(cand.size() == 2);
+            REQUIRE(std::find(cand.begin(), cand.end(), glm::vec4(1, 0.5f, 0.25f, 1)) != cand.end());
+            REQUIRE(std::find(cand.begin(), cand.end(), glm::vec4(0, 0, 0, 1)) != cand.end());
+        }
+    CAPTURE(ambiguous, covered);
+    // The band is about 2·0.003 px wide along a perimeter of about 130 px: a handful of centres.
+    REQUIRE(ambiguous <= 8);
+    REQUIRE(covered > 500);
+
+    // An edge 0.0005 px right of a column of centres (x = 5.5005, off the 1/256 grid): well inside
+    // the band, so the whole column along it is ambiguous, and the column beyond it is interior.
+    SceneDesc t = test::windowScene(16, 16);
+    ObjectDesc e = test::object(Primitive::triangles, {{5.5005, 1, 0}, {12, 1, 0}, {5.5005, 12, 0}});
+    e.color = Color(1, 1, 1, 1);
+    t.objects.push_back(e);
+    const RefImage edge = render(t, Policy{});
+    for (int y = 3; y <= 7; ++y) {
+        INFO("row " << y);
+        REQUIRE(edge.coverage[test::index(edge, 5, y)] == Coverage::ambiguous);
+        REQUIRE(test::candidatesOf(edge, 5, y).size() == 2);
+        REQUIRE(edge.coverage[test::index(edge, 6, y)] == Coverage::interior);
+        REQUIRE(edge.coverage[test::index(edge, 4, y)] == Coverage::background);
+    }
+}
+
+TEST_CASE("reference.raster.near_plane_clipping_matches_the_clipped_triangle", "[unit]") {
+    // A floor triangle y = −0.5 from z = −4 to z = +1 (behind the eye), frustum n = 1: clipped at
+    // z = −1 it is, in NDC, (0, −1/8), (−0.6, −1/2), (0.6, −1/2): on AB, t = (−1 + 4)/(1 + 4) = 3/5
+    // gives x = −0.6, and y_ndc = y/−z = −0.5 at z = −1, −0.125 at z = −4.
+    SceneDesc s = test::windowScene(64, 64);
+    s.camera.projection = Camera::Projection::frustum;
+    s.camera.params = {-1, 1, -1, 1, 1, 100};
+    s.background = Color(0, 0, 0, 1);
+    ObjectDesc o = test::object(Primitive::triangles, {{0, -0.5, -4}, {-1, -0.5, 1}, {1, -0.5, 1}});
+    o.color = Color(1, 1, 1, 1);
+    s.objects.push_back(o);
+    const RefImage img = render(s, Policy{});
+    const std::array<glm::dvec2, 3> ndc = {glm::dvec2(0, -0.125), glm::dvec2(-0.6, -0.5), glm::dvec2(0.6, -0.5)};
+    std::array<glm::dvec2, 3> w{};
+    for (std::size_t i = 0; i < 3; ++i) w[i] = (ndc[i] + 1.0) * 32.0;
+    auto signedDistance = [&](glm::dvec2 p, std::size_t i) {  // positive inside (counter-clockwise)
+        const glm::dvec2 a = w[(i + 1) % 3], b = w[(i + 2) % 3], d = b - a;
+        return (d.x * (p.y - a.y) - d.y * (p.x - a.x)) / glm::length(d);
+    };
+    const double area = 0.5 * 1.2 * 0.375 * 32 * 32;  // 230.4 px²
+    int count = 0, nearEdge = 0;
+    for (int y = 0; y < 64; ++y)
+        for (int x = 0; x < 64; ++x) {
+            const glm::dvec2 p(x + 0.5, y + 0.5);
+            const double d = std::min({signedDistance(p, 0), signedDistance(p, 1), signedDistance(p, 2)});
+            const bool lit = img.color.at(x, y).r > 0.5f;
+            count += lit;
+            if (std::abs(d) < 0.01) {
+                ++nearEdge;
+                continue;
+            }
+            INFO("pixel " << x << "," << y << " distance " << d);
+            REQUIRE(lit == (d > 0));
+        }
+    CAPTURE(count, area, nearEdge);
+    REQUIRE(std::abs(count - area) < 30);  // centres against area: about perimeter/4 at most here
+}
