@@ -15,6 +15,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <span>
 #include <stdexcept>
 #include <thread>
@@ -509,11 +510,12 @@ struct Candidate {
 // Candidates of one pixel: nearly always one, so one lives inline.
 class Candidates {
 public:
-    [[nodiscard]] std::size_t size() const { return n_ + more_.size(); }
-    [[nodiscard]] const Candidate& operator[](std::size_t i) const { return i < n_ ? first_ : more_[i - n_]; }
+    [[nodiscard]] std::size_t size() const { return n_ + (more_ ? more_->size() : 0); }
+    [[nodiscard]] const Candidate& operator[](std::size_t i) const { return i < n_ ? first_ : (*more_)[i - n_]; }
     void push(const Candidate& c) {
-        if (n_ == 0 && more_.empty()) { first_ = c; n_ = 1; }
-        else more_.push_back(c);
+        if (n_ == 0) { first_ = c; n_ = 1; return; }
+        if (!more_) more_ = std::make_unique<std::vector<Candidate>>();
+        more_->push_back(c);
     }
     template <class Pred> void eraseIf(Pred pred) {
         std::size_t w = 0;
@@ -522,20 +524,18 @@ public:
             const Candidate c = (*this)[r];
             if (!pred(c)) set(w++, c);
         }
-        if (w == 0) { n_ = 0; more_.clear(); return; }
-        n_ = 1;
-        more_.resize(w - 1);
+        n_ = w > 0 ? 1 : 0;
+        if (more_) more_->resize(w > 0 ? w - 1 : 0);
     }
 
 private:
     void set(std::size_t i, const Candidate& c) {
         if (i == 0) { first_ = c; n_ = 1; return; }
-        const std::size_t j = i - 1;
-        if (j < more_.size()) more_[j] = c;  // shifts left only; index j exists
+        (*more_)[i - 1] = c;  // compaction only moves left: index i − 1 exists
     }
     Candidate first_;
     std::uint8_t n_ = 0;
-    std::vector<Candidate> more_;
+    std::unique_ptr<std::vector<Candidate>> more_;  // rarely needed: one pointer, not a vector
 };
 
 struct PixelState {
@@ -652,13 +652,23 @@ RefImage render(const SceneDesc& scene, const Policy& policy, RenderOptions opti
         const PixelState& px = pixels[i];
         const glm::vec4 own = px.refSet ? quantize(px.refColor, scene.framebuffer) : background;
         out.color.pixels[i] = own;
+        out.candidateBegin[i] = std::uint32_t(out.candidates.size());
+        // The common cases first: nothing may cover it, or exactly one fragment must.
+        if (px.candidates.size() == 0 && !px.refSet) {
+            out.coverage[i] = Coverage::background;
+            continue;
+        }
+        if (px.candidates.size() == 1 && !px.backgroundPossible && px.refSet &&
+            quantize(px.candidates[0].color, scene.framebuffer) == own) {
+            out.coverage[i] = Coverage::interior;
+            continue;
+        }
         distinct.assign(1, own);
         auto add = [&](const glm::vec4& c) {
             if (std::find(distinct.begin(), distinct.end(), c) == distinct.end()) distinct.push_back(c);
         };
         for (std::size_t k = 0; k < px.candidates.size(); ++k) add(quantize(px.candidates[k].color, scene.framebuffer));
         if (px.backgroundPossible) add(background);
-        out.candidateBegin[i] = std::uint32_t(out.candidates.size());
         if (distinct.size() > 1) {
             out.coverage[i] = Coverage::ambiguous;
             out.candidates.insert(out.candidates.end(), distinct.begin(), distinct.end());
