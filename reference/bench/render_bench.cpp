@@ -1,6 +1,5 @@
 // Median frame time of the reference renderer on a 512×512 lit sphere (64×64 segments, one
-// light with specular) in flat, smooth and Phong shading. The sphere is built here as explicit
-// triangles with exact normals, so the benchmark measures the pipeline, not the tessellator.
+// light with specular) in flat, smooth and Phong shading: tessellate() then the whole pipeline.
 #include "glint/reference/render.h"
 
 #include <algorithm>
@@ -8,30 +7,9 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <numbers>
 #include <vector>
 
 using namespace glint;
-
-namespace {
-
-ObjectDesc sphere(int slices, int stacks) {
-    auto at = [&](int i, int j) {
-        const double phi = 2 * std::numbers::pi * i / slices, theta = std::numbers::pi * j / stacks;
-        return glm::dvec3(std::sin(theta) * std::cos(phi), std::cos(theta), -std::sin(theta) * std::sin(phi));
-    };
-    ObjectDesc o;
-    o.primitive = Primitive::triangles;
-    for (int j = 0; j < stacks; ++j)
-        for (int i = 0; i < slices; ++i)
-            for (const glm::dvec3& n : {at(i, j), at(i, j + 1), at(i + 1, j + 1), at(i, j), at(i + 1, j + 1), at(i + 1, j)}) {
-                o.vertices.push_back(0.9 * n);
-                o.normals.push_back(n);
-            }
-    return o;
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
     const int runs = argc > 1 ? std::max(7, std::atoi(argv[1])) : 9;
@@ -49,7 +27,14 @@ int main(int argc, char** argv) {
     s.lights.push_back(l);
     s.frontMaterial.specular = Color(0.7, 0.7, 0.7, 1);
     s.frontMaterial.shininess = Exponent(32);
-    s.objects.push_back(sphere(64, 64));
+    ObjectDesc sphere;
+    SurfaceDesc surface;
+    surface.kind = SurfaceKind::sphere;
+    surface.radius = 0.9;
+    surface.segments = {64, 64};
+    sphere.surface = surface;
+    sphere.normalSource = NormalSource::parametric;
+    s.objects.push_back(sphere);
     std::printf("512x512 sphere 64x64 segments, 1 light with specular, threads=%d (0 = all), %d runs\n", threads, runs);
     for (ShadeModel m : {ShadeModel::flat, ShadeModel::smooth, ShadeModel::phong}) {
         s.shadeModel = m;

@@ -6,11 +6,13 @@
 #include "glint/reference/geometry.h"
 
 #include "glint/reference/lighting.h"
+#include "glint/reference/normals.h"
 #include "glint/reference/surfaces.h"
 
 #include <cmath>
 #include <map>
 #include <numbers>
+#include <span>
 #include <stdexcept>
 #include <string>
 
@@ -126,18 +128,11 @@ glm::dvec3 crossOfFirstThree(const std::vector<glm::dvec3>& p, const std::vector
     return glm::cross(p[piece[1]] - p[piece[0]], p[piece[2]] - p[piece[0]]);
 }
 
-// Newell's method: twice the vector area of the (possibly non-planar) polygon,
-// n_x = Σ (y_i − y_j)(z_i + z_j), j = i + 1 mod n, and cyclically for y and z.
+// Newell's area vector of the piece (normals.h: centroid-shifted, stable far from the origin).
 glm::dvec3 newell(const std::vector<glm::dvec3>& p, const std::vector<std::size_t>& piece) {
-    glm::dvec3 n(0.0);
-    for (std::size_t k = 0; k < piece.size(); ++k) {
-        const glm::dvec3& a = p[piece[k]];
-        const glm::dvec3& b = p[piece[(k + 1) % piece.size()]];
-        n.x += (a.y - b.y) * (a.z + b.z);
-        n.y += (a.z - b.z) * (a.x + b.x);
-        n.z += (a.x - b.x) * (a.y + b.y);
-    }
-    return n;
+    std::vector<glm::dvec3> points;
+    for (std::size_t i : piece) points.push_back(p[i]);
+    return newellNormal<double>(std::span<const glm::dvec3>(points));
 }
 
 struct PositionLess {

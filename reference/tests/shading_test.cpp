@@ -194,3 +194,42 @@ TEST_CASE("reference.shading.phong_converges_to_the_analytic_sphere", "[unit]") 
     REQUIRE(errors[1] < errors[0] / 2.5);
     REQUIRE(errors[2] < errors[1] / 2.5);
 }
+
+TEST_CASE("reference.shading.phong_converges_on_the_tessellated_sphere_surface", "[unit]") {
+    // The same analytic truth as above, now through expandScene's tessellate() (surface = sphere,
+    // parametric normals): the mean error of the Phong render falls by well over 2 per doubling.
+    SceneDesc s;
+    s.width = s.height = 64;
+    s.shadeModel = ShadeModel::phong;
+    s.camera.params = {-1.25, 1.25, -1.25, 1.25, -10, 10};
+    LightDesc l;
+    l.light = Light::defaults(0);
+    s.lights.push_back(l);
+    std::vector<double> errors;
+    for (int segments : {8, 16, 32}) {
+        ObjectDesc o;
+        SurfaceDesc sphere;
+        sphere.kind = SurfaceKind::sphere;
+        sphere.radius = 1.0;
+        sphere.segments = {2 * segments, segments};
+        o.surface = sphere;
+        o.normalSource = NormalSource::parametric;
+        s.objects = {o};
+        const RefImage img = render(s, Policy{});
+        double sum = 0;
+        int n = 0;
+        for (int y = 0; y < 64; ++y)
+            for (int x = 0; x < 64; ++x) {
+                const double wx = ((x + 0.5) / 32 - 1) * 1.25, wy = ((y + 0.5) / 32 - 1) * 1.25;
+                const double r2 = wx * wx + wy * wy;
+                if (r2 > 0.8 || img.coverage[test::index(img, x, y)] != Coverage::interior) continue;
+                sum += std::abs(img.color.at(x, y).r - (0.04 + 0.8 * std::sqrt(1 - r2)));
+                ++n;
+            }
+        REQUIRE(n > 1000);
+        errors.push_back(sum / n);
+    }
+    CAPTURE(errors[0], errors[1], errors[2]);
+    REQUIRE(errors[1] < errors[0] / 2.5);
+    REQUIRE(errors[2] < errors[1] / 2.5);
+}
