@@ -12,6 +12,7 @@ std::optional<Policy> Policy::profile(std::string_view name) {
     p.quadSplit = QuadSplit::mesa;
     p.polygonMode = PolygonMode::fanFromV0;
     p.subpixelBits = 8;
+    p.quadsFollowProvokingVertex = false;
     // Fill conventions and subpixel bits as measured by detectFillConvention() and
     // GL_SUBPIXEL_BITS on Mesa 22.3.6 (suite/tests/osmesa_backend_test.cpp asserts them).
     if (name == "mesa-llvmpipe") {
@@ -38,6 +39,7 @@ Policy Policy::conformant(const Policy& implementation) {
     p.polygonMode = implementation.polygonMode;
     p.colorInterpolation = implementation.colorInterpolation;
     p.provokingVertex = implementation.provokingVertex;
+    p.quadsFollowProvokingVertex = implementation.quadsFollowProvokingVertex;
     p.fillConvention = implementation.fillConvention;
     p.subpixelBits = implementation.subpixelBits;
     return p;
