@@ -9,6 +9,8 @@ namespace glint::cli {
 
 enum ExitCode : int { kPass = 0, kFail = 1, kInputError = 2, kBackendUnavailable = 3 };
 
+void addCheckCommand(CLI::App& app, int& exitCode);
 void addDiffCommand(CLI::App& app, int& exitCode);
+void addRenderCommand(CLI::App& app, int& exitCode);
 
 }  // namespace glint::cli

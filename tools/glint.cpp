@@ -9,7 +9,9 @@ int main(int argc, char** argv) {
     CLI::App app{"glint: a conformance suite for OpenGL local illumination"};
     app.require_subcommand(1);
     int exitCode = glint::cli::kPass;
+    glint::cli::addCheckCommand(app, exitCode);
     glint::cli::addDiffCommand(app, exitCode);
+    glint::cli::addRenderCommand(app, exitCode);
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

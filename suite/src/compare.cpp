@@ -110,6 +110,7 @@ CompareResult compare(const RefImage& ref, const Image& gl, const PixelTolerance
 
     const float tau = tol.abs;
     std::size_t ambiguousOrdinal = 0;
+    std::optional<WorstPixel> worstByExcess, worstByError;
     for (std::size_t i = 0; i < n; ++i) {
         const int x = int(i % std::size_t(gl.width)), y = int(i / std::size_t(gl.width));
         const glm::vec4& g = gl.pixels[i];
@@ -169,9 +170,14 @@ CompareResult compare(const RefImage& ref, const Image& gl, const PixelTolerance
                 break;
             }
         }
-        if (!r.worst || p.excess > r.worst->excess) r.worst = std::move(p);
+        r.maxError = std::max(r.maxError, p.error);
+        // Report the pixel furthest outside its allowance; on a pass, the largest error (the
+        // largest excess would be an exact background pixel, whose allowance is zero).
+        if (!worstByExcess || p.excess > worstByExcess->excess) worstByExcess = p;
+        if (!worstByError || p.error > worstByError->error) worstByError = std::move(p);
     }
     r.verdict = r.failing.total() == 0 ? Verdict::pass : Verdict::fail;
+    r.worst = r.verdict == Verdict::pass ? std::move(worstByError) : std::move(worstByExcess);
     return r;
 }
 

@@ -44,7 +44,8 @@ struct CoverageCounts {
     [[nodiscard]] std::size_t total() const { return interior + ambiguous + background; }
 };
 
-// The pixel furthest outside (or, on a pass, least inside) what it is allowed to be.
+// On a failure the pixel furthest outside what it is allowed to be; on a pass the pixel with the
+// largest error.
 struct WorstPixel {
     int x = 0, y = 0;
     Coverage coverage = Coverage::interior;
@@ -64,6 +65,7 @@ struct CompareResult {
     CoverageCounts pixels;   // per class, over the whole image
     CoverageCounts failing;  // per class, the pixels that broke their rule
     std::optional<WorstPixel> worst;  // absent only for a size mismatch or an empty image
+    float maxError = 0;  // the largest per-pixel error (to the nearest candidate when ambiguous)
     float tolerance = 0;
     std::string reason;  // the tolerance's sentence
 };

@@ -1,0 +1,50 @@
+// One conformance check: a scene rendered by the reference and by a GL backend, compared within
+// its derived tolerance, with the backend's expectations applied. Pure of I/O except for what the
+// backend itself does; the CLI and the reports are built from SceneCheck.
+#pragma once
+
+#include "glint/reference/policy.h"
+#include "glint/reference/render.h"
+#include "glint/reference/scene.h"
+#include "glint/suite/backend.h"
+#include "glint/suite/compare.h"
+#include "glint/suite/expectations.h"
+
+#include <optional>
+#include <string>
+
+namespace glint::suite {
+
+enum class Outcome {
+    pass,           // matches the conformant policy, and no deviation is expected
+    fail,           // does not match, and no expectation explains it
+    xfailVerified,  // a recorded deviation: fails under the spec, matches under its policy
+    xpass,          // a recorded deviation that no longer reproduces (matches the spec): stale
+    backendError,   // the backend failed on this scene (GL error, lost context)
+};
+[[nodiscard]] const char* toString(Outcome o);
+// Exit status contribution: pass and xfailVerified are success.
+[[nodiscard]] bool isSuccess(Outcome o);
+
+struct SceneCheck {
+    Outcome outcome = Outcome::fail;
+    Policy policy;                  // the conformant policy the scene was checked against
+    PixelTolerance tolerance;
+    CompareResult result;           // against `policy`
+    std::optional<CompareResult> deviationResult;  // against the expectation's policy
+    const Deviation* deviation = nullptr;
+    RefImage reference;             // under `policy`
+    GlImage gl;
+    std::string error;              // backendError: what the backend said
+    double referenceMs = 0, glMs = 0;
+};
+
+// `implementation`: the backend's profile (mesa-llvmpipe for osmesa); the scene is checked against
+// Policy::conformant(implementation).
+[[nodiscard]] SceneCheck checkScene(const SceneDesc& scene, Backend& backend,
+                                    const Policy& implementation, const Expectations& expectations);
+
+// The profile that describes a backend's implementation choices.
+[[nodiscard]] Policy implementationPolicy(const std::string& backend);
+
+}  // namespace glint::suite

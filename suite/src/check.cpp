@@ -1,0 +1,68 @@
+#include "glint/suite/check.h"
+
+#include "glint/reference/geometry.h"
+
+#include <chrono>
+
+namespace glint::suite {
+namespace {
+
+template <class F> double timeMs(F&& f) {
+    const auto t0 = std::chrono::steady_clock::now();
+    f();
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace
+
+const char* toString(Outcome o) {
+    switch (o) {
+        case Outcome::pass: return "PASS";
+        case Outcome::fail: return "FAIL";
+        case Outcome::xfailVerified: return "XFAIL-verified";
+        case Outcome::xpass: return "XPASS-stale";
+        case Outcome::backendError: return "BACKEND-ERROR";
+    }
+    return "?";
+}
+
+bool isSuccess(Outcome o) { return o == Outcome::pass || o == Outcome::xfailVerified; }
+
+Policy implementationPolicy(const std::string& backend) {
+    if (backend == "osmesa-softpipe") return *Policy::profile("mesa-softpipe");
+    return *Policy::profile("mesa-llvmpipe");
+}
+
+SceneCheck checkScene(const SceneDesc& scene, Backend& backend, const Policy& implementation,
+                      const Expectations& expectations) {
+    SceneCheck c;
+    c.policy = Policy::conformant(implementation);
+    c.tolerance = deriveTolerance(scene, c.policy);
+    c.referenceMs = timeMs([&] { c.reference = render(scene, c.policy); });
+    try {
+        const ExpandedScene expanded = expandScene(scene);
+        c.glMs = timeMs([&] { c.gl = backend.render(scene, expanded); });
+    } catch (const BackendError& e) {
+        c.outcome = Outcome::backendError;
+        c.error = e.what();
+        return c;
+    }
+    c.result = compare(c.reference, c.gl.color, c.tolerance);
+    const bool matches = c.result.verdict == Verdict::pass;
+    c.deviation = expectations.find(scene.path);
+    if (!c.deviation) {
+        c.outcome = matches ? Outcome::pass : Outcome::fail;
+        return c;
+    }
+    if (matches) {
+        c.outcome = Outcome::xpass;
+        return c;
+    }
+    const Policy deviationPolicy = *Policy::profile(c.deviation->policy);
+    const RefImage modelled = render(scene, deviationPolicy);
+    c.deviationResult = compare(modelled, c.gl.color, deriveTolerance(scene, deviationPolicy));
+    c.outcome = c.deviationResult->verdict == Verdict::pass ? Outcome::xfailVerified : Outcome::fail;
+    return c;
+}
+
+}  // namespace glint::suite
