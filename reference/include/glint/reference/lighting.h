@@ -41,19 +41,27 @@ template <class T> [[nodiscard]] T clampedDot(const Vec3<T>& u, const Vec3<T>& v
 
 // Unit vector along v; the zero vector for a zero or non-finite input instead of NaN. Dividing by
 // the largest component first keeps ‖v‖² from overflowing (‖v‖ = 1e30 in float) or underflowing
-// to zero (denormal components), so any finite non-zero v gets its true direction.
+// to zero (denormal components), so any finite non-zero v gets its true direction. Each component
+// is tested for finiteness: std::max drops a NaN that is not its first argument, so testing only
+// `largest` let (1, NaN, 0) through as NaN.
 template <class T> [[nodiscard]] Vec3<T> safeNormalize(const Vec3<T>& v) {
+    if (!(std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z))) return Vec3<T>(T(0));
     const T largest = std::max({std::abs(v.x), std::abs(v.y), std::abs(v.z)});
-    if (!(largest > T(0)) || !std::isfinite(largest)) return Vec3<T>(T(0));
+    if (!(largest > T(0))) return Vec3<T>(T(0));
     const Vec3<T> scaled = v / largest;
     return scaled / glm::length(scaled);
 }
 
-// cos(cutoff) with the right-angle case exact: cos(π/2) rounds to 6e-17 in double and −4e-8 in
-// float, which would decide the s = 0 boundary by rounding noise instead of by Policy.
+// cos(cutoff), exact wherever the true value is representable. By Niven's theorem the only legal
+// cutoffs with a rational cosine are 0°, 60° and 90°. cos(π/2) rounds to 6e-17 in double, −4e-8 in
+// float and −2.5e-20 in long double, and cos(π/3) to 0.5 + 1 ulp in double: either would decide
+// a vertex exactly on the cone (s = 0 at 90°, s = 1/2 at 60°) by rounding noise instead of by
+// Policy::spotBoundary. The rest is evaluated in long double so that T = long double gets its own
+// precision and float/double get a correctly rounded value but for double rounding.
 template <class T> [[nodiscard]] T cosDegrees(double degrees) {
     if (degrees == 90.0) return T(0);
-    return T(std::cos(degrees * std::numbers::pi / 180.0));
+    if (degrees == 60.0) return T(0.5);
+    return static_cast<T>(std::cos(static_cast<long double>(degrees) * std::numbers::pi_v<long double> / 180.0L));
 }
 
 // a^b for the lighting exponents (b ∈ [0,128], a ∈ [0,1]); 0^0 is the Policy's to decide.
@@ -95,8 +103,13 @@ template <class T>
     if (light.spotCutoff.isOmni()) return T(1);
     if (!light.isPositional() && !policy.spotOnDirectional) return T(1);
     const Vec3<T> s = safeNormalize(vec3Of<T>(light.spotDirectionEye));
+    // The spec compares −VP ⊙ ŝ, the clamped dot: at cutoff 90 every direction, even behind the
+    // light, is inside with factor 0^e (0 unless e = 0, then Policy::zeroPowZero).
     const T cosAngle = clampedDot(-vp, s);
     T cosCutoff = cosDegrees<T>(light.spotCutoff.degrees());
+    // Mesa's clamp guards a float cos(90°) of −4e-8. cosDegrees() is exact at 90° and ≥ 0 on the
+    // whole legal range [0, 90], so here the clamp never changes cosCutoff; it is kept so that a
+    // Policy written for Mesa reads as Mesa does.
     if (policy.clampSpotCosToZero) cosCutoff = std::max(cosCutoff, T(0));
     const bool inside = policy.spotBoundary == SpotBoundary::inclusive ? cosAngle >= cosCutoff
                                                                        : cosCutoff < cosAngle;
@@ -127,6 +140,9 @@ template <class T> [[nodiscard]] Vec3<T> reflectionVector(const Vec3<T>& n, cons
 
 // f_i · (n ⊙ ĥ)^s (or (r ⊙ VP_e)^s): the scalar that multiplies s_cm·s_cl. f_i = 0 when the
 // light is behind the surface (n ⊙ VP = 0), which also keeps highlights off unlit faces.
+// The base is not clamped to 1: with GL_NORMALIZE off and a scaling modelview, ‖n‖ ≠ 1 and the
+// spec's (n ⊙ ĥ)^s exceeds 1 (Mesa's LIT computes exactly that), just as n ⊙ VP does in the
+// diffuse term. For unit n the excess is rounding only: at most (1 + 3ε)^s − 1 ≈ 3sε.
 template <class T>
 [[nodiscard]] T specularTerm(const Vec3<T>& n, const Vec3<T>& vp, const Vec3<T>& vpe, T shininess,
                              const Policy& policy) {
@@ -134,7 +150,7 @@ template <class T>
     const T base = policy.specularModel == SpecularModel::blinnHalfway
                        ? clampedDot(n, halfVector(vp, vpe))
                        : clampedDot(reflectionVector(n, vp), vpe);
-    return lightingPow(std::min(base, T(1)), shininess, policy);
+    return lightingPow(base, shininess, policy);
 }
 
 template <class T> struct LitColor {
