@@ -54,7 +54,8 @@ template <class T> [[nodiscard]] Vec3<T> safeNormalize(const Vec3<T>& v) {
 
 // cos(cutoff), exact wherever the true value is representable. By Niven's theorem the only legal
 // cutoffs with a rational cosine are 0°, 60° and 90°. cos(π/2) rounds to 6e-17 in double, −4e-8 in
-// float and −2.5e-20 in long double, and cos(π/3) to 0.5 + 1 ulp in double: either would decide
+// float and −2.5e-20 in long double, and cos(π/3) to 0.5 + 2^−53 in double arithmetic and
+// 0.5 − 8e-20 in long double: either would decide
 // a vertex exactly on the cone (s = 0 at 90°, s = 1/2 at 60°) by rounding noise instead of by
 // Policy::spotBoundary. The rest is evaluated in long double so that T = long double gets its own
 // precision and float/double get a correctly rounded value but for double rounding.
@@ -64,7 +65,8 @@ template <class T> [[nodiscard]] T cosDegrees(double degrees) {
     return static_cast<T>(std::cos(static_cast<long double>(degrees) * std::numbers::pi_v<long double> / 180.0L));
 }
 
-// a^b for the lighting exponents (b ∈ [0,128], a ∈ [0,1]); 0^0 is the Policy's to decide.
+// a^b for the lighting exponents (b ∈ [0,128], a ≥ 0; a > 1 only for a non-unit normal); 0^0 is
+// the Policy's to decide.
 template <class T> [[nodiscard]] T lightingPow(T base, T exponent, const Policy& policy) {
     if (exponent == T(0)) {
         if (base > T(0)) return T(1);
