@@ -54,10 +54,9 @@ template <class T> [[nodiscard]] Vec3<T> safeNormalize(const Vec3<T>& v) {
 
 // cos(cutoff), exact wherever the true value is representable. By Niven's theorem the only legal
 // cutoffs with a rational cosine are 0°, 60° and 90°. cos(π/2) rounds to 6e-17 in double, −4e-8 in
-// float and −2.5e-20 in long double, and cos(π/3) to 0.5 + 2^−53 in double arithmetic and
-// 0.5 − 8e-20 in long double: either would decide
-// a vertex exactly on the cone (s = 0 at 90°, s = 1/2 at 60°) by rounding noise instead of by
-// Policy::spotBoundary. The rest is evaluated in long double so that T = long double gets its own
+// float and −2.5e-20 in long double, and cos(π/3) to 0.5 + 2^−53 in double arithmetic and to
+// 0.5 − 8e-20 in long double: either would decide a vertex exactly on the cone (s = 0 at 90°,
+// s = 1/2 at 60°) by rounding noise instead of by Policy::spotBoundary. The rest is evaluated in long double so that T = long double gets its own
 // precision and float/double get a correctly rounded value but for double rounding.
 template <class T> [[nodiscard]] T cosDegrees(double degrees) {
     if (degrees == 90.0) return T(0);
