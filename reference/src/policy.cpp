@@ -9,7 +9,12 @@ std::optional<Policy> Policy::profile(std::string_view name) {
     // module; see shared/GL-FACTS.md for each item's source.
     p.spotBoundary = SpotBoundary::strict;
     p.clampSpotCosToZero = true;
-    p.quadSplit = QuadSplit::mesa;
+    // Measured on llvmpipe (scenes/shading/quads_smooth.toml, gouraud_perspective.toml): quads
+    // split along v0–v2 (a fan) when the batch needs no clipping, and as the draw module's
+    // pipeline decomposes them, (v0,v1,v3),(v1,v2,v3), when some vertex lies outside the clip
+    // volume (draw_decompose_tmp.h, as GL-FACTS.md says).
+    p.quadSplit = QuadSplit::fan;
+    p.quadSplitWhenClipping = QuadSplit::mesa;
     p.polygonMode = PolygonMode::fanFromV0;
     p.subpixelBits = 8;
     p.quadsFollowProvokingVertex = false;
@@ -24,9 +29,14 @@ std::optional<Policy> Policy::profile(std::string_view name) {
     }
     if (name == "mesa-softpipe") {
         p.name = "mesa-softpipe";
-        p.colorInterpolation = Interpolation::linear;
+        // Measured: softpipe on Mesa 22.3.6 interpolates colours perspective-correctly too
+        // (scenes/shading/gouraud_perspective.toml fails by 0.44 under `linear`), although
+        // GL-FACTS.md reads sp_state_derived.c as linear.
+        p.colorInterpolation = Interpolation::perspective;
         p.fillConvention = FillConvention::topRight;
         p.subpixelBits = 4;
+        // softpipe draws every quad through the draw module's pipeline (measured).
+        p.quadSplit = QuadSplit::mesa;
         return p;
     }
     return std::nullopt;
@@ -36,6 +46,7 @@ Policy Policy::conformant(const Policy& implementation) {
     Policy p;  // the spec's lighting answers
     p.name = implementation.name + "+spec-lighting";
     p.quadSplit = implementation.quadSplit;
+    p.quadSplitWhenClipping = implementation.quadSplitWhenClipping;
     p.polygonMode = implementation.polygonMode;
     p.colorInterpolation = implementation.colorInterpolation;
     p.provokingVertex = implementation.provokingVertex;

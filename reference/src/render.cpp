@@ -146,6 +146,7 @@ std::vector<LitVertex> shadeVertices(const Pipeline& pl, const DrawBatch& batch)
     const float rescale = rescaleFactor<float>(batch.modelview);
     const NormalOptions no{s.rescaleNormal, s.normalize};
     const std::span<const Light> lights(pl.ex.lightsEye);
+    const bool clampSum = s.framebuffer == FramebufferFormat::rgba8;
     std::vector<LitVertex> out;
     out.reserve(batch.vertices.size());
     for (const Vertex& vx : batch.vertices) {
@@ -186,8 +187,8 @@ std::vector<LitVertex> shadeVertices(const Pipeline& pl, const DrawBatch& batch)
         store(lv.cv.a, gouraud::frontSecondary, front.secondary);
         store(lv.cv.a, gouraud::backPrimary, back.primary);
         store(lv.cv.a, gouraud::backSecondary, back.secondary);
-        lv.flatFront = toVec4(colorSum(front));
-        lv.flatBack = toVec4(colorSum(back));
+        lv.flatFront = toVec4(colorSum(front, clampSum));
+        lv.flatBack = toVec4(colorSum(back, clampSum));
         out.push_back(lv);
     }
     return out;
@@ -202,12 +203,14 @@ struct Unit {
 };
 
 // GL 2.1 Table 2.12 and ARB_provoking_vertex, vertices counted from 0.
-std::vector<Unit> assemble(Primitive p, std::size_t n, const SceneDesc& s, const Policy& policy) {
+// `clipping`: some vertex of the batch lies outside the clip volume (Policy::quadSplitWhenClipping).
+std::vector<Unit> assemble(Primitive p, std::size_t n, const SceneDesc& s, const Policy& policy, bool clipping) {
     std::vector<Unit> out;
     const bool last = s.provokingVertex == ProvokingVertex::last;
     const bool quadsLast = last || !policy.quadsFollowProvokingVertex;
+    const QuadSplit split = clipping ? policy.quadSplitWhenClipping : policy.quadSplit;
     auto quad = [&](std::array<std::size_t, 4> q, std::size_t provoking) {
-        if (policy.quadSplit == QuadSplit::mesa) {
+        if (split == QuadSplit::mesa) {
             out.push_back({{q[0], q[1], q[3]}, provoking, false});
             out.push_back({{q[1], q[2], q[3]}, provoking, false});
         } else {
@@ -337,7 +340,11 @@ void setupBatch(Pipeline& pl, const DrawBatch& batch, int batchIndex) {
     const double guard = std::ldexp(1.0, 21) / std::max(s.width, s.height) - 1;
     const bool twoSide = s.lighting && s.lightModel.twoSide;
 
-    for (const Unit& u : assemble(batch.primitive, lit.size(), s, pl.policy)) {
+    const bool clipping = std::any_of(lit.begin(), lit.end(), [](const LitVertex& v) {
+        const glm::dvec4& c = v.cv.clip;
+        return !(std::abs(c.x) <= c.w && std::abs(c.y) <= c.w && std::abs(c.z) <= c.w);
+    });
+    for (const Unit& u : assemble(batch.primitive, lit.size(), s, pl.policy, clipping)) {
         if (batch.primitive == Primitive::points) {
             const ClipVertex& v = lit[u.v[0]].cv;
             // A point is discarded when its vertex is outside the clip volume (§2.12).
@@ -483,7 +490,7 @@ glm::vec4 shadeFragment(const Pipeline& pl, const Prim& pr, const raster::Fragme
         LitColor<float> c;
         c.primary = clampColor(load4(a, pr.back ? gouraud::backPrimary : gouraud::frontPrimary));
         c.secondary = clampColor(load4(a, pr.back ? gouraud::backSecondary : gouraud::frontSecondary));
-        return toVec4(colorSum(c));
+        return toVec4(colorSum(c, pl.scene.framebuffer == FramebufferFormat::rgba8));
     }
     // Phong: the equation per pixel at the interpolated position with the renormalized normal.
     const SceneDesc& s = pl.scene;
@@ -496,7 +503,7 @@ glm::vec4 shadeFragment(const Pipeline& pl, const Prim& pr, const raster::Fragme
     const Material m = applyColorMaterial(pr.back ? bc.back : bc.front, s.colorMaterial, face, current);
     if (pr.back) n = -n;
     const LitColor<float> c = lightVertex<float>(pos, n, m, s.lightModel, std::span<const Light>(pl.ex.lightsEye), pl.policy);
-    return toVec4(colorSum(c));
+    return toVec4(colorSum(c, pl.scene.framebuffer == FramebufferFormat::rgba8));
 }
 
 // --- Pixels --------------------------------------------------------------------------------------

@@ -254,14 +254,24 @@ TEST_CASE("reference.policy.profiles.differ_where_gl_facts_says", "[unit]") {
         // Item 5: shininess 0 on both faces takes the fast path, specular = 1 where n·VP > 0.
         CHECK(mesa->zeroPowZero == ZeroPowZero::one);
         CHECK(mesa->specularModel == SpecularModel::blinnHalfway);
-        // Draw module: quads (v0,v1,v3),(v1,v2,v3), polygons a fan from v0; 8 subpixel bits.
-        CHECK(mesa->quadSplit == QuadSplit::mesa);
+        // Draw module pipeline: quads (v0,v1,v3),(v1,v2,v3) whenever clipping is in play;
+        // polygons a fan from v0.
+        CHECK(mesa->quadSplitWhenClipping == QuadSplit::mesa);
         CHECK(mesa->polygonMode == PolygonMode::fanFromV0);
-        CHECK(mesa->subpixelBits == 8);
     }
-    // llvmpipe interpolates colour perspective-correctly, softpipe linearly in screen space.
+    // Measured against the running drivers (conformance scenes shading/quads_smooth,
+    // shading/gouraud_perspective; GL_SUBPIXEL_BITS; the fill-convention probe): llvmpipe's fast
+    // path splits unclipped quads as a fan and snaps to 8 bits; softpipe always takes the draw
+    // pipeline's split, snaps to 4 bits, and — unlike GL-FACTS.md's reading of the source —
+    // interpolates colours perspective-correctly.
+    CHECK(llvm.quadSplit == QuadSplit::fan);
+    CHECK(soft.quadSplit == QuadSplit::mesa);
+    CHECK(llvm.subpixelBits == 8);
+    CHECK(soft.subpixelBits == 4);
+    CHECK(llvm.fillConvention == FillConvention::bottomLeft);
+    CHECK(soft.fillConvention == FillConvention::topRight);
     CHECK(llvm.colorInterpolation == Interpolation::perspective);
-    CHECK(soft.colorInterpolation == Interpolation::linear);
+    CHECK(soft.colorInterpolation == Interpolation::perspective);
 }
 
 TEST_CASE("reference.policy.profiles.spec_lights_the_cone_edge_mesa_does_not", "[unit]") {

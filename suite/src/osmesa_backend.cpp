@@ -17,9 +17,10 @@
 //   one (strict spot boundary with cos(cutoff) clamped to ≥ 0, shininess 0 gives specular 1
 //   wherever n·VP > 0), so the mesa-* policies describe both shading paths. Colour material is
 //   applied in the shader from the interpolated colour, because the gl_*Material uniforms hold
-//   one value per draw and cannot follow a per-vertex glColor. GL_NORMALIZE normalizes the
-//   per-vertex normal and again the interpolated one per fragment; without it the interpolated
-//   normal is used as it is, as fixed function would use the transformed normal.
+//   one value per draw and cannot follow a per-vertex glColor. GL_NORMALIZE (and RESCALE_NORMAL)
+//   act on the per-vertex normal as in fixed function; the interpolated normal is always
+//   renormalized per fragment, which is what Phong shading is (an interpolated normal is shorter
+//   than 1 between vertices, and (n·ĥ)^s would punish that shortening s-fold).
 #include "glint/suite/backend.h"
 
 #include <GL/osmesa.h>
@@ -149,7 +150,6 @@ void main() {
 // Colour material modes as integers, in the order of glint::ColorMaterialMode.
 constexpr const char* kPhongFragment = R"(#version 120
 uniform int uNumLights;
-uniform bool uNormalize;
 uniform bool uLocalViewer;
 uniform bool uTwoSide;
 uniform bool uSeparateSpecular;
@@ -173,8 +173,7 @@ float lightingPow(float a, float b) {
 
 void main() {
     bool back = uTwoSide && !gl_FrontFacing;
-    vec3 n = back ? -vNormal : vNormal;
-    if (uNormalize) n = safeNormalize(n);
+    vec3 n = safeNormalize(back ? -vNormal : vNormal);
     vec4 e = back ? gl_BackMaterial.emission : gl_FrontMaterial.emission;
     vec4 a = back ? gl_BackMaterial.ambient : gl_FrontMaterial.ambient;
     vec4 d = back ? gl_BackMaterial.diffuse : gl_FrontMaterial.diffuse;
@@ -216,7 +215,7 @@ void main() {
         vec3 lit = a.rgb * gl_LightSource[i].ambient.rgb + max(nDotVp, 0.0) * d.rgb * gl_LightSource[i].diffuse.rgb;
         sum += scale * lit;
         if (nDotVp > 0.0) {
-            float nDotH = min(max(dot(n, safeNormalize(vp + vpe)), 0.0), 1.0);
+            float nDotH = max(dot(n, safeNormalize(vp + vpe)), 0.0);
             specularSum += scale * lightingPow(nDotH, shininess) * s.rgb * gl_LightSource[i].specular.rgb;
         }
     }
@@ -224,8 +223,10 @@ void main() {
     if (uSeparateSpecular)
         color = clamp(vec4(sum, d.a), 0.0, 1.0) + clamp(vec4(specularSum, 0.0), 0.0, 1.0);
     else
-        color = vec4(sum + specularSum, d.a);
-    gl_FragColor = clamp(color, 0.0, 1.0);
+        color = clamp(vec4(sum + specularSum, d.a), 0.0, 1.0);
+    // Each colour clamped where fixed function clamps it per vertex; the sum left to GL, which
+    // clamps it for a fixed-point framebuffer only, as for fixed function.
+    gl_FragColor = color;
 }
 )";
 

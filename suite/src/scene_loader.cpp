@@ -322,7 +322,7 @@ private:
     void materialKeys(const Table& t, Material& m) const;
     void colorMaterial(const Table& t, ColorMaterial& cm) const;
     ObjectDesc object(const Table& t, const SceneDesc& scene) const;
-    void explicitGeometry(const Table& t, ObjectDesc& obj) const;
+    void explicitGeometry(const Table& t, ObjectDesc& obj, bool lighting) const;
     SurfaceDesc surface(const Table& t, ObjectDesc& obj) const;
     std::vector<TransformOp> transform(const toml::node& n, const std::string& key) const;
     Tolerance tolerance(const Table& t) const;
@@ -629,13 +629,13 @@ ObjectDesc Parser::object(const Table& t, const SceneDesc& scene) const {
         obj.backMaterial = back;
     }
     if (vertices)
-        explicitGeometry(t, obj);
+        explicitGeometry(t, obj, scene.lighting);
     else
         obj.surface = surface(t, obj);
     return obj;
 }
 
-void Parser::explicitGeometry(const Table& t, ObjectDesc& obj) const {
+void Parser::explicitGeometry(const Table& t, ObjectDesc& obj, bool lighting) const {
     for (std::string_view k : {"radius", "radii", "major_radius", "minor_radius", "exponents", "balls", "threshold",
                                "grid", "segments"})
         if (const auto* n = t[k]) fail(*n, t.at(k), fmt::format("expected `{}` only with a `surface`, got it with `vertices`", k));
@@ -699,10 +699,14 @@ void Parser::explicitGeometry(const Table& t, ObjectDesc& obj) const {
                  fmt::format("expected `normals` for primitive \"points\" (points have no faces to compute "
                              "normals from), got normal = \"{}\"",
                              method->as_string()->get()));
+    } else if (!lighting) {
+        // Unlit geometry needs no normals: GL's current normal keeps its initial (0, 0, 1).
+        obj.normals.assign(count, glm::dvec3(0.0, 0.0, 1.0));
+        obj.normalSource = NormalSource::given;
     } else {
         fail(t.t.source(), t.path,
              "expected `normals` (one per vertex) or `normal` = \"face\" | \"newell\" | \"smooth\" | "
-             "\"smooth_angle\", got neither");
+             "\"smooth_angle\", got neither (only unlit scenes, lighting = false, may omit them)");
     }
 
     if (const auto* n = t["colors"]) {

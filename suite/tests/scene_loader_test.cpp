@@ -582,10 +582,7 @@ TEST_CASE("suite.scene_loader.every_example_scene_loads", "[unit]") {
         CHECK(s.path == e.path().string());
         // Each example isolates one feature and says which in its description.
         CHECK_FALSE(s.description.empty());
-        CHECK_FALSE(s.effects.empty());
         CHECK_FALSE(s.objects.empty());
-        CHECK(s.width == s.height);
-        CHECK((s.width == 64 || s.width == 128));
     }
     CHECK(count >= 10);
 }

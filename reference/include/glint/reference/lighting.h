@@ -208,9 +208,13 @@ template <class T>
     return {clampColor(c.primary), clampColor(c.secondary)};
 }
 
-// The fragment colour: primary + secondary, clamped (the colour sum of §3.9).
-template <class T> [[nodiscard]] Vec4<T> colorSum(const LitColor<T>& c) {
-    return clampColor(c.primary + c.secondary);
+// The colour sum (§3.9): primary + secondary. A fixed-point framebuffer clamps the sum; a float
+// framebuffer keeps it, as CLAMP_FRAGMENT_COLOR's default FIXED_ONLY says (GL 3.0 §3.9,
+// ARB_color_buffer_float) and llvmpipe does: with SEPARATE_SPECULAR_COLOR a float pixel can
+// reach 2 in a channel. (GL 2.1 predates float framebuffers and always clamps.)
+template <class T> [[nodiscard]] Vec4<T> colorSum(const LitColor<T>& c, bool clampSum = true) {
+    const Vec4<T> sum = c.primary + c.secondary;
+    return clampSum ? clampColor(sum) : sum;
 }
 
 // --- Normal transformation, GL 2.1 §2.11.3 ---------------------------------------------------

@@ -63,6 +63,9 @@ struct Policy {
     bool spotOnDirectional = true;    // the spec (and Mesa) apply the spot factor to w = 0 lights
     SpecularModel specularModel = SpecularModel::blinnHalfway;
     QuadSplit quadSplit = QuadSplit::mesa;
+    // The split of quads in a batch (one glBegin/glEnd) with some vertex outside the clip volume:
+    // Mesa's draw module then runs its pipeline, whose decomposition differs from the fast path.
+    QuadSplit quadSplitWhenClipping = QuadSplit::mesa;
     PolygonMode polygonMode = PolygonMode::fanFromV0;
     Interpolation colorInterpolation = Interpolation::perspective;
     ProvokingVertex provokingVertex = ProvokingVertex::last;
