@@ -37,6 +37,9 @@ std::optional<Policy> Policy::profile(std::string_view name) {
         p.subpixelBits = 4;
         // softpipe draws every quad through the draw module's pipeline (measured).
         p.quadSplit = QuadSplit::mesa;
+        // Measured over the catalogue: softpipe's interpolated colours stray up to 3.6× as far
+        // from the exact plane as llvmpipe's (lighting/shininess_0, surfaces/superquadric).
+        p.interpolationRoundingScale = 4.0;
         return p;
     }
     return std::nullopt;
@@ -53,6 +56,7 @@ Policy Policy::conformant(const Policy& implementation) {
     p.quadsFollowProvokingVertex = implementation.quadsFollowProvokingVertex;
     p.fillConvention = implementation.fillConvention;
     p.subpixelBits = implementation.subpixelBits;
+    p.interpolationRoundingScale = implementation.interpolationRoundingScale;
     return p;
 }
 

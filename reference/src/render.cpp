@@ -11,6 +11,8 @@
 #include "glint/reference/raster.h"
 
 #include <algorithm>
+#include <map>
+#include <tuple>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -64,6 +66,8 @@ struct Prim {
     int polygon = -1;    // index into polygons: colours by the scanline-trapezoid method
     int batch = 0;
     bool point = false;
+    std::array<bool, 3> internalEdge{};  // edge k (vertex k+1 → k+2) shared with a neighbour
+    std::array<int, 3> edgeId{-1, -1, -1};  // the shared edge's id, the same in both triangles
     int yMin = 0, yMax = -1;  // rows it may touch
 };
 
@@ -332,7 +336,49 @@ bool culled(bool front, CullFace cull) {
     return false;
 }
 
+// An edge of a drawn triangle is internal when another drawn triangle of the same batch has the
+// same two window vertices in the opposite direction: GL computes a vertex once per glVertex, so
+// both triangles snap it identically and their union has no crack along the edge, wherever the
+// snapping puts it. Vertices are matched by their exact window coordinates (the same object-space
+// vertex always transforms to the same doubles here); clipper-made vertices match only within
+// the polygon they were made for.
+void markInternalEdges(std::vector<Prim>& prims, std::size_t first) {
+    // Keyed by the directed edge and the triangle's window-space orientation: across a fold (a
+    // silhouette, where a front- and a back-facing triangle meet) the neighbour lies on the same
+    // side of the edge, so the pair covers nothing beyond it.
+    using Key = std::array<double, 5>;
+    auto orientation = [](const Prim& p) {
+        const auto& w = p.win;
+        const double a = (w[1].x - w[0].x) * (w[2].y - w[0].y) - (w[1].y - w[0].y) * (w[2].x - w[0].x);
+        return a > 0 ? 1.0 : a < 0 ? -1.0 : 0.0;
+    };
+    auto key = [](const raster::WindowVertex& a, const raster::WindowVertex& b, double o) {
+        return Key{a.x, a.y, b.x, b.y, o};
+    };
+    std::map<Key, int> directed;
+    std::map<Key, int> ids;  // undirected: the lexicographically smaller endpoint first
+    for (std::size_t i = first; i < prims.size(); ++i) {
+        const double o = orientation(prims[i]);
+        if (prims[i].point || o == 0) continue;
+        for (std::size_t k = 0; k < 3; ++k) ++directed[key(prims[i].win[(k + 1) % 3], prims[i].win[(k + 2) % 3], o)];
+    }
+    for (std::size_t i = first; i < prims.size(); ++i) {
+        Prim& pr = prims[i];
+        const double o = orientation(pr);
+        if (pr.point || o == 0) continue;
+        for (std::size_t k = 0; k < 3; ++k) {
+            const raster::WindowVertex& a = pr.win[(k + 1) % 3];
+            const raster::WindowVertex& b = pr.win[(k + 2) % 3];
+            pr.internalEdge[k] = directed.count(key(b, a, o)) > 0;
+            if (!pr.internalEdge[k]) continue;
+            const Key undirected = std::tie(a.x, a.y) < std::tie(b.x, b.y) ? key(a, b, o) : key(b, a, o);
+            pr.edgeId[k] = ids.emplace(undirected, int(ids.size())).first->second;
+        }
+    }
+}
+
 void setupBatch(Pipeline& pl, const DrawBatch& batch, int batchIndex) {
+    const std::size_t firstPrim = pl.prims.size();
     const SceneDesc& s = pl.scene;
     const std::vector<LitVertex> lit = shadeVertices(pl, batch);
     const WindowOf wo{s.width, s.height};
@@ -419,6 +465,7 @@ void setupBatch(Pipeline& pl, const DrawBatch& batch, int batchIndex) {
             pl.prims.push_back(pr);
         }
     }
+    markInternalEdges(pl.prims, firstPrim);
 }
 
 // --- Fragment colour -----------------------------------------------------------------------------
@@ -488,8 +535,12 @@ glm::vec4 shadeFragment(const Pipeline& pl, const Prim& pr, const raster::Fragme
     }
     if (pl.shading != Shading::phong) {
         LitColor<float> c;
-        c.primary = clampColor(load4(a, pr.back ? gouraud::backPrimary : gouraud::frontPrimary));
-        c.secondary = clampColor(load4(a, pr.back ? gouraud::backSecondary : gouraud::frontSecondary));
+        // No clamp here: the vertex colours were clamped (CLAMP_VERTEX_COLOR), and a float
+        // framebuffer keeps what the plane equations give, even a value extrapolated past 1 at a
+        // pixel just outside the triangle (an ambiguous pixel's other candidate); colorSum clamps
+        // for a fixed-point framebuffer.
+        c.primary = load4(a, pr.back ? gouraud::backPrimary : gouraud::frontPrimary);
+        c.secondary = load4(a, pr.back ? gouraud::backSecondary : gouraud::frontSecondary);
         return toVec4(colorSum(c, pl.scene.framebuffer == FramebufferFormat::rgba8));
     }
     // Phong: the equation per pixel at the interpolated position with the renormalized normal.
@@ -551,7 +602,18 @@ struct PixelState {
     double certainMin = std::numeric_limits<double>::infinity();  // min z + e over certain fragments
     bool refSet = false;
     bool backgroundPossible = true;
+    bool watertightHit = false;  // some fragment is covered by it or its neighbour (Fragment::watertight)
+    // Fragments uncertain at one shared edge, waiting for the neighbour across it: once both have
+    // arrived the pair surely covers the pixel, no farther than the farther of the two.
+    struct HalfPair {
+        int edge = -1;
+        double zFar = 0;
+    };
+    std::array<HalfPair, 4> halves{};
+    std::uint8_t halfCount = 0;
+    bool nearOpenEdge = false;   // some fragment is uncertain at an edge no neighbour shares
     Candidates candidates;
+    [[nodiscard]] bool mayShowBackground() const { return backgroundPossible && (nearOpenEdge || !watertightHit); }
 };
 
 // A fragment's possible fates under GL_LESS with depth values known to ±e: it cannot be the final
@@ -566,6 +628,27 @@ void processFragment(const Pipeline& pl, const Prim& pr, const raster::Fragment&
     if (depthTest) {
         const bool refPasses = f.covered && z < px.refDepth;
         const bool candidate = z - e < px.certainMin && z - e < 1.0;
+        if (!f.certain) {
+            if (!f.watertight) px.nearOpenEdge = true;
+            else if (z + e < 1.0) px.watertightHit = true;
+        }
+        // A completed pair across a shared edge acts as one certain fragment at the farther depth.
+        double pairBound = std::numeric_limits<double>::infinity();
+        if (f.sharedEdge >= 0 && pr.edgeId[std::size_t(f.sharedEdge)] >= 0) {
+            const int id = pr.edgeId[std::size_t(f.sharedEdge)];
+            bool paired = false;
+            for (std::size_t h = 0; h < px.halfCount; ++h) {
+                if (px.halves[h].edge != id) continue;
+                pairBound = std::max(px.halves[h].zFar, z + e);
+                paired = true;
+                break;
+            }
+            if (!paired && px.halfCount < px.halves.size()) px.halves[px.halfCount++] = {id, z + e};
+        }
+        if (pairBound < px.certainMin) {
+            px.candidates.eraseIf([&](const Candidate& c) { return c.z - double(c.e) > pairBound; });
+            px.certainMin = pairBound;
+        }
         if (!refPasses && !candidate) return;
         const glm::vec4 color = shadeFragment(pl, pr, f);
         if (refPasses) {
@@ -581,6 +664,10 @@ void processFragment(const Pipeline& pl, const Prim& pr, const raster::Fragment&
         }
         px.candidates.push({color, z, float(e)});
         return;
+    }
+    if (!f.certain) {
+        if (f.watertight) px.watertightHit = true;
+        else px.nearOpenEdge = true;
     }
     const glm::vec4 color = shadeFragment(pl, pr, f);
     if (f.covered) {
@@ -635,7 +722,7 @@ RefImage render(const SceneDesc& scene, const Policy& policy, RenderOptions opti
                     processFragment(pl, pr, f, pixels[std::size_t(f.y) * std::size_t(W) + std::size_t(f.x)]);
                 };
                 if (pr.point) raster::point(pr.win[0], window, emit);
-                else raster::triangle(pr.win, grid, window, emit);
+                else raster::triangle(pr.win, grid, window, pr.internalEdge, emit);
             }
         }
     };
@@ -665,7 +752,7 @@ RefImage render(const SceneDesc& scene, const Policy& policy, RenderOptions opti
             out.coverage[i] = Coverage::background;
             continue;
         }
-        if (px.candidates.size() == 1 && !px.backgroundPossible && px.refSet &&
+        if (px.candidates.size() == 1 && !px.mayShowBackground() && px.refSet &&
             quantize(px.candidates[0].color, scene.framebuffer) == own) {
             out.coverage[i] = Coverage::interior;
             continue;
@@ -675,7 +762,7 @@ RefImage render(const SceneDesc& scene, const Policy& policy, RenderOptions opti
             if (std::find(distinct.begin(), distinct.end(), c) == distinct.end()) distinct.push_back(c);
         };
         for (std::size_t k = 0; k < px.candidates.size(); ++k) add(quantize(px.candidates[k].color, scene.framebuffer));
-        if (px.backgroundPossible) add(background);
+        if (px.mayShowBackground()) add(background);
         if (distinct.size() > 1) {
             out.coverage[i] = Coverage::ambiguous;
             out.candidates.insert(out.candidates.end(), distinct.begin(), distinct.end());

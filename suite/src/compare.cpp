@@ -226,7 +226,8 @@ std::string describe(const CompareResult& r) {
 //    plane a0 + x·∂a/∂x + y·∂a/∂y in float; with gradients up to one colour unit per pixel the
 //    terms reach max(width, height), each rounded once: 3 × max(w, h) × 2⁻²⁴. Phong interpolates
 //    the normal instead, and the specular term's slope in n·ĥ is up to s, so the term is scaled by
-//    (1 + s).
+//    (1 + s). An implementation whose interpolation is measured to be coarser carries a factor
+//    (Policy::interpolationRoundingScale: softpipe 4).
 //  - float storage: the double → float conversions of the inputs, 2 ulp of 1 (2⁻²²).
 PixelTolerance deriveTolerance(const SceneDesc& scene, const Policy& policy) {
     if (scene.tolerance) {
@@ -281,7 +282,8 @@ PixelTolerance deriveTolerance(const SceneDesc& scene, const Policy& policy) {
     const double lightingTerm = 1e-6 * terms;
     double interpolationTerm = 0;
     if (anyRasterized && scene.shadeModel != ShadeModel::flat) {
-        interpolationTerm = 3.0 * std::max(scene.width, scene.height) * std::ldexp(1.0, -24);
+        interpolationTerm = 3.0 * policy.interpolationRoundingScale * std::max(scene.width, scene.height) *
+                            std::ldexp(1.0, -24);
         if (scene.shadeModel == ShadeModel::phong && scene.lighting) interpolationTerm *= 1.0 + shininess;
     }
     const double storageTerm = std::ldexp(1.0, -22);
@@ -293,7 +295,10 @@ PixelTolerance deriveTolerance(const SceneDesc& scene, const Policy& policy) {
         reason += fmt::format(" + {} exp2/log2 pow, 2e-7 × exponent per light (shininess {:g}, spot exponent ≤ {:g}: {:.3g})",
                               policy.name, shininess, maxSpotExponent, powTerm);
     if (interpolationTerm > 0)
-        reason += fmt::format(" + interpolation rounding 3 × {} px × 2^-24{} ({:.3g})",
+        reason += fmt::format(" + interpolation rounding 3{} × {} px × 2^-24{} ({:.3g})",
+                              policy.interpolationRoundingScale != 1.0
+                                  ? fmt::format(" × {:g} ({})", policy.interpolationRoundingScale, policy.name)
+                                  : std::string(),
                               std::max(scene.width, scene.height),
                               scene.shadeModel == ShadeModel::phong && scene.lighting ? " × (1 + shininess)" : "",
                               interpolationTerm);

@@ -71,6 +71,9 @@ struct Policy {
     ProvokingVertex provokingVertex = ProvokingVertex::last;
     FillConvention fillConvention = FillConvention::topLeft;
     int subpixelBits = 8;
+    // How much more attribute-interpolation rounding the implementation shows than llvmpipe's
+    // float plane evaluation; used by the tolerance model only (suite/compare.cpp).
+    double interpolationRoundingScale = 1.0;
     // GL_QUADS_FOLLOW_PROVOKING_VERTEX_CONVENTION (ARB_provoking_vertex): false makes quads and
     // quad strips use their last vertex under both conventions (Mesa's gallium drivers report
     // false: "GL quads don't follow provoking vertex convention", draw/draw_pipe_vbuf.c).

@@ -23,6 +23,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <utility>
 
 namespace glint::raster {
 
@@ -46,6 +47,11 @@ struct Fragment {
     int x = 0, y = 0;
     bool covered = false;  // the reference's own decision (snapped vertices, fill convention)
     bool certain = false;  // GL must cover it too; false: GL may or may not
+    // Not certain only because of edges shared with another drawn triangle of the same batch
+    // (`internal` edges): GL covers it with this triangle or with its neighbour across that edge,
+    // since both use the very same snapped vertices and GL's rasterization is watertight.
+    bool watertight = false;
+    int sharedEdge = -1;  // watertight and uncertain at exactly one edge: that edge's index k
     // Screen-space barycentrics of the pixel centre with respect to the unsnapped vertices; they
     // sum to 1 and are negative outside the triangle (values extrapolate there, as GL's plane
     // equations do for a pixel GL covers and the reference does not).
@@ -72,8 +78,11 @@ struct Fragment {
 }
 
 // Calls emit(Fragment) for every pixel of `window` that the triangle may cover, row by row.
+// internal[k]: edge k (from vertex k+1 to k+2) is shared, in the opposite direction, with another
+// triangle drawn from the same vertices (see Fragment::watertight).
 template <class Emit>
-void triangle(const std::array<WindowVertex, 3>& v, const Grid& grid, const Window& window, Emit&& emit) {
+void triangle(const std::array<WindowVertex, 3>& v, const Grid& grid, const Window& window,
+              const std::array<bool, 3>& internal, Emit&& emit) {
     const int b = grid.subpixelBits;
     std::array<std::int64_t, 3> X{}, Y{};
     for (int i = 0; i < 3; ++i) {
@@ -134,6 +143,8 @@ void triangle(const std::array<WindowVertex, 3>& v, const Grid& grid, const Wind
             const std::int64_t px = (std::int64_t(x) << b) + half;
             const double cx = x + 0.5;
             bool covered = !degenerateFixed, certain = !degenerateFixed, maybe = true;
+            bool watertight = !degenerateFixed;
+            int uncertainEdges = 0, lastUncertain = -1;
             std::array<double, 3> ed{};
             for (std::size_t k = 0; k < 3; ++k) {
                 const Edge& g = e[k];
@@ -149,6 +160,11 @@ void triangle(const std::array<WindowVertex, 3>& v, const Grid& grid, const Wind
                 }
                 covered = covered && inside;
                 certain = certain && c;
+                watertight = watertight && (c || (internal[k] && m));
+                if (!c) {
+                    ++uncertainEdges;
+                    lastUncertain = int(k);
+                }
                 maybe = maybe && m;
                 if (!maybe) break;
             }
@@ -158,6 +174,8 @@ void triangle(const std::array<WindowVertex, 3>& v, const Grid& grid, const Wind
             f.y = y;
             f.covered = covered;
             f.certain = certain;
+            f.watertight = watertight && !certain;
+            f.sharedEdge = f.watertight && uncertainEdges == 1 ? lastUncertain : -1;
             if (haveArea) {
                 // ed[k] = orient · (twice the signed area of (centre, edge k)): λ_k = ed[k] / (orient · A).
                 const double inv = 1.0 / (orient * areaDouble);
@@ -172,6 +190,11 @@ void triangle(const std::array<WindowVertex, 3>& v, const Grid& grid, const Wind
 
 // A point of size 1: GL covers the pixel whose centre lies in the unit square around the vertex,
 // i.e. pixel (⌊x⌋, ⌊y⌋). Where x or y is within `err` of an integer the neighbour may be it instead.
+template <class Emit>
+void triangle(const std::array<WindowVertex, 3>& v, const Grid& grid, const Window& window, Emit&& emit) {
+    triangle(v, grid, window, std::array<bool, 3>{false, false, false}, std::forward<Emit>(emit));
+}
+
 template <class Emit> void point(const WindowVertex& v, const Window& window, Emit&& emit) {
     const int rx = int(std::floor(v.x)), ry = int(std::floor(v.y));
     auto nearBoundary = [&](double c) {
