@@ -1,3 +1,4 @@
+#include "glint/suite/detail/imageio_module.h"
 #include "glint/suite/image_io.h"
 
 #include <OpenImageIO/imageio.h>
@@ -6,7 +7,7 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
-namespace glint::suite {
+namespace glint::suite::oiio {
 namespace fs = std::filesystem;
 
 namespace {
@@ -17,7 +18,7 @@ bool endsWith(const std::string& s, const std::string& suffix) {
 
 }  // namespace
 
-void writeImage(const Image& image, const std::string& path) {
+void writeImageOrThrow(const Image& image, const std::string& path) {
     const bool png = endsWith(path, ".png");
     if (!png && !endsWith(path, ".exr"))
         throw ImageError(fmt::format("{}: expected an output name ending in .exr or .png", path));
@@ -48,7 +49,7 @@ void writeImage(const Image& image, const std::string& path) {
     }
 }
 
-Image readImage(const std::string& path, int* channels) {
+Image readImageOrThrow(const std::string& path, int* channels) {
     std::error_code ec;
     if (!fs::exists(path, ec)) throw ImageError(fmt::format("{}: no such file", path));
     if (fs::is_directory(path, ec)) throw ImageError(fmt::format("{}: is a directory, expected an image", path));
@@ -74,4 +75,35 @@ Image readImage(const std::string& path, int* channels) {
     return image;
 }
 
-}  // namespace glint::suite
+// The module's entry points: the functions above, with their errors turned into strings.
+bool writeImage(const Image& image, const std::string& path, std::string& error) {
+    try {
+        writeImageOrThrow(image, path);
+        return true;
+    } catch (const std::exception& e) {
+        error = e.what();
+        return false;
+    }
+}
+
+bool readImage(const std::string& path, Image& image, int& channels, std::string& error) {
+    try {
+        image = readImageOrThrow(path, &channels);
+        return true;
+    } catch (const std::exception& e) {
+        error = e.what();
+        return false;
+    }
+}
+
+DiffStats diffImages(const Image& a, const Image& b, double threshold);
+Image heatmap(const Image& a, const Image& b, double tolerance);
+
+}  // namespace glint::suite::oiio
+
+extern "C" const glint::suite::detail::ImageIoModule* glint_imageio_module() {
+    namespace o = glint::suite::oiio;
+    static const glint::suite::detail::ImageIoModule module{
+        glint::suite::detail::kImageIoAbiVersion, &o::writeImage, &o::readImage, &o::diffImages, &o::heatmap};
+    return &module;
+}

@@ -7,7 +7,7 @@
 #include <cmath>
 #include <limits>
 
-namespace glint::suite {
+namespace glint::suite::oiio {
 namespace {
 
 // A read-only ImageBuf view of an Image (no copy). OIIO's rows run top-down; ours bottom-up, which
@@ -36,13 +36,6 @@ DiffStats diffImages(const Image& a, const Image& b, double threshold) {
         s.worstB = b.at(s.worstX, s.worstY);
     }
     return s;
-}
-
-long long nonFiniteCount(const Image& image) {
-    long long n = 0;
-    for (const glm::vec4& p : image.pixels)
-        for (int c = 0; c < 4; ++c) n += std::isfinite(p[c]) ? 0 : 1;
-    return n;
 }
 
 Image heatmap(const Image& a, const Image& b, double tolerance) {
@@ -74,4 +67,4 @@ Image heatmap(const Image& a, const Image& b, double tolerance) {
     return out;
 }
 
-}  // namespace glint::suite
+}  // namespace glint::suite::oiio
