@@ -12,5 +12,6 @@ enum ExitCode : int { kPass = 0, kFail = 1, kInputError = 2, kBackendUnavailable
 void addCheckCommand(CLI::App& app, int& exitCode);
 void addDiffCommand(CLI::App& app, int& exitCode);
 void addRenderCommand(CLI::App& app, int& exitCode);
+void addBenchCommand(CLI::App& app, int& exitCode);
 
 }  // namespace glint::cli

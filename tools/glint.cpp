@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
     glint::cli::addCheckCommand(app, exitCode);
     glint::cli::addDiffCommand(app, exitCode);
     glint::cli::addRenderCommand(app, exitCode);
+    glint::cli::addBenchCommand(app, exitCode);
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

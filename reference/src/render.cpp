@@ -6,6 +6,7 @@
 // glPolygonMode other than FILL, depth functions other than GL_LESS, multisampling.
 #include "glint/reference/render.h"
 
+#include "glint/reference/effects.h"
 #include "glint/reference/geometry.h"
 #include "glint/reference/lighting.h"
 #include "glint/reference/raster.h"
@@ -75,6 +76,18 @@ struct Pipeline {
     std::vector<BatchContext> batches;
     std::vector<Polygon> polygons;
     std::vector<Prim> prims;
+    // The specialized pipeline (effects.h): the kernel for the scene's effects and the number of
+    // leading attributes that can be non-zero. The general path keeps lightVertex() and kAttrs.
+    bool specialized = false;
+    EffectSet effects;
+    PreparedLighting<float> prepared;
+    SpecializedLightFn<float> lightFn = nullptr;
+    std::size_t attrsUsed = kAttrs;
+
+    LitColor<float> light(const Vec3<float>& vEye, const Vec3<float>& n, const Material& m) const {
+        if (specialized) return lightFn(prepared, vEye, n, m);
+        return lightVertex<float>(vEye, n, m, scene.lightModel, std::span<const Light>(ex.lightsEye), policy);
+    }
 };
 
 glm::vec4 toVec4(const Vec4<float>& v) { return glm::vec4(v.x, v.y, v.z, v.w); }
@@ -145,7 +158,6 @@ std::vector<LitVertex> shadeVertices(const Pipeline& pl, const DrawBatch& batch)
     const Mat3<float> nm = normalMatrix<float>(batch.modelview);
     const float rescale = rescaleFactor<float>(batch.modelview);
     const NormalOptions no{s.rescaleNormal, s.normalize};
-    const std::span<const Light> lights(pl.ex.lightsEye);
     const bool clampSum = s.framebuffer == FramebufferFormat::rgba8;
     std::vector<LitVertex> out;
     out.reserve(batch.vertices.size());
@@ -172,10 +184,10 @@ std::vector<LitVertex> shadeVertices(const Pipeline& pl, const DrawBatch& batch)
         LitColor<float> front, back;
         if (s.lighting) {
             const Material fm = applyColorMaterial(batch.front, s.colorMaterial, Face::front, vx.color);
-            front = lightVertex<float>(vEye, n, fm, s.lightModel, lights, pl.policy);
+            front = pl.light(vEye, n, fm);
             if (s.lightModel.twoSide) {
                 const Material bm = applyColorMaterial(batch.back, s.colorMaterial, Face::back, vx.color);
-                back = lightVertex<float>(vEye, -n, bm, s.lightModel, lights, pl.policy);
+                back = pl.light(vEye, -n, bm);
             } else {
                 back = front;
             }
@@ -483,7 +495,8 @@ glm::vec4 shadeFragment(const Pipeline& pl, const Prim& pr, const raster::Fragme
             for (std::size_t i = 0; i < 3; ++i) sum += (mu[i] *= pr.invW[i]);
             for (double& m : mu) m /= sum;
         }
-        for (std::size_t k = 0; k < kAttrs; ++k)
+        // The specialized pipeline skips the attributes that are zero (or unused) everywhere.
+        for (std::size_t k = 0; k < pl.attrsUsed; ++k)
             a[k] = float(mu[0] * pr.a[0][k] + mu[1] * pr.a[1][k] + mu[2] * pr.a[2][k]);
     }
     if (pl.shading != Shading::phong) {
@@ -502,7 +515,7 @@ glm::vec4 shadeFragment(const Pipeline& pl, const Prim& pr, const raster::Fragme
     const Face face = pr.back ? Face::back : Face::front;
     const Material m = applyColorMaterial(pr.back ? bc.back : bc.front, s.colorMaterial, face, current);
     if (pr.back) n = -n;
-    const LitColor<float> c = lightVertex<float>(pos, n, m, s.lightModel, std::span<const Light>(pl.ex.lightsEye), pl.policy);
+    const LitColor<float> c = pl.light(pos, n, m);
     return toVec4(colorSum(c, pl.scene.framebuffer == FramebufferFormat::rgba8));
 }
 
@@ -606,10 +619,23 @@ glm::vec4 quantize(glm::vec4 c, FramebufferFormat fb) {
 RefImage render(const SceneDesc& scene, const Policy& policy, RenderOptions options) {
     if (policy.subpixelBits < 1 || policy.subpixelBits > 16)
         throw std::invalid_argument("policy: subpixel bits must be in [1, 16]");
-    Pipeline pl{scene, policy, expandScene(scene), Shading::smooth, {}, {}, {}};
+    Pipeline pl{scene, policy, expandScene(scene), Shading::smooth, {}, {}, {}, false, {}, {}, nullptr, kAttrs};
     pl.shading = scene.shadeModel == ShadeModel::flat ? Shading::flat
                  : scene.shadeModel == ShadeModel::phong && scene.lighting ? Shading::phong
                                                                            : Shading::smooth;
+    if (!options.generalPipeline && scene.lighting) {
+        pl.specialized = true;
+        pl.effects = deriveEffects(scene);
+        pl.prepared = prepareLighting<float>(pl.ex.lightsEye, pl.effects, scene.lightModel, policy);
+        pl.lightFn = specializedLightFn<float>(kernelMask(pl.effects));
+        if (pl.shading == Shading::phong) {
+            // Position and normal; the current colour only feeds colour material.
+            pl.attrsUsed = pl.effects.has(Effect::colorMaterial) ? phong::color + 4 : phong::color;
+        } else if (!pl.effects.has(Effect::twoSide)) {
+            // Only the front colours can be selected; the secondary is zero without separate specular.
+            pl.attrsUsed = pl.effects.has(Effect::separateSpecular) ? gouraud::backPrimary : gouraud::frontSecondary;
+        }
+    }
     for (std::size_t i = 0; i < pl.ex.batches.size(); ++i) {
         pl.batches.push_back({pl.ex.batches[i].front, pl.ex.batches[i].back});
         setupBatch(pl, pl.ex.batches[i], int(i));

@@ -40,6 +40,9 @@ struct RefImage {
 
 struct RenderOptions {
     int threads = 0;  // 0: hardware concurrency. The result is identical for every count.
+    // Run the general pipeline instead of the one specialized to the scene's effects (effects.h);
+    // both give bit-identical images, this exists to show it and to time the difference.
+    bool generalPipeline = false;
 };
 
 [[nodiscard]] RefImage render(const SceneDesc& scene, const Policy& policy, RenderOptions options = {});

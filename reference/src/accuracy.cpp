@@ -1,0 +1,344 @@
+// The accuracy study renderer (accuracy.h): one knob at a time replaces one ingredient of the
+// reference's lighting and shading; the rest is lighting.h's evaluateLighting<T>.
+#include "glint/reference/accuracy.h"
+
+#include "glint/reference/geometry.h"
+#include "glint/reference/lighting.h"
+
+#include <algorithm>
+#include <array>
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <stdexcept>
+
+namespace glint {
+namespace {
+
+// --- The approximations --------------------------------------------------------------------------
+
+// 1/√x by the bit trick (Lomont's analysis of 0x5f3759df); optionally one Newton step
+// y ← y(3/2 − x·y²/2). Always in float: the approximation's own accuracy is what is measured.
+float fastRsqrt(float x, bool newton) {
+    float y = std::bit_cast<float>(0x5f3759dfu - (std::bit_cast<std::uint32_t>(x) >> 1));
+    if (newton) y = y * (1.5f - 0.5f * x * y * y);
+    return y;
+}
+
+template <class T> Vec3<T> normalizeBy(const Vec3<T>& v, Normalization m) {
+    if (m == Normalization::fastRsqrt || m == Normalization::fastRsqrtNewton) {
+        const T d = glm::dot(v, v);
+        if (!(d > T(0))) return Vec3<T>(T(0));
+        return v * T(fastRsqrt(float(d), m == Normalization::fastRsqrtNewton));
+    }
+    return safeNormalize(v);
+}
+
+// log2 and exp2 from polynomials in float, as llvmpipe builds pow (lp_bld_arit.c): x = m·2^e with
+// m ∈ [1, 2), log2 m = 2/ln2·(t + t³/3 + t⁵/5 + t⁷/7), t = (m − 1)/(m + 1) ≤ 1/3; exp2 y = 2^⌊y⌋ ·
+// √2·e^{(f − 1/2) ln 2}, f = y − ⌊y⌋, by a degree-6 Taylor polynomial on |f − 1/2| ≤ 1/2.
+float polyLog2(float x) {
+    int e = 0;
+    const float m = 2.0f * std::frexp(x, &e);  // [1, 2)
+    const float t = (m - 1.0f) / (m + 1.0f), t2 = t * t;
+    const float series = t * (1.0f + t2 * (1.0f / 3 + t2 * (1.0f / 5 + t2 * (1.0f / 7))));
+    return float(e - 1) + 2.8853900817779268f * series;  // 2/ln 2
+}
+float polyExp2(float y) {
+    if (y < -126.0f) return 0.0f;
+    const float fl = std::floor(y);
+    const float u = (y - fl - 0.5f) * 0.6931471805599453f;
+    const float p = 1 + u * (1 + u * (0.5f + u * (1.0f / 6 + u * (1.0f / 24 + u * (1.0f / 120 + u * (1.0f / 720))))));
+    return std::ldexp(1.4142135623730951f * p, int(fl));
+}
+
+// The 256-entry table of classic Mesa's tnl (t_vb_lighttmp.h / light.c): x^s at x = k/255,
+// linear interpolation between entries, the exact pow for x ≥ 1.
+struct ShineTable {
+    std::array<double, 256> tab{};
+    explicit ShineTable(double s) {
+        for (int k = 0; k < 256; ++k) {
+            const double t = std::pow(k / 255.0, s);
+            tab[std::size_t(k)] = t > 1e-20 ? t : 0.0;
+        }
+    }
+    template <class T> T operator()(T x) const {
+        const double f = double(x) * 255.0;
+        const int k = int(f);
+        if (k >= 255) return T(tab[255]);
+        return T(tab[std::size_t(k)] + (f - k) * (tab[std::size_t(k) + 1] - tab[std::size_t(k)]));
+    }
+};
+
+template <class T> struct Ctx {
+    const AccuracyConfig* cfg;
+    Material material;
+    LightModel model;
+    std::vector<Light> lights;
+    Policy policy;
+    ShineTable table;
+    bool baselineTerms;  // exact normalization and std::pow: lighting.h as it is
+};
+
+template <class T> T powBy(const Ctx<T>& c, T x, T s) {
+    if (s == T(0)) return lightingPow(x, s, c.policy);
+    switch (c.cfg->pow) {
+        case PowMethod::stdPow: return lightingPow(x, s, c.policy);
+        case PowMethod::exp2Log2: return x > T(0) ? T(polyExp2(float(s) * polyLog2(float(x)))) : T(0);
+        case PowMethod::table256: return c.table(x);
+        case PowMethod::schlick: return x / (s - s * x + x);
+    }
+    return T(0);
+}
+
+// The lit colour at eye position `pos` with normal `n`. `vpIn`/`vpeIn`: VP_i and VP_e as
+// interpolated from the vertices (renormalized here), or null to compute them at `pos`.
+template <class T>
+LitColor<T> shade(const Ctx<T>& c, const Vec3<T>& pos, const Vec3<T>& n, const Vec3<T>* vpIn, const Vec3<T>* vpeIn) {
+    if (c.baselineTerms && !vpIn)
+        return lightVertex<T>(pos, n, c.material, c.model, c.lights, c.policy);
+    const Normalization m = c.cfg->normalization == Normalization::none ? Normalization::exact : c.cfg->normalization;
+    const Vec3<T> acm = vec3Of<T>(glm::dvec3(c.material.ambient)), dcm = vec3Of<T>(glm::dvec3(c.material.diffuse));
+    const Vec3<T> scm = vec3Of<T>(glm::dvec3(c.material.specular));
+    const T s = T(c.material.shininess.value());
+    const Vec3<T> vpe = vpeIn ? normalizeBy(*vpeIn, m)
+                              : (c.model.localViewer ? normalizeBy(-pos, m) : Vec3<T>(T(0), T(0), T(1)));
+    Vec3<T> sum = vec3Of<T>(glm::dvec3(c.material.emission)) + acm * vec3Of<T>(glm::dvec3(c.model.ambient));
+    for (std::size_t i = 0; i < c.lights.size(); ++i) {
+        const Light& l = c.lights[i];
+        const Vec4<T> p = vec4Of<T>(l.positionEye);
+        const Vec3<T> vp = vpIn ? normalizeBy(vpIn[i], m)
+                                : normalizeBy(l.isPositional() ? Vec3<T>(p) / p.w - pos : Vec3<T>(p), m);
+        const T scale = attenuation(l, pos) * spotFactor(l, vp, c.policy);
+        if (scale == T(0)) continue;
+        const T ndotl = glm::dot(n, vp);
+        T spec = T(0);
+        if (ndotl > T(0)) spec = powBy(c, clampedDot(n, normalizeBy(vp + vpe, m)), s);
+        sum += scale * (acm * vec3Of<T>(glm::dvec3(l.ambient)) + std::max(ndotl, T(0)) * dcm * vec3Of<T>(glm::dvec3(l.diffuse)) +
+                        spec * scm * vec3Of<T>(glm::dvec3(l.specular)));
+    }
+    LitColor<T> out;
+    out.primary = clampColor(Vec4<T>(sum, T(c.material.diffuse.a)));
+    return out;
+}
+
+template <class T> struct SV {
+    double x = 0, y = 0, z = 0, invW = 0;
+    Vec3<T> pos{T(0)}, n{T(0)}, vpe{T(0)};
+    std::array<Vec3<T>, kMaxLights> vp{};
+    Vec4<T> color{T(0)};
+};
+
+template <class T> LitImage renderT(const SceneDesc& sceneIn, const AccuracyConfig& cfg) {
+    SceneDesc scene = sceneIn;
+    if (scene.objects.size() != 1 || !scene.objects[0].surface)
+        throw std::invalid_argument("study: the scene must have exactly one surface object");
+    scene.objects[0].surface->segments = {cfg.segments, std::max(3, cfg.segments / 2)};
+    const ExpandedScene ex = expandScene(scene);
+    Ctx<T> c{&cfg, scene.frontMaterial, scene.lightModel, ex.lightsEye, Policy{}, ShineTable(scene.frontMaterial.shininess.value()),
+             cfg.normalization != Normalization::fastRsqrt && cfg.normalization != Normalization::fastRsqrtNewton &&
+                 cfg.pow == PowMethod::stdPow};
+    c.model.localViewer = cfg.localViewer;
+    const int W = scene.width, H = scene.height;
+    LitImage out;
+    out.width = W;
+    out.height = H;
+    out.color.assign(std::size_t(W) * std::size_t(H), glm::dvec4(scene.background));
+    out.covered.assign(out.color.size(), 0);
+    std::vector<double> depth(out.color.size(), std::numeric_limits<double>::infinity());
+    const bool phong = cfg.frequency == Frequency::phong;
+    const Normalization nm = cfg.normalization;
+
+    for (const DrawBatch& b : ex.batches) {
+        c.material = b.front;
+        const Mat3<T> normalMat = normalMatrix<T>(b.modelview);
+        std::vector<SV<T>> vs(b.vertices.size());
+        for (std::size_t i = 0; i < vs.size(); ++i) {
+            const glm::dvec4 eye = b.modelview * glm::dvec4(b.vertices[i].position, 1.0);
+            const glm::dvec4 clip = ex.projection * eye;
+            if (!(clip.w > 0)) throw std::invalid_argument("study: geometry behind the eye");
+            SV<T>& v = vs[i];
+            v.invW = 1 / clip.w;
+            v.x = (clip.x * v.invW + 1) * W / 2;
+            v.y = (clip.y * v.invW + 1) * H / 2;
+            v.z = (clip.z * v.invW + 1) / 2;
+            v.pos = Vec3<T>(T(eye.x / eye.w), T(eye.y / eye.w), T(eye.z / eye.w));
+            v.n = normalMat * vec3Of<T>(b.vertices[i].normal);
+            if (phong) {
+                for (std::size_t l = 0; l < c.lights.size(); ++l) {
+                    const Vec4<T> p = vec4Of<T>(c.lights[l].positionEye);
+                    v.vp[l] = normalizeBy(c.lights[l].isPositional() ? Vec3<T>(p) / p.w - v.pos : Vec3<T>(p), nm);
+                }
+                v.vpe = cfg.localViewer ? normalizeBy(-v.pos, nm) : Vec3<T>(T(0), T(0), T(1));
+            } else {
+                v.color = shade<T>(c, v.pos, v.n, nullptr, nullptr).primary;
+            }
+        }
+        if (b.primitive != Primitive::triangles) throw std::invalid_argument("study: expected triangles");
+        for (std::size_t t = 0; t + 2 < vs.size(); t += 3) {
+            const SV<T>* tri[3] = {&vs[t], &vs[t + 1], &vs[t + 2]};
+            const double area = (tri[1]->x - tri[0]->x) * (tri[2]->y - tri[0]->y) - (tri[2]->x - tri[0]->x) * (tri[1]->y - tri[0]->y);
+            if (!(area > 0)) continue;  // a closed surface: its back faces are hidden anyway
+            const int x0 = std::max(0, int(std::floor(std::min({tri[0]->x, tri[1]->x, tri[2]->x}))));
+            const int x1 = std::min(W - 1, int(std::ceil(std::max({tri[0]->x, tri[1]->x, tri[2]->x}))));
+            const int y0 = std::max(0, int(std::floor(std::min({tri[0]->y, tri[1]->y, tri[2]->y}))));
+            const int y1 = std::min(H - 1, int(std::ceil(std::max({tri[0]->y, tri[1]->y, tri[2]->y}))));
+            for (int py = y0; py <= y1; ++py) {
+                for (int px = x0; px <= x1; ++px) {
+                    const double cx = px + 0.5, cy = py + 0.5;
+                    std::array<double, 3> l{};
+                    bool inside = true;
+                    for (int k = 0; k < 3; ++k) {
+                        const SV<T>& a = *tri[(k + 1) % 3];
+                        const SV<T>& bb = *tri[(k + 2) % 3];
+                        l[std::size_t(k)] = ((bb.x - a.x) * (cy - a.y) - (bb.y - a.y) * (cx - a.x)) / area;
+                        inside = inside && l[std::size_t(k)] >= 0;
+                    }
+                    if (!inside) continue;
+                    const std::size_t idx = std::size_t(py) * std::size_t(W) + std::size_t(px);
+                    const double z = l[0] * tri[0]->z + l[1] * tri[1]->z + l[2] * tri[2]->z;
+                    if (!(z < depth[idx])) continue;
+                    depth[idx] = z;
+                    std::array<T, 3> mu{T(l[0]), T(l[1]), T(l[2])};
+                    if (cfg.perspectiveCorrect) {
+                        double sum = 0;
+                        std::array<double, 3> m{};
+                        for (std::size_t k = 0; k < 3; ++k) sum += (m[k] = l[k] * tri[k]->invW);
+                        for (std::size_t k = 0; k < 3; ++k) mu[k] = T(m[k] / sum);
+                    }
+                    Vec4<T> color;
+                    if (cfg.frequency == Frequency::flat) {
+                        color = tri[2]->color;  // the provoking (last) vertex
+                    } else if (cfg.frequency == Frequency::gouraud) {
+                        color = mu[0] * tri[0]->color + mu[1] * tri[1]->color + mu[2] * tri[2]->color;
+                    } else {
+                        const Vec3<T> pos = mu[0] * tri[0]->pos + mu[1] * tri[1]->pos + mu[2] * tri[2]->pos;
+                        Vec3<T> n = mu[0] * tri[0]->n + mu[1] * tri[1]->n + mu[2] * tri[2]->n;
+                        if (nm != Normalization::none) n = normalizeBy(n, nm);
+                        if (cfg.interpolatedVectors) {
+                            std::array<Vec3<T>, kMaxLights> vp{};
+                            for (std::size_t li = 0; li < c.lights.size(); ++li)
+                                vp[li] = mu[0] * tri[0]->vp[li] + mu[1] * tri[1]->vp[li] + mu[2] * tri[2]->vp[li];
+                            const Vec3<T> vpe = mu[0] * tri[0]->vpe + mu[1] * tri[1]->vpe + mu[2] * tri[2]->vpe;
+                            color = shade<T>(c, pos, n, vp.data(), &vpe).primary;
+                        } else {
+                            color = colorSum(shade<T>(c, pos, n, nullptr, nullptr), true);
+                        }
+                    }
+                    color = clampColor(color);
+                    out.color[idx] = glm::dvec4(double(color.x), double(color.y), double(color.z), double(color.w));
+                    out.covered[idx] = 1;
+                }
+            }
+        }
+    }
+    return out;
+}
+
+}  // namespace
+
+LitImage renderStudy(const SceneDesc& scene, const AccuracyConfig& config) {
+    switch (config.precision) {
+        case Precision::float32: return renderT<float>(scene, config);
+        case Precision::float64: return renderT<double>(scene, config);
+        case Precision::float80: return renderT<long double>(scene, config);
+    }
+    return {};
+}
+
+std::vector<AccuracyConfig> studyConfigs() {
+    std::vector<AccuracyConfig> out;
+    const AccuracyConfig base;
+    out.push_back(base);
+    auto vary = [&](std::string name, auto change) {
+        AccuracyConfig c = base;
+        c.name = std::move(name);
+        change(c);
+        out.push_back(c);
+    };
+    vary("double", [](AccuracyConfig& c) { c.precision = Precision::float64; });
+    vary("long double", [](AccuracyConfig& c) { c.precision = Precision::float80; });
+    vary("rsqrt", [](AccuracyConfig& c) { c.normalization = Normalization::fastRsqrt; });
+    vary("rsqrt+newton", [](AccuracyConfig& c) { c.normalization = Normalization::fastRsqrtNewton; });
+    vary("no renormalize", [](AccuracyConfig& c) { c.normalization = Normalization::none; });
+    vary("pow exp2/log2", [](AccuracyConfig& c) { c.pow = PowMethod::exp2Log2; });
+    vary("pow table256", [](AccuracyConfig& c) { c.pow = PowMethod::table256; });
+    vary("pow schlick", [](AccuracyConfig& c) { c.pow = PowMethod::schlick; });
+    vary("flat", [](AccuracyConfig& c) { c.frequency = Frequency::flat; });
+    vary("gouraud", [](AccuracyConfig& c) { c.frequency = Frequency::gouraud; });
+    for (int seg : {8, 16, 32, 128, 256})
+        vary("segments " + std::to_string(seg), [seg](AccuracyConfig& c) { c.segments = seg; });
+    vary("linear interp", [](AccuracyConfig& c) { c.perspectiveCorrect = false; });
+    vary("infinite viewer", [](AccuracyConfig& c) { c.localViewer = false; });
+    vary("interp vectors", [](AccuracyConfig& c) { c.interpolatedVectors = true; });
+    // Combinations: what a fast fixed-function pipeline does, and the costliest accurate one.
+    vary("gouraud 16 seg inf viewer", [](AccuracyConfig& c) {
+        c.frequency = Frequency::gouraud; c.segments = 16; c.localViewer = false; });
+    vary("gouraud 256 seg", [](AccuracyConfig& c) { c.frequency = Frequency::gouraud; c.segments = 256; });
+    vary("fast phong (rsqrt, schlick, interp vectors)", [](AccuracyConfig& c) {
+        c.normalization = Normalization::fastRsqrt; c.pow = PowMethod::schlick; c.interpolatedVectors = true; });
+    vary("llvmpipe-like gouraud (exp2/log2)", [](AccuracyConfig& c) {
+        c.frequency = Frequency::gouraud; c.pow = PowMethod::exp2Log2; });
+    vary("long double phong 256 seg", [](AccuracyConfig& c) { c.precision = Precision::float80; c.segments = 256; });
+    vary("double phong 128 seg rsqrt+newton", [](AccuracyConfig& c) {
+        c.precision = Precision::float64; c.segments = 128; c.normalization = Normalization::fastRsqrtNewton; });
+    return out;
+}
+
+std::vector<StudySceneSpec> studyScenes(int size) {
+    std::vector<StudySceneSpec> out;
+    for (SurfaceKind k : {SurfaceKind::sphere, SurfaceKind::torus})
+        for (int lights : {1, 8})
+            for (double s : {10.0, 128.0}) out.push_back({k, lights, s, size});
+    return out;
+}
+
+std::string studySceneName(const StudySceneSpec& spec) {
+    return std::string(spec.surface == SurfaceKind::sphere ? "sphere" : "torus") + "/" + std::to_string(spec.lights) +
+           (spec.lights == 1 ? " light/s=" : " lights/s=") + std::to_string(int(spec.shininess));
+}
+
+SceneDesc studyScene(const StudySceneSpec& spec) {
+    SceneDesc s;
+    s.width = s.height = spec.size;
+    s.camera.projection = Camera::Projection::perspective;
+    s.camera.params = {40, 1, 10, 0, 0, 0};
+    s.camera.lookAt = true;
+    s.camera.eye = {0, 0, 3};
+    s.camera.center = {0, 0, 0};
+    s.lightModel.ambient = Color(0.1, 0.1, 0.1, 1);
+    s.lightModel.localViewer = true;
+    s.frontMaterial.ambient = Color(0.2, 0.2, 0.2, 1);
+    s.frontMaterial.diffuse = Color(0.7, 0.5, 0.3, 1);
+    s.frontMaterial.specular = Color(0.8, 0.8, 0.8, 1);
+    s.frontMaterial.shininess = Exponent(spec.shininess);
+    s.backMaterial = s.frontMaterial;
+    // Positional lights near the object, so that VP, VP_e and ĥ vary across it; 8 lights share
+    // the intensity of one so that the sum stays mostly below saturation.
+    const double share = 1.0 / spec.lights;
+    for (int i = 0; i < spec.lights; ++i) {
+        LightDesc l;
+        l.light = Light::defaults(0);
+        const double a = 2 * 3.14159265358979 * i / spec.lights;
+        l.light.positionEye = spec.lights == 1 ? glm::dvec4(1.2, 1.5, 1.0, 1)
+                                               : glm::dvec4(1.6 * std::cos(a), 1.6 * std::sin(a), 0.8 + 0.2 * (i % 3), 1);
+        l.light.diffuse = Color(glm::dvec3(0.9 * share), 1);
+        l.light.specular = Color(glm::dvec3(std::min(1.0, 2.0 * share)), 1);
+        l.space = LightSpace::world;
+        s.lights.push_back(l);
+    }
+    ObjectDesc o;
+    SurfaceDesc surf;
+    surf.kind = spec.surface;
+    surf.radius = 0.9;
+    surf.majorRadius = 0.65;
+    surf.minorRadius = 0.3;
+    o.surface = surf;
+    o.normalSource = NormalSource::parametric;
+    if (spec.surface == SurfaceKind::torus) o.transform.push_back({TransformOp::Kind::rotate, {1, 0, 0}, -60});
+    s.objects.push_back(o);
+    return s;
+}
+
+}  // namespace glint
