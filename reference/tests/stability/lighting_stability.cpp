@@ -193,6 +193,7 @@ template <class T> Measure attenuationHuge() {
     Light light = whiteDirectional(glm::dvec3(0));
     light.attenuation = Attenuation(1, 0, 1e30);
     double worst = 0, bound = 0;
+    bool first = true;
     for (double d : {1.0, 1e5}) {
         light.positionEye = glm::dvec4(0, 0, d, 1);
         const T att = attenuation(light, Vec3<T>(T(0)));
@@ -203,7 +204,8 @@ template <class T> Measure attenuationHuge() {
         CHECK(att <= T(1));
         const double err = double(std::abs(static_cast<long double>(att) - oracle));
         const double b = 4 * eps<T> * double(oracle) + double(std::numeric_limits<T>::min());
-        if (err - b > worst - bound) { worst = err; bound = b; }
+        // Report the sample closest to (or furthest past) its bound.
+        if (first || err - b > worst - bound) { worst = err; bound = b; first = false; }
     }
     return {worst, bound};
 }
@@ -351,6 +353,7 @@ template <class T> Measure spotExponentUnderflow() {
     const std::vector<T> s{T(0), std::numeric_limits<T>::denorm_min(), std::numeric_limits<T>::min(),
                            T(1e-20), T(1e-7), T(1e-3), T(0.5)};
     double worst = 0, bound = 0;
+    bool first = true;
     T previous = T(0);
     for (T si : s) {
         const Vec3<T> vp(std::sqrt(T(1) - si * si), T(0), si);
@@ -361,7 +364,8 @@ template <class T> Measure spotExponentUnderflow() {
         const long double oracle = std::pow(static_cast<long double>(si), 128.0L);
         const double err = double(std::abs(static_cast<long double>(f) - oracle));
         const double b = 130 * eps<T> * double(oracle) + double(std::numeric_limits<T>::min());
-        if (err - b > worst - bound) { worst = err; bound = b; }
+        // Report the sample closest to (or furthest past) its bound.
+        if (first || err - b > worst - bound) { worst = err; bound = b; first = false; }
     }
     return {worst, bound};
 }

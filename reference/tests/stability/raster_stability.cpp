@@ -42,8 +42,11 @@ long double orient(long double ax, long double ay, long double bx, long double b
 // Oracle: Σλ = 1 exactly. Error: max |Σλ − 1| over fragments, in units of its bound.
 Measure sliver() {
     double worstRatio = 0;
+    int fragments = 0;
     for (double h : {2e-4, 2e-6, 2e-8, 2e-10}) {
-        const std::array<WindowVertex, 3> v{{{0.3, 2.3, 0}, {7.8, 2.3, 0}, {7.8, 2.3 + h, 0}}};
+        // err 0.3 px (a transformed vertex's bound): the fragments within it are emitted as
+        // "maybe", which is what exercises the barycentrics of a near-zero area.
+        const std::array<WindowVertex, 3> v{{{0.3, 2.3, 0.3}, {7.8, 2.3, 0.3}, {7.8, 2.3 + h, 0.3}}};
         const long double area = 7.5L * h;
         for (const Fragment& f : fragmentsOf(v, 8, 4)) {
             const double sum = f.lambda[0] + f.lambda[1] + f.lambda[2];
@@ -52,9 +55,11 @@ Measure sliver() {
             CAPTURE(h, f.x, f.y, f.lambda[0], f.lambda[1], f.lambda[2], double(area));
             CHECK(std::isfinite(sum));
             CHECK_FALSE(f.covered);
+            ++fragments;
             worstRatio = std::max(worstRatio, std::abs(sum - 1) / bound);
         }
     }
+    CHECK(fragments > 0);
     return {worstRatio, 1.0};
 }
 
