@@ -60,6 +60,13 @@ TEST_CASE("stability.normals.zero_normal_normalize", "[stability]") {
 // digits). Bound kUnitBound. The naive v/√(v·v) fails where v·v leaves T's normal range: for
 // float below ~1e-19 (denormal or zero squares) and above ~1e19 (∞): 1e-40, 1e20, 1e30 give NaN
 // or 0; at 1e-20 the squares are denormal and lose digits. Checked where it must fail.
+//
+// GL on this stack does what the naive formula does: with GL_NORMALIZE, vertex normals of length
+// 1e-40, 1e-20 and 1e20 all come out of Mesa (llvmpipe and softpipe alike, float and rgba8) as
+// "no normal" — the pixels show the ambient term only (measured: 0.1 where the spec's unit normal
+// gives up to 1.0; Mesa normalizes as n·rsqrt(n·n) in float, and n·n flushes to 0 or overflows to
+// ∞). No Policy models that, so these scenes are kept out of scenes/hard; the zero normal, where
+// GL's ambient-only result equals the defined fallback, is there (scenes/hard/zero_normals.toml).
 template <class T> Measure scaledNormal(double length, bool naiveMustFail) {
     const Vec3<T> n(T(length), T(2 * length), T(2 * length));
     const Vec3<long double> oracle = exactUnit(wide(n));
