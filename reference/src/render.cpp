@@ -414,8 +414,10 @@ void setupBatch(Pipeline& pl, const DrawBatch& batch, int batchIndex) {
                 yMin = std::min(yMin, pr.win[c].y - v.err);
                 yMax = std::max(yMax, pr.win[c].y + v.err);
             }
-            pr.yMin = int(std::floor(yMin - 0.5)) - 1;
-            pr.yMax = int(std::ceil(yMax - 0.5)) + 1;
+            // Clamped before the conversion: yMin/yMax carry the vertices' error bounds, which
+            // can exceed int's range (raster::pixelBound).
+            pr.yMin = raster::pixelBound(std::floor(yMin - 0.5) - 1, -1, s.height);
+            pr.yMax = raster::pixelBound(std::ceil(yMax - 0.5) + 1, -1, s.height);
             pl.prims.push_back(pr);
         }
     }

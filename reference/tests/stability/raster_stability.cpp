@@ -156,7 +156,9 @@ glm::dvec2 windowOf(long double x, long double y, long double z) {
     return glm::dvec2(double((x / -z + 1) * 16), double((y / -z + 1) * 16));
 }
 
-// A vertex at z = −1e-9 (w = 1e-9) whose window y is 3e8·16 pixels away, the other two at z = −1;
+// A vertex at z = −1e-9 (w = 1e-9) whose window y is 3e8·16 pixels away (and at w = 1e-30, 5e30
+// pixels: past int and int64, so any cast of it before clipping would be undefined), the other
+// two at z = −1;
 // near plane 0.1. GL clips at the near plane first, so the huge coordinates never reach the
 // rasterizer. Oracle: the triangle clipped against z ≤ −0.1 in long double, projected, and each
 // pixel centre tested against it (centres within 1e-6 px of the outline skipped).
@@ -165,10 +167,10 @@ struct NearZeroW {
     int ambiguousFar = 0;    // pixels more than 1 px outside the outline that the reference calls ambiguous
 };
 
-NearZeroW nearZeroW() {
+NearZeroW nearZeroW(double wTiny) {
     using V = Vec3<long double>;
-    const std::vector<V> tri{{-0.5L, -0.5L, -1}, {0.5L, -0.5L, -1}, {0, 0.3L, -1e-9L}};
-    const SceneDesc s = frustumScene(0.1, 10, {{-0.5, -0.5, -1}, {0.5, -0.5, -1}, {0, 0.3, -1e-9}}, Interpolation::perspective);
+    const std::vector<V> tri{{-0.5L, -0.5L, -1}, {0.5L, -0.5L, -1}, {0, 0.3L, -static_cast<long double>(wTiny)}};
+    const SceneDesc s = frustumScene(0.1, 10, {{-0.5, -0.5, -1}, {0.5, -0.5, -1}, {0, 0.3, -wTiny}}, Interpolation::perspective);
     const RefImage img = render(s, Policy{});
     // Sutherland–Hodgman against z ≤ −0.1.
     std::vector<V> poly;
@@ -207,9 +209,14 @@ NearZeroW nearZeroW() {
 // Error: pixels whose reference colour disagrees with the oracle's coverage, plus non-finite ones;
 // bound 0.
 TEST_CASE("stability.raster.near_zero_w", "[stability]") {
-    const NearZeroW r = nearZeroW();
-    std::cout << "  near-zero w: " << r.ambiguousFar << " pixels more than 1 px outside marked ambiguous\n";
-    record("stability.raster.near_zero_w", Measure{double(r.wrong), 0.0}, std::nullopt);
+    int wrong = 0;
+    for (double w : {1e-9, 1e-30}) {
+        const NearZeroW r = nearZeroW(w);
+        std::cout << "  w = " << w << ": " << r.wrong << " wrong pixels, " << r.ambiguousFar
+                  << " pixels more than 1 px outside marked ambiguous\n";
+        wrong += r.wrong;
+    }
+    record("stability.raster.near_zero_w", Measure{double(wrong), 0.0}, std::nullopt);
 }
 
 // The same scene's tolerance: no pixel more than 1 px outside the clipped outline should be left
@@ -221,7 +228,7 @@ TEST_CASE("stability.raster.near_zero_w", "[stability]") {
 // from the parents' clip-space errors divided by its own w instead (render.cpp is not this
 // catalogue's to change; reported to its owner).
 TEST_CASE("stability.raster.near_zero_w_tolerance", "[stability][!mayfail]") {
-    const NearZeroW r = nearZeroW();
+    const NearZeroW r = nearZeroW(1e-9);
     INFO(r.ambiguousFar << " pixels more than 1 px outside the outline are ambiguous");
     CHECK(r.ambiguousFar == 0);
 }

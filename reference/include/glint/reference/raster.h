@@ -57,6 +57,16 @@ struct Fragment {
     return std::int64_t(std::nearbyint(std::ldexp(v, bits)));
 }
 
+// A pixel index bound (an already floored or ceiled v) clamped to [lo, hi] before it becomes an
+// int: a vertex's error bound can be astronomically large (a vertex the clipper creates inherits
+// its parents', ~1/w for a parent at w = 1e-30), and converting a double outside int's range is
+// undefined behaviour (on x86 it gave INT_MIN, and INT_MIN − 1 then overflowed). NaN gives lo.
+[[nodiscard]] inline int pixelBound(double v, int lo, int hi) {
+    if (!(v > double(lo))) return lo;
+    if (!(v < double(hi))) return hi;
+    return int(v);
+}
+
 // A vertex rounded to the 1/2^b grid moves by at most 2^−(b+1) on each axis: √2·2^−(b+1) in all.
 [[nodiscard]] inline double snapError(int bits) { return std::sqrt(2.0) * std::ldexp(1.0, -(bits + 1)); }
 
@@ -119,10 +129,10 @@ void triangle(const std::array<WindowVertex, 3>& v, const Grid& grid, const Wind
     const double minY = std::min({v[0].y, v[1].y, v[2].y}) - maxErr;
     const double maxY = std::max({v[0].y, v[1].y, v[2].y}) + maxErr;
     // Centres (i + 0.5) inside [min, max], one pixel of margin for the snapped positions.
-    const int x0 = std::max(0, int(std::floor(minX - 0.5)) - 1);
-    const int x1 = std::min(window.width - 1, int(std::ceil(maxX - 0.5)) + 1);
-    const int y0 = std::max(window.yBegin, int(std::floor(minY - 0.5)) - 1);
-    const int y1 = std::min(window.yEnd - 1, int(std::ceil(maxY - 0.5)) + 1);
+    const int x0 = pixelBound(std::floor(minX - 0.5) - 1, 0, window.width);
+    const int x1 = pixelBound(std::ceil(maxX - 0.5) + 1, -1, window.width - 1);
+    const int y0 = pixelBound(std::floor(minY - 0.5) - 1, window.yBegin, window.yEnd);
+    const int y1 = pixelBound(std::ceil(maxY - 0.5) + 1, window.yBegin - 1, window.yEnd - 1);
     if (x0 > x1 || y0 > y1) return;
 
     const std::int64_t half = std::int64_t(1) << (b - 1);
