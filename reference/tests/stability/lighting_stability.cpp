@@ -142,7 +142,9 @@ TEST_CASE("stability.lighting.light_at_vertex", "[stability]") {
 // in float, so the naive v/√(v·v) is 0/0; safeNormalize scales by the largest component first and
 // gets (1, 2, 2)/3. Oracle: the T-rounded P normalized in long double; n = ẑ: n ⊙ VP ≈ 2/3.
 // Bound: division by the largest component (ε/2 per component), √ and division (ε each), the
-// final product: 4ε absolute. Attenuation (1, 0, 0) stays exactly 1.
+// final product: 4ε absolute. Attenuation (1, 0, 0) stays exactly 1. Kept out of scenes/hard:
+// Mesa normalizes VP as v·rsqrt(v·v) in float (ffvertex_prog.c), the naive form, so GL's
+// VP is 0·∞ there — the same NaN as at d = 0 (not drawn on GL here; inferred from the program).
 template <class T> Measure lightNearVertex() {
     Light light = whiteDirectional(glm::dvec3(0));
     light.positionEye = glm::dvec4(1e-30, 2e-30, 2e-30, 1.0);
