@@ -1,0 +1,86 @@
+// Reports of a conformance run, built from SceneCheck (check.h) and nothing else: a static HTML
+// page (DIR/index.html plus PNG files beside it; no network, no framework, a few lines of plain
+// JS for the verdict filter, the flicker view and the data-loaded flag) and a JSON document with
+// the same data (schema: suite/report/README.md). The CLI fills ReportEntry; this file only
+// formats and writes.
+//
+// Not done here: running checks, or deciding verdicts (compare.h and check.h do).
+#pragma once
+
+#include "glint/reference/render.h"
+#include "glint/suite/check.h"
+#include "glint/suite/golden.h"
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace glint::suite {
+
+// Which side of a failed conformance check moved, judged by the reference's golden.
+enum class MovedSide {
+    notJudged,       // the scene passed, or there was nothing to judge (backend error)
+    reference,       // the reference render differs from its golden beyond kGoldenUlps
+    gl,              // the reference still equals its golden: GL's output changed
+    noGolden,        // no usable golden (missing or inconsistent): cannot say
+};
+[[nodiscard]] const char* toString(MovedSide s);
+
+struct GoldenJudgement {
+    MovedSide side = MovedSide::notJudged;
+    GoldenDiff diff;          // reference against golden (reference, gl)
+    std::string detail;       // one sentence for the report
+};
+
+// The coverage-class mask's colours (RefImage::coverage), also the HTML legend's.
+inline constexpr glm::vec4 kMaskBackground{0.0f, 0.0f, 0.0f, 1.0f};
+inline constexpr glm::vec4 kMaskInterior{0.25f, 0.45f, 0.85f, 1.0f};
+inline constexpr glm::vec4 kMaskAmbiguous{1.0f, 0.75f, 0.0f, 1.0f};
+[[nodiscard]] Image coverageMask(const RefImage& ref);
+
+struct ReportImages {  // file names relative to the report directory; empty when not written
+    std::string reference, gl, difference, mask;
+};
+
+struct ReportEntry {
+    std::string scenePath, sceneKey, description, sceneText;
+    std::string backend, framebuffer;  // framebuffer as checked ("float" | "rgba8")
+    Outcome outcome = Outcome::fail;
+    CompareResult result;
+    PixelTolerance tolerance;
+    std::string policy;                // the conformant policy's name
+    std::optional<CompareResult> deviationResult;
+    std::string deviationPolicy, deviationReason, deviationSource;  // empty without an expectation
+    std::string error;                 // backendError only
+    std::string renderer, glVersion;
+    int subpixelBits = 0;
+    double referenceMs = 0, glMs = 0;
+    std::string command;               // a shell command that reproduces this one check
+    GoldenJudgement golden;
+    ReportImages images;
+};
+
+struct Report {
+    std::string glintVersion = GLINT_VERSION;
+    std::string glStack;      // what glint was built against (--version's second line)
+    std::string invocation;   // the command line of the run
+    std::string started;      // UTC, ISO 8601
+    double totalMs = 0;
+    std::vector<ReportEntry> entries;
+};
+
+// Fills entry.images: writes <dir>/images/<key with '/' → '.'>.{ref,gl,diff,mask}.png (diff only
+// when the sizes agree; nothing for a backend error). The heat map is heatmap() at τ.
+void writeReportImages(const std::filesystem::path& dir, const SceneCheck& check, ReportEntry& entry);
+
+[[nodiscard]] std::string reportJson(const Report& report);
+[[nodiscard]] std::string reportHtml(const Report& report);
+// DIR/index.html, written atomically; the images must already be there (writeReportImages).
+void writeHtmlReport(const std::filesystem::path& dir, const Report& report);
+void writeJsonReport(const std::filesystem::path& file, const Report& report);
+
+// The JSON document's schema version ("schema" key); bump on incompatible changes.
+inline constexpr int kReportSchemaVersion = 1;
+
+}  // namespace glint::suite

@@ -1,0 +1,209 @@
+#include "json.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+#include <unistd.h>
+
+namespace glint::suite {
+namespace fs = std::filesystem;
+
+std::string jsonEscape(std::string_view s) {
+    std::string out;
+    out.reserve(s.size() + 2);
+    for (const char ch : s) {
+        const auto c = static_cast<unsigned char>(ch);
+        switch (c) {
+            case '"': out += "\\\""; break;
+            case '\\': out += "\\\\"; break;
+            case '\n': out += "\\n"; break;
+            case '\r': out += "\\r"; break;
+            case '\t': out += "\\t"; break;
+            default:
+                if (c < 0x20) out += fmt::format("\\u{:04x}", unsigned(c));
+                else out += ch;
+        }
+    }
+    return out;
+}
+
+void JsonWriter::separate() {
+    if (afterKey_) {
+        afterKey_ = false;
+        return;
+    }
+    if (!first_) out_ += ',';
+    if (!stack_.empty()) {
+        out_ += '\n';
+        out_.append(2 * stack_.size(), ' ');
+    }
+    first_ = false;
+}
+
+JsonWriter& JsonWriter::beginObject() {
+    separate();
+    out_ += '{';
+    stack_ += '{';
+    first_ = true;
+    return *this;
+}
+JsonWriter& JsonWriter::endObject() {
+    stack_.pop_back();
+    if (!first_) {
+        out_ += '\n';
+        out_.append(2 * stack_.size(), ' ');
+    }
+    out_ += '}';
+    first_ = false;
+    return *this;
+}
+JsonWriter& JsonWriter::beginArray() {
+    separate();
+    out_ += '[';
+    stack_ += '[';
+    first_ = true;
+    return *this;
+}
+JsonWriter& JsonWriter::endArray() {
+    stack_.pop_back();
+    if (!first_) {
+        out_ += '\n';
+        out_.append(2 * stack_.size(), ' ');
+    }
+    out_ += ']';
+    first_ = false;
+    return *this;
+}
+JsonWriter& JsonWriter::key(std::string_view k) {
+    separate();
+    out_ += '"' + jsonEscape(k) + "\": ";
+    afterKey_ = true;
+    return *this;
+}
+JsonWriter& JsonWriter::value(std::string_view s) {
+    separate();
+    out_ += '"' + jsonEscape(s) + '"';
+    return *this;
+}
+JsonWriter& JsonWriter::value(double d) {
+    separate();
+    out_ += std::isfinite(d) ? fmt::format("{:.9g}", d) : "null";
+    return *this;
+}
+JsonWriter& JsonWriter::value(int i) { return value(static_cast<long long>(i)); }
+JsonWriter& JsonWriter::value(std::size_t i) { return value(static_cast<long long>(i)); }
+JsonWriter& JsonWriter::value(long long i) {
+    separate();
+    out_ += fmt::format("{}", i);
+    return *this;
+}
+JsonWriter& JsonWriter::value(bool b) {
+    separate();
+    out_ += b ? "true" : "false";
+    return *this;
+}
+JsonWriter& JsonWriter::null() {
+    separate();
+    out_ += "null";
+    return *this;
+}
+
+namespace {
+
+struct Cursor {
+    std::string_view s;
+    std::size_t i = 0;
+    [[noreturn]] void fail(const char* what) const { throw std::runtime_error(fmt::format("JSON offset {}: expected {}", i, what)); }
+    void ws() {
+        while (i < s.size() && (s[i] == ' ' || s[i] == '\n' || s[i] == '\r' || s[i] == '\t')) ++i;
+    }
+    bool eat(char c) {
+        ws();
+        if (i < s.size() && s[i] == c) {
+            ++i;
+            return true;
+        }
+        return false;
+    }
+    std::string string() {
+        if (!eat('"')) fail("a string");
+        std::string out;
+        while (i < s.size() && s[i] != '"') {
+            char c = s[i++];
+            if (c == '\\') {
+                if (i >= s.size()) fail("an escape");
+                const char e = s[i++];
+                switch (e) {
+                    case 'n': c = '\n'; break;
+                    case 'r': c = '\r'; break;
+                    case 't': c = '\t'; break;
+                    case 'u': {
+                        if (i + 4 > s.size()) fail("4 hex digits");
+                        const unsigned long v = std::stoul(std::string(s.substr(i, 4)), nullptr, 16);
+                        i += 4;
+                        if (v > 0x7f) fail("an ASCII \\u escape");
+                        c = static_cast<char>(v);
+                        break;
+                    }
+                    default: c = e;
+                }
+            }
+            out += c;
+        }
+        if (i >= s.size()) fail("a closing quote");
+        ++i;
+        return out;
+    }
+};
+
+}  // namespace
+
+std::map<std::string, JsonScalar> parseFlatJsonObject(std::string_view text) {
+    Cursor c{text};
+    std::map<std::string, JsonScalar> out;
+    if (!c.eat('{')) c.fail("'{'");
+    if (!c.eat('}')) {
+        do {
+            const std::string k = c.string();
+            if (!c.eat(':')) c.fail("':'");
+            c.ws();
+            JsonScalar v;
+            if (c.i < text.size() && text[c.i] == '"') {
+                v.isString = true;
+                v.text = c.string();
+            } else {
+                const std::size_t begin = c.i;
+                while (c.i < text.size() && std::string_view("+-.0123456789eEtruefalsn").find(text[c.i]) != std::string_view::npos) ++c.i;
+                if (c.i == begin) c.fail("a string, number, true, false or null");
+                v.text = std::string(text.substr(begin, c.i - begin));
+            }
+            out[k] = v;
+        } while (c.eat(','));
+        if (!c.eat('}')) c.fail("',' or '}'");
+    }
+    c.ws();
+    if (c.i != text.size()) c.fail("the end of the document");
+    return out;
+}
+
+void writeFileAtomically(const fs::path& file, std::string_view text) {
+    const fs::path tmp = file.parent_path() / fmt::format(".{}.tmp{}{}", file.stem().string(), getpid(), file.extension().string());
+    std::FILE* f = std::fopen(tmp.c_str(), "wb");
+    if (!f) throw std::runtime_error(fmt::format("{}: cannot create {}", file.string(), tmp.string()));
+    const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size();
+    if (std::fclose(f) != 0 || !ok) {
+        std::error_code ec;
+        fs::remove(tmp, ec);
+        throw std::runtime_error(fmt::format("{}: write failed", file.string()));
+    }
+    std::error_code ec;
+    fs::rename(tmp, file, ec);
+    if (ec) {
+        fs::remove(tmp, ec);
+        throw std::runtime_error(fmt::format("{}: cannot rename into place: {}", file.string(), ec.message()));
+    }
+}
+
+}  // namespace glint::suite

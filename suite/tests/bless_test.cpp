@@ -1,0 +1,147 @@
+// Fault test (issue 8): `glint bless --overwrite` killed with SIGKILL at several instants leaves
+// every golden whole — each image and each sidecar is the old one or the new one, never a part,
+// and never the old image with the new sidecar (the image is renamed into place first) — and the
+// next complete run repairs any new-image/old-sidecar pair and removes the stale temporaries.
+// Hidden from the unit run ([.]); ctest label `golden`.
+#include "glint/suite/golden.h"
+
+#include "glint/suite/image_io.h"
+
+#include <catch2/catch.hpp>
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <csignal>
+#include <cstdlib>
+#include <fcntl.h>
+#include <fstream>
+#include <map>
+#include <regex>
+#include <sys/wait.h>
+#include <thread>
+#include <unistd.h>
+
+namespace fs = std::filesystem;
+namespace gs = glint::suite;
+
+namespace {
+
+pid_t spawnBless(const std::string& cli, const fs::path& scenes, const fs::path& golden) {
+    const pid_t pid = fork();
+    if (pid == 0) {
+        const int devnull = open("/dev/null", O_WRONLY);
+        dup2(devnull, STDOUT_FILENO);
+        dup2(devnull, STDERR_FILENO);
+        const std::string s = scenes.string(), g = golden.string();
+        execl(cli.c_str(), cli.c_str(), "bless", s.c_str(), "--overwrite", "--golden-dir", g.c_str(), "--threads", "1",
+              static_cast<char*>(nullptr));
+        _exit(127);
+    }
+    return pid;
+}
+
+int waitFor(pid_t pid) {
+    int st = 0;
+    waitpid(pid, &st, 0);
+    return st;
+}
+
+std::vector<std::string> keysOf(const fs::path& scenes) {
+    std::vector<std::string> keys;
+    for (const auto& e : fs::recursive_directory_iterator(scenes))
+        if (e.path().extension() == ".toml") keys.push_back(gs::sceneKey(e.path().string()));
+    std::sort(keys.begin(), keys.end());
+    return keys;
+}
+
+std::vector<fs::path> temporaries(const fs::path& dir) {
+    static const std::regex re(R"(^\..+\.tmp[0-9]+\.(exr|json)$)");
+    std::vector<fs::path> out;
+    for (const auto& e : fs::recursive_directory_iterator(dir))
+        if (std::regex_match(e.path().filename().string(), re)) out.push_back(e.path());
+    return out;
+}
+
+// The old state: every golden replaced by a tinted image (+0.25 red), with a matching sidecar.
+void writeOld(const fs::path& golden, const std::map<std::string, glint::Image>& oldImages) {
+    for (const auto& [key, img] : oldImages) gs::writeGolden(golden, key, img, "old");
+}
+
+}  // namespace
+
+TEST_CASE("golden.bless.sigkill_leaves_every_golden_old_or_new", "[.][golden][fault]") {
+    const char* cliEnv = std::getenv("GLINT_CLI");
+    REQUIRE(cliEnv != nullptr);  // set by the ctest entry (golden/CMakeLists.txt)
+    const std::string cli = cliEnv;
+    const fs::path root = fs::temp_directory_path() / fmt::format("glint-bless-kill-{}", getpid());
+    fs::remove_all(root);
+    const fs::path scenes = root / "scenes", golden = root / "golden";
+    fs::copy(fs::path(GLINT_SOURCE_DIR) / "scenes", scenes, fs::copy_options::recursive);
+    const std::vector<std::string> keys = keysOf(scenes);
+    REQUIRE(keys.size() >= 20);
+
+    // The new state: a complete bless.
+    REQUIRE(WEXITSTATUS(waitFor(spawnBless(cli, scenes, golden))) == 0);
+    std::map<std::string, std::string> newHash, oldHash;
+    std::map<std::string, glint::Image> oldImages;
+    for (const std::string& k : keys) {
+        const gs::GoldenLookup g = gs::readGolden(golden, k);
+        REQUIRE(g.state == gs::GoldenState::present);
+        newHash[k] = g.golden->meta.hash;
+        glint::Image tinted = g.golden->image;
+        for (glm::vec4& p : tinted.pixels) p.r += 0.25f;
+        oldHash[k] = gs::hashHex(gs::goldenHash(tinted));
+        REQUIRE(oldHash[k] != newHash[k]);
+        oldImages[k] = std::move(tinted);
+    }
+
+    // A full --overwrite run takes about 3 s here (--threads 1): kill it from early to late.
+    int interruptedMidway = 0;
+    pid_t deadPid = 0;
+    for (const int ms : {30, 150, 400, 800, 1300, 2000}) {
+        writeOld(golden, oldImages);
+        const pid_t pid = spawnBless(cli, scenes, golden);
+        std::this_thread::sleep_for(std::chrono::milliseconds(ms));
+        kill(pid, SIGKILL);
+        waitFor(pid);
+        deadPid = pid;
+        int imagesNew = 0;
+        for (const std::string& k : keys) {
+            CAPTURE(ms, k);
+            glint::Image img;
+            REQUIRE_NOTHROW(img = gs::readImage(gs::goldenImagePath(golden, k).string()));  // whole, never truncated
+            const std::string imgHash = gs::hashHex(gs::goldenHash(img));
+            gs::GoldenMeta meta;
+            REQUIRE_NOTHROW(meta = gs::readGoldenMeta(gs::goldenMetaPath(golden, k)));
+            const bool imgOld = imgHash == oldHash[k], imgNew = imgHash == newHash[k];
+            const bool metaOld = meta.hash == oldHash[k], metaNew = meta.hash == newHash[k];
+            CHECK((imgOld || imgNew));
+            CHECK((metaOld || metaNew));
+            CHECK_FALSE((imgOld && metaNew));  // the sidecar never runs ahead of its image
+            imagesNew += imgNew ? 1 : 0;
+        }
+        UNSCOPED_INFO("killed after " << ms << " ms: " << imagesNew << " of " << keys.size() << " images new");
+        if (imagesNew > 0 && imagesNew < int(keys.size())) ++interruptedMidway;
+    }
+    // The kills must have landed inside the run, or the checks above proved nothing.
+    CHECK(interruptedMidway >= 2);
+
+    // A temporary of a writer that is gone, planted so the cleanup is exercised even if no kill
+    // happened to land between a temporary's creation and its rename.
+    const fs::path planted = golden / "lighting" / fmt::format(".diffuse.tmp{}.exr", deadPid);
+    { std::ofstream(planted) << "half an image"; }
+
+    // The next complete run: every golden new and consistent, and no temporaries left.
+    REQUIRE(WEXITSTATUS(waitFor(spawnBless(cli, scenes, golden))) == 0);
+    for (const std::string& k : keys) {
+        CAPTURE(k);
+        const gs::GoldenLookup g = gs::readGolden(golden, k);
+        INFO(g.problem);
+        REQUIRE(g.state == gs::GoldenState::present);
+        CHECK(g.golden->meta.hash == newHash[k]);
+    }
+    CHECK(temporaries(golden).empty());
+    CHECK_FALSE(fs::exists(planted));
+    fs::remove_all(root);
+}

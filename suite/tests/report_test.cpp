@@ -1,0 +1,167 @@
+// Reports: the HTML and JSON writers on a hand-made entry ([unit]), and the whole path in a real
+// browser ([report], hidden from the unit run; ctest label `report`): glint check --report on three
+// scenes, one of them failing through --perturb-gl (a +2/255 red tint of its GL image), opened in
+// headless Chromium, which must load every image and take a screenshot.
+#include "glint/suite/report.h"
+
+#include <catch2/catch.hpp>
+
+#include <fmt/format.h>
+
+#include <array>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <sys/wait.h>
+#include <unistd.h>
+
+namespace fs = std::filesystem;
+namespace gs = glint::suite;
+
+namespace {
+
+struct Run {
+    int status = -1;
+    std::string output;
+};
+
+Run run(const std::string& command) {
+    Run r;
+    std::FILE* p = popen((command + " 2>&1").c_str(), "r");
+    REQUIRE(p);
+    std::array<char, 4096> buf{};
+    std::size_t n = 0;
+    while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) r.output.append(buf.data(), n);
+    const int st = pclose(p);
+    r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+    return r;
+}
+
+std::string slurp(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+}
+
+std::size_t count(const std::string& s, const std::string& what) {
+    std::size_t n = 0;
+    for (std::size_t i = s.find(what); i != std::string::npos; i = s.find(what, i + 1)) ++n;
+    return n;
+}
+
+gs::ReportEntry handMadeEntry() {
+    gs::ReportEntry e;
+    e.scenePath = "scenes/x/y.toml";
+    e.sceneKey = "x/y";
+    e.description = "a <script>x</script> & \"c\"";
+    e.sceneText = "description = \"a <b>\"\n";
+    e.backend = "osmesa";
+    e.framebuffer = "float";
+    e.outcome = gs::Outcome::fail;
+    e.result.verdict = gs::Verdict::fail;
+    e.result.maxError = 0.5f;
+    e.result.tolerance = 1e-4f;
+    e.result.pixels.ambiguous = 3;
+    e.tolerance.abs = 1e-4f;
+    e.tolerance.reason = "because\nof \"this\"";
+    e.command = "glint check scenes/x/y.toml --backend osmesa --framebuffer float";
+    e.golden.side = gs::MovedSide::gl;
+    return e;
+}
+
+}  // namespace
+
+TEST_CASE("suite.report.html_escapes_scene_text_and_links_each_scene", "[unit]") {
+    gs::Report r;
+    r.entries.push_back(handMadeEntry());
+    const std::string h = gs::reportHtml(r);
+    CHECK(h.find("<script>x") == std::string::npos);  // only ever as text
+    CHECK(h.find("a &lt;script&gt;x&lt;/script&gt; &amp; &quot;c&quot;") != std::string::npos);
+    CHECK(h.find("description = &quot;a &lt;b&gt;&quot;") != std::string::npos);
+    CHECK(h.find("href=\"#x.y.osmesa.float\"") != std::string::npos);
+    CHECK(h.find("id=\"x.y.osmesa.float\"") != std::string::npos);
+    CHECK(h.find("GL moved") != std::string::npos);
+    CHECK(h.find("http") == std::string::npos);  // nothing from the network
+}
+
+TEST_CASE("suite.report.json_escapes_and_carries_the_verdict", "[unit]") {
+    gs::Report r;
+    r.entries.push_back(handMadeEntry());
+    const std::string j = gs::reportJson(r);
+    CHECK(j.find("\"schema\": 1") != std::string::npos);
+    CHECK(j.find("\"outcome\": \"FAIL\"") != std::string::npos);
+    CHECK(j.find("\"success\": false") != std::string::npos);
+    CHECK(j.find("\"reason\": \"because\\nof \\\"this\\\"\"") != std::string::npos);
+    CHECK(j.find("\"side\": \"GL moved\"") != std::string::npos);
+    CHECK(j.find("\"ambiguous\": 3") != std::string::npos);
+}
+
+TEST_CASE("suite.report.coverage_mask_uses_three_colours", "[unit]") {
+    glint::RefImage ref;
+    ref.color = glint::Image{3, 1, std::vector<glm::vec4>(3, glm::vec4(0.5f))};
+    ref.coverage = {glint::Coverage::background, glint::Coverage::interior, glint::Coverage::ambiguous};
+    const glint::Image m = gs::coverageMask(ref);
+    CHECK(m.at(0, 0) == gs::kMaskBackground);
+    CHECK(m.at(1, 0) == gs::kMaskInterior);
+    CHECK(m.at(2, 0) == gs::kMaskAmbiguous);
+}
+
+TEST_CASE("report.html.chromium_loads_every_image_of_a_failing_run", "[.][report]") {
+    const char* cli = std::getenv("GLINT_CLI");
+    REQUIRE(cli != nullptr);  // set by the ctest entry (golden/CMakeLists.txt)
+    const std::string chromium = "/usr/bin/chromium";
+    INFO("headless Chromium is required: apt-get install chromium (tools/run test installs it)");
+    REQUIRE(fs::exists(chromium));
+
+    const fs::path dir = fs::temp_directory_path() / "glint-report-test";
+    fs::remove_all(dir);
+    const std::string scenes = std::string(GLINT_SOURCE_DIR) + "/scenes";
+    const Run check = run(fmt::format("{1} check {0}/lighting/diffuse.toml {0}/spot/cutoff_90.toml {0}/shading/flat_quads_last.toml "
+                                      "--report {2} --json {2}/report.json --perturb-gl lighting/diffuse",
+                                      scenes, cli, dir.string()));
+    INFO(check.output);
+    CHECK(check.status == 1);  // the perturbed scene fails the run
+    // The failure line names the report page (with the scene's anchor) and the worst pixel.
+    CHECK(std::regex_search(check.output, std::regex("FAIL .*lighting/diffuse\\.toml.*worst \\([0-9]+, [0-9]+\\)  report " +
+                                                     (dir / "index.html").string() + "#lighting\\.diffuse\\.osmesa\\.float")));
+    CHECK(check.output.find("which side moved: GL moved") != std::string::npos);
+    CHECK(count(check.output, "PASS ") + count(check.output, "XFAIL-verified ") == 2);
+
+    const std::string json = slurp(dir / "report.json");
+    CHECK(count(json, "\"outcome\": \"FAIL\"") == 1);
+    CHECK(json.find("\"side\": \"GL moved\"") != std::string::npos);
+
+    const std::string index = slurp(dir / "index.html");
+    const std::size_t images = count(index, "<img ");
+    CHECK(images == 3 * 6);  // per scene: reference, GL, difference, legend, flicker, mask
+
+    const std::string flags = fmt::format("--headless --no-sandbox --disable-gpu --disable-quic --no-first-run "
+                                          "--disable-background-networking --disable-component-update --disable-sync "
+                                          "--virtual-time-budget=5000 --user-data-dir={}", (dir / "profile").string());
+    const std::string url = "file://" + (dir / "index.html").string();
+    const Run dom = run(fmt::format("timeout 120 {} {} --dump-dom {}", chromium, flags, url));
+    const std::smatch m = [&] {
+        std::smatch s;
+        std::regex_search(dom.output, s, std::regex("<body[^>]*data-loaded=\"([^\"]*)\""));
+        return s;
+    }();
+    INFO(dom.output.substr(0, 2000));
+    REQUIRE(dom.status == 0);
+    REQUIRE(m.size() == 2);
+    CHECK(m[1].str() == std::to_string(images));  // every <img> decoded (naturalWidth > 0)
+
+    fs::remove_all(dir / "profile");
+    const fs::path shot = dir / "screenshot.png";
+    const Run ss = run(fmt::format("timeout 120 {} {} --window-size=1400,1800 --screenshot={} {}", chromium, flags, shot.string(), url));
+    INFO(ss.output);
+    REQUIRE(ss.status == 0);
+    const std::string png = slurp(shot);
+    REQUIRE(png.size() > 10000);
+    CHECK(png.compare(0, 8, "\x89PNG\r\n\x1a\n") == 0);
+    // Kept for a person to look at; removed at the next run of this test.
+    fs::remove_all(dir / "profile");
+    UNSCOPED_INFO("screenshot: " << shot.string());
+}
