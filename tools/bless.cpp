@@ -12,6 +12,7 @@
 
 #include <fmt/format.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <memory>
 #include <unistd.h>
@@ -115,6 +116,7 @@ int runBless(const BlessArgs& args) {
         if (write && !args.dryRun) suite::writeGolden(dir, key, image, policy.name);
         progress.clear();
         fmt::print("{}\n", line);
+        std::fflush(stdout);  // each line as its scene is done, also into a pipe or a CI log
     }
     progress.clear();
     fmt::print("{} new, {} unchanged, {} changed{}, {} kept changed, {} repaired, {} input errors ({} scenes, {})\n", added,

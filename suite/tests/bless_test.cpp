@@ -27,18 +27,34 @@ namespace gs = glint::suite;
 
 namespace {
 
-pid_t spawnBless(const std::string& cli, const fs::path& scenes, const fs::path& golden) {
+// Starts `glint bless --overwrite`; with `lines`, its stdout is a pipe returned there (bless
+// flushes a line per scene, after that scene's files are in place), else /dev/null.
+pid_t spawnBless(const std::string& cli, const fs::path& scenes, const fs::path& golden, int* lines = nullptr) {
+    int fds[2] = {-1, -1};
+    if (lines && pipe(fds) != 0) return -1;
     const pid_t pid = fork();
     if (pid == 0) {
         const int devnull = open("/dev/null", O_WRONLY);
-        dup2(devnull, STDOUT_FILENO);
+        dup2(lines ? fds[1] : devnull, STDOUT_FILENO);
         dup2(devnull, STDERR_FILENO);
+        if (lines) close(fds[0]);
         const std::string s = scenes.string(), g = golden.string();
         execl(cli.c_str(), cli.c_str(), "bless", s.c_str(), "--overwrite", "--golden-dir", g.c_str(), "--threads", "1",
               static_cast<char*>(nullptr));
         _exit(127);
     }
+    if (lines) {
+        close(fds[1]);
+        *lines = fds[0];
+    }
     return pid;
+}
+
+// Blocks until `n` newline characters have been read from fd (or it closes).
+void readLines(int fd, int n) {
+    char c = 0;
+    while (n > 0 && read(fd, &c, 1) == 1)
+        if (c == '\n') --n;
 }
 
 int waitFor(pid_t pid) {
@@ -77,6 +93,7 @@ TEST_CASE("golden.bless.sigkill_leaves_every_golden_old_or_new", "[.][golden][fa
     const fs::path root = fs::temp_directory_path() / fmt::format("glint-bless-kill-{}", getpid());
     fs::remove_all(root);
     const fs::path scenes = root / "scenes", golden = root / "golden";
+    fs::create_directories(root);
     fs::copy(fs::path(GLINT_SOURCE_DIR) / "scenes", scenes, fs::copy_options::recursive);
     const std::vector<std::string> keys = keysOf(scenes);
     REQUIRE(keys.size() >= 20);
@@ -96,19 +113,26 @@ TEST_CASE("golden.bless.sigkill_leaves_every_golden_old_or_new", "[.][golden][fa
         oldImages[k] = std::move(tinted);
     }
 
-    // A full --overwrite run takes about 3 s here (--threads 1): kill it from early to late.
+    // Kill points: after the N-th scene line (its files are in place), then a little later, so the
+    // signal lands anywhere in the next scene's render or in one of its two writes.
     int interruptedMidway = 0;
     pid_t deadPid = 0;
-    for (const int ms : {30, 150, 400, 800, 1300, 2000}) {
+    const int n = int(keys.size());
+    for (const auto& [afterLines, delayUs] : {std::pair{0, 0}, {1, 0}, {3, 300}, {n / 8, 1000}, {n / 3, 100}, {n / 2, 2000},
+                                             {3 * n / 4, 500}, {n - 1, 0}}) {
         writeOld(golden, oldImages);
-        const pid_t pid = spawnBless(cli, scenes, golden);
-        std::this_thread::sleep_for(std::chrono::milliseconds(ms));
+        int out = -1;
+        const pid_t pid = spawnBless(cli, scenes, golden, &out);
+        REQUIRE(pid > 0);
+        readLines(out, afterLines);
+        std::this_thread::sleep_for(std::chrono::microseconds(delayUs));
         kill(pid, SIGKILL);
         waitFor(pid);
+        close(out);
         deadPid = pid;
         int imagesNew = 0;
         for (const std::string& k : keys) {
-            CAPTURE(ms, k);
+            CAPTURE(afterLines, delayUs, k);
             glint::Image img;
             REQUIRE_NOTHROW(img = gs::readImage(gs::goldenImagePath(golden, k).string()));  // whole, never truncated
             const std::string imgHash = gs::hashHex(gs::goldenHash(img));
@@ -121,11 +145,12 @@ TEST_CASE("golden.bless.sigkill_leaves_every_golden_old_or_new", "[.][golden][fa
             CHECK_FALSE((imgOld && metaNew));  // the sidecar never runs ahead of its image
             imagesNew += imgNew ? 1 : 0;
         }
-        UNSCOPED_INFO("killed after " << ms << " ms: " << imagesNew << " of " << keys.size() << " images new");
-        if (imagesNew > 0 && imagesNew < int(keys.size())) ++interruptedMidway;
+        UNSCOPED_INFO("killed after " << afterLines << " lines + " << delayUs << " us: " << imagesNew << " of " << n << " images new");
+        CHECK(imagesNew >= afterLines);  // every scene it reported is in place
+        if (imagesNew > 0 && imagesNew < n) ++interruptedMidway;
     }
     // The kills must have landed inside the run, or the checks above proved nothing.
-    CHECK(interruptedMidway >= 2);
+    CHECK(interruptedMidway >= 5);
 
     // A temporary of a writer that is gone, planted so the cleanup is exercised even if no kill
     // happened to land between a temporary's creation and its rename.
