@@ -151,7 +151,7 @@ int runGolden(const GoldenArgs& args) {
         const std::string key = suite::sceneKey(path);
         const suite::GoldenLookup g = suite::readGolden(args.goldenDir, key);
         if (g.state != suite::GoldenState::present) {
-            fmt::print("{:<11} {}: {}\n    create it with: {}\n", "FAIL", key, g.problem, blessCommand(path, args.goldenDir, g.state == suite::GoldenState::inconsistent));
+            fmt::print("{:<11} {}: {}\n    {}: {}\n", "FAIL", key, g.problem, g.state == suite::GoldenState::missing ? "create it with" : "rewrite it with", blessCommand(path, args.goldenDir, false));
             ++failures;
             continue;
         }
