@@ -2,6 +2,8 @@
 
 #include "glint/reference/geometry.h"
 
+#include <fmt/format.h>
+
 #include <chrono>
 
 namespace glint::suite {
@@ -45,6 +47,12 @@ SceneCheck checkScene(const SceneDesc& scene, Backend& backend, const Policy& im
     } catch (const BackendError& e) {
         c.outcome = Outcome::backendError;
         c.error = e.what();
+        return c;
+    } catch (const BackendUnavailable& e) {
+        // The backend was created, so it worked once: losing it mid-run (a context refused for
+        // this scene) is this scene's failure, and the run goes on with the next one.
+        c.outcome = Outcome::backendError;
+        c.error = fmt::format("backend unavailable: {}", e.what());
         return c;
     }
     c.result = compare(c.reference, c.gl.color, c.tolerance);

@@ -38,6 +38,14 @@
 namespace glint::suite {
 namespace {
 
+// Test hook (backend.h): GLINT_TEST_INJECT_GL_ERROR=<substring> makes every scene whose path
+// contains the substring raise GL_INVALID_ENUM, so that a whole `glint check` run with one failing
+// scene can be driven from the command line. Unset or empty: no effect.
+bool injectionRequested(const std::string& scenePath) {
+    const char* needle = std::getenv("GLINT_TEST_INJECT_GL_ERROR");
+    return needle && *needle && scenePath.find(needle) != std::string::npos;
+}
+
 // Gallium creates its screen (and so picks the driver) once per process, at the first context.
 std::mutex gDriverMutex;
 std::string gProcessDriver;  // empty until the first context exists
@@ -355,7 +363,8 @@ public:
         checkGl("state reset");
 
         setState(scene, expanded);
-        if (options_.injectInvalidEnum) glEnable(0x7FFF);  // not an enum value: GL_INVALID_ENUM
+        if (options_.injectInvalidEnum || injectionRequested(scene.path))
+            glEnable(0x7FFF);  // not an enum value: GL_INVALID_ENUM
         checkGl("state setup (viewport, clear, enables, projection, light model, lights, colour material)");
 
         for (std::size_t b = 0; b < expanded.batches.size(); ++b) {

@@ -344,8 +344,16 @@ SceneDesc Parser::scene(const toml::table& root) {
     if (const auto* n = top["size"]) {
         const toml::array& a = array(*n, "size", "an array of 2 integers [width, height]");
         if (a.size() != 2) expected(*n, "size", "an array of 2 integers [width, height]");
-        s.width = integerIn(a[0], "size[0]", 1, kMaxFramebufferSide);
-        s.height = integerIn(a[1], "size[1]", 1, kMaxFramebufferSide);
+        // The side limit is the loader's, not GL's: say so, so that 100000 is not read as a GL bound.
+        const auto side = [&](const toml::node& v, const std::string& key) {
+            const std::int64_t i = integer(v, key);
+            if (i < 1 || i > kMaxFramebufferSide)
+                fail(v, key, fmt::format("expected a side of 1 to {} pixels (the loader's framebuffer limit), got {}",
+                                         kMaxFramebufferSide, i));
+            return int(i);
+        };
+        s.width = side(a[0], "size[0]");
+        s.height = side(a[1], "size[1]");
         const std::int64_t pixels = std::int64_t(s.width) * s.height;
         if (pixels > kMaxFramebufferPixels)
             fail(*n, "size",

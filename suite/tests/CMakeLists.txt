@@ -6,3 +6,6 @@ catch_discover_tests(glint_suite_tests PROPERTIES LABELS unit)
 # Hidden from the all-tests run: gallium picks one driver per process, and the tests above
 # create llvmpipe contexts. Each ctest entry is a process of its own.
 catch_discover_tests(glint_suite_tests TEST_SPEC "[softpipe]" PROPERTIES LABELS unit)
+# The CLI tests (cli_errors, determinism, backend_fault) run the built `glint` as a child process.
+target_compile_definitions(glint_suite_tests PRIVATE GLINT_CLI="$<TARGET_FILE:glint>")
+add_dependencies(glint_suite_tests glint)

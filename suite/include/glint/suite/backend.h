@@ -55,6 +55,10 @@ struct BackendOptions {
     // Test hook: once the scene's state is set, issue glEnable with a value that is no GL enum,
     // so that the GL_INVALID_ENUM path (BackendError) can be exercised on a working context.
     bool injectInvalidEnum = false;
+    // The same from outside the process, per scene (osmesa backends): when the environment
+    // variable GLINT_TEST_INJECT_GL_ERROR is set to a non-empty string, every scene whose
+    // SceneDesc::path contains it gets the invalid glEnable. A test hook, for `glint check` runs
+    // in which one scene must fail with a GL error; never set it otherwise.
 };
 
 // "osmesa" or "osmesa-softpipe". The driver is chosen with GALLIUM_DRIVER before the process's
