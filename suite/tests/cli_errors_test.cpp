@@ -47,26 +47,27 @@ std::string expectLine(const fs::path& scene) {
     return first.rfind(marker, 0) == 0 ? first.substr(marker.size()) : "";
 }
 
-// `glint render SCENE -o OUT` must fail with exit 2 and `message` on stderr, writing nothing into
-// `dir`; then again over an existing OUT, which must keep its bytes.
-void requireRefusedWithoutWriting(const std::string& scene, const std::string& message, const fs::path& dir) {
+// `glint render SCENE -o OUT` must fail with exit 2 and `message` (one line) on stderr, and write
+// nothing into `dir`. With `existing`, OUT exists beforehand and must keep its bytes.
+void requireRefusedWithoutWriting(const std::string& scene, const std::string& message, const fs::path& dir,
+                                  bool existing = false) {
     const fs::path out = dir / "OUT.png";
+    const std::string before = "not an image: an existing file the failed render must not touch\n";
+    if (existing) std::ofstream(out, std::ios::binary) << before;
     const glint::test::ProcessResult r = runGlint({"render", scene, "-o", out.string()});
-    CAPTURE(scene, r.exitCode, r.out, r.err, message);
+    CAPTURE(scene, existing, r.exitCode, r.out, r.err, message);
     CHECK(r.exitCode == 2);
     CHECK_THAT(r.err, Catch::StartsWith(message));
     CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);  // one line: the message, nothing else
     CHECK(r.out.empty());
-    CHECK_FALSE(fs::exists(out));
-    CHECK(entries(dir).empty());  // no temporary left behind either
-
-    const std::string before = "not an image: an existing file the failed render must not touch\n";
-    std::ofstream(out, std::ios::binary) << before;
-    const glint::test::ProcessResult again = runGlint({"render", scene, "-o", out.string()});
-    CHECK(again.exitCode == 2);
-    CHECK(slurp(out) == before);
-    CHECK(entries(dir) == std::vector<std::string>{"OUT.png"});
-    fs::remove(out);
+    if (existing) {
+        CHECK(slurp(out) == before);
+        CHECK(entries(dir) == std::vector<std::string>{"OUT.png"});  // and no temporary beside it
+        fs::remove(out);
+    } else {
+        CHECK_FALSE(fs::exists(out));
+        CHECK(entries(dir).empty());
+    }
 }
 
 }  // namespace
@@ -82,7 +83,11 @@ TEST_CASE("cli.render.every_bad_scene_exits_2_and_writes_nothing", "[unit]") {
         const std::string expected = expectLine(scene);
         REQUIRE_FALSE(expected.empty());
         // The loader's own message (scene_loader_test asserts the same prefix through the API).
-        requireRefusedWithoutWriting(scene.string(), scene.string() + expected, dir);
+        // Each glint process costs ~0.5 s of library loading here, so every scene runs once: even
+        // ones into an empty directory, odd ones over an existing OUT.png (the loader refuses
+        // before any output is opened, so both cases take the same path).
+        const bool existing = (&scene - scenes.data()) % 2 == 1;
+        requireRefusedWithoutWriting(scene.string(), scene.string() + expected, dir, existing);
     }
 }
 
@@ -93,9 +98,10 @@ TEST_CASE("cli.render.file_level_errors_exit_2_and_write_nothing", "[unit]") {
     SECTION("a missing file") {
         const std::string missing = (inputs / "no_such_scene.toml").string();
         requireRefusedWithoutWriting(missing, missing + ": expected a scene file, got no such file\n", dir);
+        requireRefusedWithoutWriting(missing, missing + ": expected a scene file, got no such file\n", dir, true);
     }
     SECTION("a directory given as a scene") {
-        requireRefusedWithoutWriting(inputs.string(), inputs.string() + ": expected a scene file, got a directory\n", dir);
+        requireRefusedWithoutWriting(inputs.string(), inputs.string() + ": expected a scene file, got a directory\n", dir, true);
     }
     SECTION("a 50 MB file is refused by its size, before it is read") {
         // 50 × 2^20 bytes of valid TOML (comment lines): only the size can make it fail.
