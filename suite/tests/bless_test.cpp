@@ -18,6 +18,7 @@
 #include <fstream>
 #include <map>
 #include <regex>
+#include <string>
 #include <sys/wait.h>
 #include <thread>
 #include <unistd.h>
@@ -51,10 +52,19 @@ pid_t spawnBless(const std::string& cli, const fs::path& scenes, const fs::path&
 }
 
 // Blocks until `n` newline characters have been read from fd (or it closes).
+// Reads until bless has reported n scenes. Lines about stale temporaries it removed (what an
+// earlier kill left) come first and are not scene lines.
 void readLines(int fd, int n) {
     char c = 0;
-    while (n > 0 && read(fd, &c, 1) == 1)
-        if (c == '\n') --n;
+    std::string line;
+    while (n > 0 && read(fd, &c, 1) == 1) {
+        if (c != '\n') {
+            line += c;
+            continue;
+        }
+        if (line.rfind("removed stale temporary", 0) != 0) --n;
+        line.clear();
+    }
 }
 
 int waitFor(pid_t pid) {

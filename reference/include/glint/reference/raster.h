@@ -137,11 +137,12 @@ void triangle(const std::array<WindowVertex, 3>& v, const Grid& grid, const Wind
     const double maxX = std::max({v[0].x, v[1].x, v[2].x}) + maxErr;
     const double minY = std::min({v[0].y, v[1].y, v[2].y}) - maxErr;
     const double maxY = std::max({v[0].y, v[1].y, v[2].y}) + maxErr;
-    // Centres (i + 0.5) inside [min, max], one pixel of margin for the snapped positions.
-    const int x0 = pixelBound(std::floor(minX - 0.5) - 1, 0, window.width);
-    const int x1 = pixelBound(std::ceil(maxX - 0.5) + 1, -1, window.width - 1);
-    const int y0 = pixelBound(std::floor(minY - 0.5) - 1, window.yBegin, window.yEnd);
-    const int y1 = pixelBound(std::ceil(maxY - 0.5) + 1, window.yBegin - 1, window.yEnd - 1);
+    // Centres (i + 0.5) inside [min, max]. The bounds already include maxErr, which covers where
+    // GL's snapped vertices and the reference's own snapped ones may lie, so no further margin.
+    const int x0 = pixelBound(std::floor(minX - 0.5), 0, window.width);
+    const int x1 = pixelBound(std::ceil(maxX - 0.5), -1, window.width - 1);
+    const int y0 = pixelBound(std::floor(minY - 0.5), window.yBegin, window.yEnd);
+    const int y1 = pixelBound(std::ceil(maxY - 0.5), window.yBegin - 1, window.yEnd - 1);
     if (x0 > x1 || y0 > y1) return;
 
     const std::int64_t half = std::int64_t(1) << (b - 1);
