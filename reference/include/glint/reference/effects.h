@@ -179,14 +179,7 @@ template <class T, unsigned Mask>
             else specularSum += specular;
         }
     }
-    LitColor<T> out;
-    const T alpha = T(material.diffuse.a);
-    if (model.colorControl == ColorControl::separateSpecular) {
-        out.primary = Vec4<T>(sum, alpha);
-        out.secondary = Vec4<T>(specularSum, T(0));
-    } else {
-        out.primary = Vec4<T>(sum + specularSum, alpha);
-    }
+    const LitColor<T> out = litColor(sum, specularSum, T(material.diffuse.a), model.colorControl);
     return {clampColor(out.primary), clampColor(out.secondary)};
 }
 

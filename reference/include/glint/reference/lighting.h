@@ -163,6 +163,20 @@ template <class T> [[nodiscard]] Vec4<T> clampColor(const Vec4<T>& c) {
     return glm::clamp(c, Vec4<T>(T(0)), Vec4<T>(T(1)));
 }
 
+// The sums as GL hands them on: with SEPARATE_SPECULAR_COLOR the specular sum is the secondary
+// colour (alpha 0), otherwise it joins the primary. Alpha is d_cm's alpha (§2.14.1).
+template <class T>
+[[nodiscard]] LitColor<T> litColor(const Vec3<T>& sum, const Vec3<T>& specularSum, T alpha, ColorControl control) {
+    LitColor<T> out;
+    if (control == ColorControl::separateSpecular) {
+        out.primary = Vec4<T>(sum, alpha);
+        out.secondary = Vec4<T>(specularSum, T(0));
+    } else {
+        out.primary = Vec4<T>(sum + specularSum, alpha);
+    }
+    return out;
+}
+
 // The whole equation for one vertex and one face, before clamping. `material` is the face's
 // material after colour material (applyColorMaterial). Alpha is d_cm's alpha (§2.14.1).
 template <class T>
@@ -188,15 +202,7 @@ template <class T>
         sum += scale * (ambient + diffuse);
         specularSum += scale * specular;
     }
-    LitColor<T> out;
-    const T alpha = T(material.diffuse.a);
-    if (model.colorControl == ColorControl::separateSpecular) {
-        out.primary = Vec4<T>(sum, alpha);
-        out.secondary = Vec4<T>(specularSum, T(0));
-    } else {
-        out.primary = Vec4<T>(sum + specularSum, alpha);
-    }
-    return out;
+    return litColor(sum, specularSum, T(material.diffuse.a), model.colorControl);
 }
 
 // GL's per-vertex result: primary and secondary each clamped to [0,1] (CLAMP_VERTEX_COLOR).
