@@ -788,6 +788,25 @@ SurfaceDesc Parser::surface(const Table& t, ObjectDesc& obj) const {
     }
     if (const auto* n = t["threshold"]) s.threshold = positive(*n, t.at("threshold"));
     if (const auto* n = t["grid"]) s.gridResolution = integerIn(*n, t.at("grid"), kMinGrid, kMaxGrid);
+    // What the tessellator can build (found by fuzzing: it threw past the loader): a ring torus,
+    // and superquadric exponents below 2, where Barr's surface is still convex enough to have a
+    // normal everywhere.
+    if (s.kind == SurfaceKind::torus && !(s.majorRadius > s.minorRadius)) {
+        const toml::node* n = t["minor_radius"] ? t["minor_radius"] : t["major_radius"];
+        const std::string key = t.at(t["minor_radius"] ? "minor_radius" : "major_radius");
+        const std::string message = fmt::format(
+            "expected major_radius > minor_radius (a ring torus; a horn or spindle torus intersects itself), got "
+            "major_radius {} and minor_radius {}", number(s.majorRadius), number(s.minorRadius));
+        if (n) fail(*n, key, message);
+        fail(t.t.source(), t.path, message);
+    }
+    if (s.kind == SurfaceKind::superquadric && t["exponents"]) {
+        const toml::array& a = *t["exponents"]->as_array();
+        for (std::size_t i = 0; i < 2; ++i)
+            if (!(s.exponents[i] < 2))
+                fail(a[i], indexed(t.at("exponents"), i),
+                     fmt::format("expected an exponent < 2 (the tessellator's range is (0, 2)), got {}", number(s.exponents[i])));
+    }
     if (s.kind == SurfaceKind::metaballs) {
         const toml::node* bn = t["balls"];
         if (!bn) fail(t.t.source(), t.path, "expected `balls` for surface \"metaballs\", got none");

@@ -447,7 +447,7 @@ normal = "implicit"
 [[object]]
 surface = "superquadric"
 radii = [0.5, 0.6, 0.7]
-exponents = [0.5, 2]
+exponents = [0.5, 1.5]
 normal = "smooth_angle"
 draw = "points"
 
@@ -480,7 +480,7 @@ grid = 40
     const glint::SurfaceDesc& sq = *s.objects[3].surface;
     CHECK(sq.kind == glint::SurfaceKind::superquadric);
     CHECK(sq.radii == glm::dvec3(0.5, 0.6, 0.7));
-    CHECK(sq.exponents == std::array<double, 2>{0.5, 2});
+    CHECK(sq.exponents == std::array<double, 2>{0.5, 1.5});
     CHECK(s.objects[3].normalSource == glint::NormalSource::smoothAngle);
     CHECK(s.objects[3].draw == glint::DrawMode::points);
 
