@@ -103,6 +103,15 @@ Image heatmap(const Image& a, const Image& b, double tolerance);
 
 extern "C" const glint::suite::detail::ImageIoModule* glint_imageio_module() {
     namespace o = glint::suite::oiio;
+    // OpenImageIO works on glint's images (at most a few megapixels) with no thread pools of its
+    // own: the work is small, the result does not depend on scheduling, and worker threads that
+    // outlive a test process made LeakSanitizer's exit-time scan crash (asan preset).
+    static const bool singleThreaded = [] {
+        OIIO::attribute("threads", 1);
+        OIIO::attribute("exr_threads", -1);  // -1: OpenEXR without its worker pool (0 would mean one per core)
+        return true;
+    }();
+    (void)singleThreaded;
     static const glint::suite::detail::ImageIoModule module{
         glint::suite::detail::kImageIoAbiVersion, &o::writeImage, &o::readImage, &o::diffImages, &o::heatmap};
     return &module;
