@@ -206,13 +206,8 @@ int runCheck(const CheckArgs& args) {
         }
         if (args.framebuffer == "float") scene.framebuffer = FramebufferFormat::float32;
         if (args.framebuffer == "rgba8") scene.framebuffer = FramebufferFormat::rgba8;
-        suite::SceneCheck c;
-        try {
-            c = suite::checkScene(scene, *backend, implementation, expectations);
-        } catch (const suite::BackendUnavailable& e) {
-            fmt::print("glint check: backend unavailable: {}\n", e.what());
-            return kBackendUnavailable;
-        }
+        // A backend lost mid-run is this scene's BACKEND-ERROR (checkScene); the run goes on.
+        const suite::SceneCheck c = suite::checkScene(scene, *backend, implementation, expectations);
         const bool ok = suite::isSuccess(c.outcome);
         const std::string key = suite::sceneKey(path);
         const char* fb = fbName(scene.framebuffer);
