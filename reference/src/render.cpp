@@ -12,6 +12,7 @@
 #include "glint/reference/raster.h"
 
 #include <algorithm>
+#include <atomic>
 #include <map>
 #include <tuple>
 #include <array>
@@ -731,74 +732,107 @@ RefImage render(const SceneDesc& scene, const Policy& policy, RenderOptions opti
     }
 
     const int W = scene.width, H = scene.height;
-    std::vector<PixelState> pixels(std::size_t(W) * std::size_t(H));
     const raster::Grid grid{policy.subpixelBits, policy.fillConvention};
 
-    // Rows are dealt out in bands, round robin; each pixel sees the primitives in submission
-    // order whichever thread owns it, so the result does not depend on the thread count.
+    // The image is worked in bands of rows. Each band lists the primitives that may touch it, in
+    // submission order, and is rasterized and resolved whole by one thread into a band-sized
+    // pixel state, so the result does not depend on which thread took it or how many there are.
     constexpr int kBand = 8;
     const int bands = (H + kBand - 1) / kBand;
-    int threads = options.threads > 0 ? options.threads : int(std::max(1u, std::thread::hardware_concurrency()));
-    threads = std::clamp(threads, 1, std::max(1, bands));
-    auto work = [&](int t) {
-        for (const Prim& pr : pl.prims) {
-            const int b0 = std::max(0, pr.yMin) / kBand, b1 = std::min(H - 1, pr.yMax) / kBand;
-            if (pr.yMax < 0 || pr.yMin >= H) continue;
-            for (int b = b0 + ((t - b0 % threads) + threads) % threads; b <= b1; b += threads) {
-                const raster::Window window{W, H, b * kBand, std::min(H, (b + 1) * kBand)};
-                auto emit = [&](const raster::Fragment& f) {
-                    processFragment(pl, pr, f, pixels[std::size_t(f.y) * std::size_t(W) + std::size_t(f.x)]);
-                };
-                if (pr.point) raster::point(pr.win[0], window, emit);
-                else raster::triangle(pr.win, grid, window, pr.internalEdge, emit);
-            }
-        }
-    };
-    if (threads == 1) {
-        work(0);
-    } else {
-        std::vector<std::thread> pool;
-        for (int t = 0; t < threads; ++t) pool.emplace_back(work, t);
-        for (std::thread& th : pool) th.join();
+    std::vector<std::vector<std::uint32_t>> bins(std::size_t(std::max(bands, 0)));
+    for (std::size_t i = 0; i < pl.prims.size(); ++i) {
+        const Prim& pr = pl.prims[i];
+        if (pr.yMax < 0 || pr.yMin >= H) continue;
+        const int b0 = std::max(0, pr.yMin) / kBand, b1 = std::min(H - 1, pr.yMax) / kBand;
+        for (int b = b0; b <= b1; ++b) bins[std::size_t(b)].push_back(std::uint32_t(i));
     }
 
     RefImage out;
     out.color.width = W;
     out.color.height = H;
-    out.color.pixels.resize(pixels.size());
-    out.coverage.resize(pixels.size());
-    out.candidateBegin.resize(pixels.size() + 1);
+    const std::size_t pixelCount = std::size_t(W) * std::size_t(H);
+    out.color.pixels.resize(pixelCount);
+    out.coverage.resize(pixelCount);
+    out.candidateBegin.resize(pixelCount + 1);
     const glm::vec4 background = quantize(glm::vec4(scene.background), scene.framebuffer);
-    std::vector<glm::vec4> distinct;
-    for (std::size_t i = 0; i < pixels.size(); ++i) {
-        const PixelState& px = pixels[i];
-        const glm::vec4 own = px.refSet ? quantize(px.refColor, scene.framebuffer) : background;
-        out.color.pixels[i] = own;
-        out.candidateBegin[i] = std::uint32_t(out.candidates.size());
-        // The common cases first: nothing may cover it, or exactly one fragment must.
-        if (px.candidates.size() == 0 && !px.refSet) {
-            out.coverage[i] = Coverage::background;
-            continue;
+    // Each band's candidates, with out.candidateBegin holding offsets within its band until the
+    // bands are joined.
+    std::vector<std::vector<glm::vec4>> bandCandidates(bins.size());
+
+    auto resolveBand = [&](int b, const std::vector<PixelState>& pixels) {
+        std::vector<glm::vec4>& cands = bandCandidates[std::size_t(b)];
+        std::vector<glm::vec4> distinct;
+        const std::size_t first = std::size_t(b) * kBand * std::size_t(W);
+        const std::size_t count = std::size_t(std::min(H, (b + 1) * kBand) - b * kBand) * std::size_t(W);
+        for (std::size_t j = 0; j < count; ++j) {
+            const PixelState& px = pixels[j];
+            const std::size_t i = first + j;
+            const glm::vec4 own = px.refSet ? quantize(px.refColor, scene.framebuffer) : background;
+            out.color.pixels[i] = own;
+            out.candidateBegin[i] = std::uint32_t(cands.size());
+            // The common cases first: nothing may cover it, or exactly one fragment must.
+            if (px.candidates.size() == 0 && !px.refSet) {
+                out.coverage[i] = Coverage::background;
+                continue;
+            }
+            if (px.candidates.size() == 1 && !px.mayShowBackground() && px.refSet &&
+                quantize(px.candidates[0].color, scene.framebuffer) == own) {
+                out.coverage[i] = Coverage::interior;
+                continue;
+            }
+            distinct.assign(1, own);
+            auto add = [&](const glm::vec4& c) {
+                if (std::find(distinct.begin(), distinct.end(), c) == distinct.end()) distinct.push_back(c);
+            };
+            for (std::size_t k = 0; k < px.candidates.size(); ++k) add(quantize(px.candidates[k].color, scene.framebuffer));
+            if (px.mayShowBackground()) add(background);
+            if (distinct.size() > 1) {
+                out.coverage[i] = Coverage::ambiguous;
+                cands.insert(cands.end(), distinct.begin(), distinct.end());
+            } else {
+                out.coverage[i] = px.refSet ? Coverage::interior : Coverage::background;
+            }
         }
-        if (px.candidates.size() == 1 && !px.mayShowBackground() && px.refSet &&
-            quantize(px.candidates[0].color, scene.framebuffer) == own) {
-            out.coverage[i] = Coverage::interior;
-            continue;
+    };
+
+    std::atomic<int> nextBand{0};
+    auto work = [&] {
+        std::vector<PixelState> pixels(std::size_t(kBand) * std::size_t(W));
+        for (int b = nextBand++; b < bands; b = nextBand++) {
+            const raster::Window window{W, H, b * kBand, std::min(H, (b + 1) * kBand)};
+            for (PixelState& px : pixels) px = PixelState{};
+            for (const std::uint32_t i : bins[std::size_t(b)]) {
+                const Prim& pr = pl.prims[i];
+                auto emit = [&](const raster::Fragment& f) {
+                    processFragment(pl, pr, f, pixels[std::size_t(f.y - window.yBegin) * std::size_t(W) + std::size_t(f.x)]);
+                };
+                if (pr.point) raster::point(pr.win[0], window, emit);
+                else raster::triangle(pr.win, grid, window, pr.internalEdge, emit);
+            }
+            resolveBand(b, pixels);
         }
-        distinct.assign(1, own);
-        auto add = [&](const glm::vec4& c) {
-            if (std::find(distinct.begin(), distinct.end(), c) == distinct.end()) distinct.push_back(c);
-        };
-        for (std::size_t k = 0; k < px.candidates.size(); ++k) add(quantize(px.candidates[k].color, scene.framebuffer));
-        if (px.mayShowBackground()) add(background);
-        if (distinct.size() > 1) {
-            out.coverage[i] = Coverage::ambiguous;
-            out.candidates.insert(out.candidates.end(), distinct.begin(), distinct.end());
-        } else {
-            out.coverage[i] = px.refSet ? Coverage::interior : Coverage::background;
-        }
+    };
+    int threads = options.threads > 0 ? options.threads : int(std::max(1u, std::thread::hardware_concurrency()));
+    threads = std::clamp(threads, 1, std::max(1, bands));
+    if (threads == 1) {
+        work();
+    } else {
+        std::vector<std::thread> pool;
+        for (int t = 0; t < threads; ++t) pool.emplace_back(work);
+        for (std::thread& th : pool) th.join();
     }
-    out.candidateBegin[pixels.size()] = std::uint32_t(out.candidates.size());
+
+    // Join the bands' candidates into one CSR array.
+    std::size_t base = 0;
+    for (int b = 0; b < bands; ++b) {
+        const std::size_t first = std::size_t(b) * kBand * std::size_t(W);
+        const std::size_t last = std::min(pixelCount, first + std::size_t(kBand) * std::size_t(W));
+        for (std::size_t i = first; i < last; ++i) out.candidateBegin[i] += std::uint32_t(base);
+        const std::vector<glm::vec4>& cands = bandCandidates[std::size_t(b)];
+        out.candidates.insert(out.candidates.end(), cands.begin(), cands.end());
+        base += cands.size();
+    }
+    out.candidateBegin[pixelCount] = std::uint32_t(out.candidates.size());
     return out;
 }
 
