@@ -6,8 +6,6 @@ target_include_directories(glint_reference PUBLIC include)
 target_link_libraries(glint_reference PUBLIC glm::glm Threads::Threads PRIVATE glint_warnings)
 target_compile_definitions(glint_reference PUBLIC GLM_ENABLE_EXPERIMENTAL)
 
-add_subdirectory(bench)
-
 if(GLINT_BUILD_TESTS)
   add_subdirectory(tests)
 endif()

@@ -10,16 +10,15 @@
 #include "glint/reference/render.h"
 #include "glint/reference/truth.h"
 #include "glint/suite/scene_loader.h"
+#include "glint/suite/timing.h"
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <functional>
 #include <string>
 #include <vector>
 
@@ -38,22 +37,8 @@ struct BenchArgs {
     std::string scenesDir = std::string(GLINT_SOURCE_DIR) + "/scenes";
 };
 
-struct Timing {
-    double median = 0, min = 0, max = 0;  // milliseconds
-};
-
-Timing timeIt(int reps, const std::function<void()>& f) {
-    f();  // warm-up, excluded
-    std::vector<double> ms;
-    for (int r = 0; r < reps; ++r) {
-        const auto t0 = std::chrono::steady_clock::now();
-        f();
-        ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
-    }
-    std::sort(ms.begin(), ms.end());
-    const std::size_t n = ms.size();
-    return {n % 2 ? ms[n / 2] : (ms[n / 2 - 1] + ms[n / 2]) / 2, ms.front(), ms.back()};
-}
+using suite::Timing;
+using suite::timeIt;
 
 struct ConfigResult {
     std::string name;

@@ -13,7 +13,8 @@
 
 #include <algorithm>
 #include <atomic>
-#include <map>
+#include <bit>
+#include <unordered_map>
 #include <tuple>
 #include <array>
 #include <cmath>
@@ -298,8 +299,9 @@ ClipVertex lerp(const ClipVertex& a, const ClipVertex& b, double t) {
 // never exact: to its parents' bound it adds the snapping error and GL's float rounding of t and of
 // the interpolated clip coordinates, 32ε relative to the window coordinates' magnitude (with the
 // viewport size, since x_w = (x/w + 1)·W/2 loses ε·W/2 near the centre).
-std::vector<ClipVertex> clipPolygon(std::vector<ClipVertex> poly, double guard, int width, int height,
-                                    int subpixelBits) {
+// Clips `poly` in place (`scratch` is working space); an empty result: nothing is left.
+void clipPolygon(std::vector<ClipVertex>& poly, std::vector<ClipVertex>& scratch, double guard, int width,
+                 int height, int subpixelBits) {
     auto created = [&](const ClipVertex& a, const ClipVertex& b, double t) {
         ClipVertex r = lerp(a, b, t);
         const double xw = (r.clip.x / r.clip.w + 1) * width / 2, yw = (r.clip.y / r.clip.w + 1) * height / 2;
@@ -315,18 +317,20 @@ std::vector<ClipVertex> clipPolygon(std::vector<ClipVertex> poly, double guard, 
         bool allInside = true;
         for (const ClipVertex& v : poly) allInside = allInside && glm::dot(plane, v.clip) >= 0;
         if (allInside) continue;
-        std::vector<ClipVertex> out;
+        scratch.clear();
         for (std::size_t i = 0; i < poly.size(); ++i) {
             const ClipVertex& a = poly[i];
             const ClipVertex& b = poly[(i + 1) % poly.size()];
             const double da = glm::dot(plane, a.clip), db = glm::dot(plane, b.clip);
-            if (da >= 0) out.push_back(a);
-            if ((da >= 0) != (db >= 0)) out.push_back(created(a, b, da / (da - db)));
+            if (da >= 0) scratch.push_back(a);
+            if ((da >= 0) != (db >= 0)) scratch.push_back(created(a, b, da / (da - db)));
         }
-        poly = std::move(out);
-        if (poly.size() < 3) return {};
+        std::swap(poly, scratch);
+        if (poly.size() < 3) {
+            poly.clear();
+            return;
+        }
     }
-    return poly;
 }
 
 // --- Setup ---------------------------------------------------------------------------------------
@@ -365,11 +369,20 @@ void markInternalEdges(std::vector<Prim>& prims, std::size_t first) {
         const double a = (w[1].x - w[0].x) * (w[2].y - w[0].y) - (w[1].y - w[0].y) * (w[2].x - w[0].x);
         return a > 0 ? 1.0 : a < 0 ? -1.0 : 0.0;
     };
+    // + 0.0 makes −0 into +0, so that equal coordinates hash equally.
     auto key = [](const raster::WindowVertex& a, const raster::WindowVertex& b, double o) {
-        return Key{a.x, a.y, b.x, b.y, o};
+        return Key{a.x + 0.0, a.y + 0.0, b.x + 0.0, b.y + 0.0, o};
     };
-    std::map<Key, int> directed;
-    std::map<Key, int> ids;  // undirected: the lexicographically smaller endpoint first
+    struct KeyHash {
+        std::size_t operator()(const Key& k) const {
+            std::uint64_t h = 0x9e3779b97f4a7c15u;
+            for (const double d : k) h = (h ^ std::bit_cast<std::uint64_t>(d)) * 0x100000001b3u + (h >> 29);
+            return std::size_t(h);
+        }
+    };
+    const std::size_t edges = 3 * (prims.size() - first);
+    std::unordered_map<Key, int, KeyHash> directed(edges);
+    std::unordered_map<Key, int, KeyHash> ids(edges);  // undirected: the lexicographically smaller endpoint first
     for (std::size_t i = first; i < prims.size(); ++i) {
         const double o = orientation(prims[i]);
         if (prims[i].point || o == 0) continue;
@@ -403,6 +416,8 @@ void setupBatch(Pipeline& pl, const DrawBatch& batch, int batchIndex) {
         const glm::dvec4& c = v.cv.clip;
         return !(std::abs(c.x) <= c.w && std::abs(c.y) <= c.w && std::abs(c.z) <= c.w);
     });
+    std::vector<ClipVertex> poly, scratch;  // reused: one polygon at a time
+    std::vector<raster::WindowVertex> win;
     for (const Unit& u : assemble(batch.primitive, lit.size(), s, pl.policy, clipping)) {
         if (batch.primitive == Primitive::points) {
             const ClipVertex& v = lit[u.v[0]].cv;
@@ -422,16 +437,16 @@ void setupBatch(Pipeline& pl, const DrawBatch& batch, int batchIndex) {
             pl.prims.push_back(pr);
             continue;
         }
-        std::vector<ClipVertex> poly;
+        poly.clear();
         for (std::size_t i : u.v) poly.push_back(lit[i].cv);
-        poly = clipPolygon(std::move(poly), guard, s.width, s.height, pl.policy.subpixelBits);
+        clipPolygon(poly, scratch, guard, s.width, s.height, pl.policy.subpixelBits);
         if (poly.empty()) continue;
         bool positiveW = true;
         for (const ClipVertex& v : poly) positiveW = positiveW && v.clip.w > 0;
         if (!positiveW) continue;
 
         // Face: the sign of the polygon's window-space area (§2.14.1, eq. 2.6), per glFrontFace.
-        std::vector<raster::WindowVertex> win;
+        win.clear();
         for (const ClipVertex& v : poly) win.push_back(wo.xy(v));
         double area = 0;
         for (std::size_t i = 0; i < win.size(); ++i) {
@@ -457,7 +472,7 @@ void setupBatch(Pipeline& pl, const DrawBatch& batch, int batchIndex) {
         // The clipped polygon is convex: a fan from its first vertex covers it exactly once.
         for (std::size_t k = 1; k + 1 < poly.size(); ++k) {
             const std::array<std::size_t, 3> idx = {0, k, k + 1};
-            Prim pr;
+            Prim& pr = pl.prims.emplace_back();
             pr.batch = batchIndex;
             pr.back = useBack;
             pr.flatColor = flat;
@@ -477,7 +492,6 @@ void setupBatch(Pipeline& pl, const DrawBatch& batch, int batchIndex) {
             // can exceed int's range (raster::pixelBound).
             pr.yMin = raster::pixelBound(std::floor(yMin - 0.5) - 1, -1, s.height);
             pr.yMax = raster::pixelBound(std::ceil(yMax - 0.5) + 1, -1, s.height);
-            pl.prims.push_back(pr);
         }
     }
     markInternalEdges(pl.prims, firstPrim);
@@ -581,62 +595,92 @@ struct Candidate {
     float e = 0;
 };
 
-// Candidates of one pixel: nearly always one, so one lives inline.
-class Candidates {
-public:
-    [[nodiscard]] std::size_t size() const { return n_ + (more_ ? more_->size() : 0); }
-    [[nodiscard]] const Candidate& operator[](std::size_t i) const { return i < n_ ? first_ : (*more_)[i - n_]; }
-    void push(const Candidate& c) {
-        if (n_ == 0) { first_ = c; n_ = 1; return; }
-        if (!more_) more_ = std::make_unique<std::vector<Candidate>>();
-        more_->push_back(c);
-    }
-    template <class Pred> void eraseIf(Pred pred) {
-        std::size_t w = 0;
-        const std::size_t total = size();
-        for (std::size_t r = 0; r < total; ++r) {
-            const Candidate c = (*this)[r];
-            if (!pred(c)) set(w++, c);
-        }
-        n_ = w > 0 ? 1 : 0;
-        if (more_) more_->resize(w > 0 ? w - 1 : 0);
-    }
-
-private:
-    void set(std::size_t i, const Candidate& c) {
-        if (i == 0) { first_ = c; n_ = 1; return; }
-        (*more_)[i - 1] = c;  // compaction only moves left: index i − 1 exists
-    }
-    Candidate first_;
-    std::uint8_t n_ = 0;
-    std::unique_ptr<std::vector<Candidate>> more_;  // rarely needed: one pointer, not a vector
-};
-
-struct PixelState {
-    glm::vec4 refColor{0.0f};
-    double refDepth = 1.0;
-    double certainMin = std::numeric_limits<double>::infinity();  // min z + e over certain fragments
-    bool refSet = false;
-    bool backgroundPossible = true;
-    bool watertightHit = false;  // some fragment is covered by it or its neighbour (Fragment::watertight)
-    // Fragments uncertain at one shared edge, waiting for the neighbour across it: once both have
-    // arrived the pair surely covers the pixel, no farther than the farther of the two.
+// What a pixel rarely needs, kept beside its band's pixels: candidates beyond the first, and
+// fragments uncertain at one shared edge waiting for the neighbour across it (once both have
+// arrived the pair surely covers the pixel, no farther than the farther of the two).
+struct PixelExtra {
     struct HalfPair {
         int edge = -1;
         double zFar = 0;
     };
     std::array<HalfPair, 4> halves{};
     std::uint8_t halfCount = 0;
+    std::vector<Candidate> more;
+};
+
+// Trivially copyable and small, so that a band's pixels reset by assignment.
+struct PixelState {
+    glm::vec4 refColor{0.0f};
+    double refDepth = 1.0;
+    double certainMin = std::numeric_limits<double>::infinity();  // min z + e over certain fragments
+    Candidate first;              // the first candidate, when hasFirst
+    std::int32_t extra = -1;      // index of its PixelExtra in the band, or −1
+    bool hasFirst = false;
+    bool refSet = false;
+    bool backgroundPossible = true;
+    bool watertightHit = false;  // some fragment is covered by it or its neighbour (Fragment::watertight)
     bool nearOpenEdge = false;   // some fragment is uncertain at an edge no neighbour shares
-    Candidates candidates;
     [[nodiscard]] bool mayShowBackground() const { return backgroundPossible && (nearOpenEdge || !watertightHit); }
+};
+
+// The pixel state of one band of rows and its extras; candidates of a pixel are `first` followed
+// by its extra's `more`, in the order they were pushed.
+class BandPixels {
+public:
+    explicit BandPixels(std::size_t n) : pixels_(n) {}
+    void reset() {
+        std::fill(pixels_.begin(), pixels_.end(), PixelState{});
+        extras_.clear();
+    }
+    [[nodiscard]] PixelState& operator[](std::size_t i) { return pixels_[i]; }
+    [[nodiscard]] const PixelState& operator[](std::size_t i) const { return pixels_[i]; }
+    [[nodiscard]] PixelExtra& extra(PixelState& px) {
+        if (px.extra < 0) {
+            px.extra = std::int32_t(extras_.size());
+            extras_.emplace_back();
+        }
+        return extras_[std::size_t(px.extra)];
+    }
+    [[nodiscard]] std::size_t candidateCount(const PixelState& px) const {
+        if (!px.hasFirst) return 0;
+        return 1 + (px.extra >= 0 ? extras_[std::size_t(px.extra)].more.size() : 0);
+    }
+    [[nodiscard]] const Candidate& candidate(const PixelState& px, std::size_t i) const {
+        return i == 0 ? px.first : extras_[std::size_t(px.extra)].more[i - 1];
+    }
+    void push(PixelState& px, const Candidate& c) {
+        if (!px.hasFirst) {
+            px.first = c;
+            px.hasFirst = true;
+            return;
+        }
+        extra(px).more.push_back(c);
+    }
+    template <class Pred> void eraseIf(PixelState& px, Pred pred) {
+        const std::size_t total = candidateCount(px);
+        std::vector<Candidate>* more = px.extra >= 0 ? &extras_[std::size_t(px.extra)].more : nullptr;
+        std::size_t w = 0;
+        for (std::size_t r = 0; r < total; ++r) {
+            const Candidate c = candidate(px, r);
+            if (pred(c)) continue;
+            if (w == 0) px.first = c;
+            else (*more)[w - 1] = c;  // compaction only moves left: index w − 1 exists
+            ++w;
+        }
+        px.hasFirst = w > 0;
+        if (more) more->resize(w > 0 ? w - 1 : 0);
+    }
+
+private:
+    std::vector<PixelState> pixels_;
+    std::vector<PixelExtra> extras_;
 };
 
 // A fragment's possible fates under GL_LESS with depth values known to ±e: it cannot be the final
 // colour when a certain fragment drawn before it is surely no farther (z_f − e_f ≥ z_g + e_g), or
 // one drawn after it is surely nearer (z_g + e_g < z_f − e_f); everything else stays a candidate.
 // The reference's own result is the exact depth test over the fragments it covers.
-void processFragment(const Pipeline& pl, const Prim& pr, const raster::Fragment& f, PixelState& px) {
+void processFragment(const Pipeline& pl, const Prim& pr, const raster::Fragment& f, BandPixels& band, PixelState& px) {
     // Relative to z_0, so that a constant depth interpolates exactly (coplanar ties stay ties).
     const double z = pr.z[0] + f.lambda[1] * (pr.z[1] - pr.z[0]) + f.lambda[2] * (pr.z[2] - pr.z[0]);
     const double e = pr.zErr;
@@ -652,17 +696,18 @@ void processFragment(const Pipeline& pl, const Prim& pr, const raster::Fragment&
         double pairBound = std::numeric_limits<double>::infinity();
         if (f.sharedEdge >= 0 && pr.edgeId[std::size_t(f.sharedEdge)] >= 0) {
             const int id = pr.edgeId[std::size_t(f.sharedEdge)];
+            PixelExtra& x = band.extra(px);
             bool paired = false;
-            for (std::size_t h = 0; h < px.halfCount; ++h) {
-                if (px.halves[h].edge != id) continue;
-                pairBound = std::max(px.halves[h].zFar, z + e);
+            for (std::size_t h = 0; h < x.halfCount; ++h) {
+                if (x.halves[h].edge != id) continue;
+                pairBound = std::max(x.halves[h].zFar, z + e);
                 paired = true;
                 break;
             }
-            if (!paired && px.halfCount < px.halves.size()) px.halves[px.halfCount++] = {id, z + e};
+            if (!paired && x.halfCount < x.halves.size()) x.halves[x.halfCount++] = {id, z + e};
         }
         if (pairBound < px.certainMin) {
-            px.candidates.eraseIf([&](const Candidate& c) { return c.z - double(c.e) > pairBound; });
+            band.eraseIf(px, [&](const Candidate& c) { return c.z - double(c.e) > pairBound; });
             px.certainMin = pairBound;
         }
         if (!refPasses && !candidate) return;
@@ -674,11 +719,11 @@ void processFragment(const Pipeline& pl, const Prim& pr, const raster::Fragment&
         }
         if (!candidate) return;
         if (f.certain) {
-            px.candidates.eraseIf([&](const Candidate& c) { return c.z - double(c.e) > z + e; });
+            band.eraseIf(px, [&](const Candidate& c) { return c.z - double(c.e) > z + e; });
             px.certainMin = std::min(px.certainMin, z + e);
             if (z + e < 1.0) px.backgroundPossible = false;
         }
-        px.candidates.push({color, z, float(e)});
+        band.push(px, {color, z, float(e)});
         return;
     }
     if (!f.certain) {
@@ -691,10 +736,10 @@ void processFragment(const Pipeline& pl, const Prim& pr, const raster::Fragment&
         px.refSet = true;
     }
     if (f.certain) {
-        px.candidates.eraseIf([](const Candidate&) { return true; });
+        band.eraseIf(px, [](const Candidate&) { return true; });
         px.backgroundPossible = false;
     }
-    px.candidates.push({color, z, float(e)});
+    band.push(px, {color, z, float(e)});
 }
 
 glm::vec4 quantize(glm::vec4 c, FramebufferFormat fb) {
@@ -759,7 +804,7 @@ RefImage render(const SceneDesc& scene, const Policy& policy, RenderOptions opti
     // bands are joined.
     std::vector<std::vector<glm::vec4>> bandCandidates(bins.size());
 
-    auto resolveBand = [&](int b, const std::vector<PixelState>& pixels) {
+    auto resolveBand = [&](int b, const BandPixels& pixels) {
         std::vector<glm::vec4>& cands = bandCandidates[std::size_t(b)];
         std::vector<glm::vec4> distinct;
         const std::size_t first = std::size_t(b) * kBand * std::size_t(W);
@@ -771,12 +816,12 @@ RefImage render(const SceneDesc& scene, const Policy& policy, RenderOptions opti
             out.color.pixels[i] = own;
             out.candidateBegin[i] = std::uint32_t(cands.size());
             // The common cases first: nothing may cover it, or exactly one fragment must.
-            if (px.candidates.size() == 0 && !px.refSet) {
+            if (pixels.candidateCount(px) == 0 && !px.refSet) {
                 out.coverage[i] = Coverage::background;
                 continue;
             }
-            if (px.candidates.size() == 1 && !px.mayShowBackground() && px.refSet &&
-                quantize(px.candidates[0].color, scene.framebuffer) == own) {
+            if (pixels.candidateCount(px) == 1 && !px.mayShowBackground() && px.refSet &&
+                quantize(px.first.color, scene.framebuffer) == own) {
                 out.coverage[i] = Coverage::interior;
                 continue;
             }
@@ -784,7 +829,7 @@ RefImage render(const SceneDesc& scene, const Policy& policy, RenderOptions opti
             auto add = [&](const glm::vec4& c) {
                 if (std::find(distinct.begin(), distinct.end(), c) == distinct.end()) distinct.push_back(c);
             };
-            for (std::size_t k = 0; k < px.candidates.size(); ++k) add(quantize(px.candidates[k].color, scene.framebuffer));
+            for (std::size_t k = 0; k < pixels.candidateCount(px); ++k) add(quantize(pixels.candidate(px, k).color, scene.framebuffer));
             if (px.mayShowBackground()) add(background);
             if (distinct.size() > 1) {
                 out.coverage[i] = Coverage::ambiguous;
@@ -797,14 +842,14 @@ RefImage render(const SceneDesc& scene, const Policy& policy, RenderOptions opti
 
     std::atomic<int> nextBand{0};
     auto work = [&] {
-        std::vector<PixelState> pixels(std::size_t(kBand) * std::size_t(W));
+        BandPixels pixels(std::size_t(kBand) * std::size_t(W));
         for (int b = nextBand++; b < bands; b = nextBand++) {
             const raster::Window window{W, H, b * kBand, std::min(H, (b + 1) * kBand)};
-            for (PixelState& px : pixels) px = PixelState{};
+            pixels.reset();
             for (const std::uint32_t i : bins[std::size_t(b)]) {
                 const Prim& pr = pl.prims[i];
                 auto emit = [&](const raster::Fragment& f) {
-                    processFragment(pl, pr, f, pixels[std::size_t(f.y - window.yBegin) * std::size_t(W) + std::size_t(f.x)]);
+                    processFragment(pl, pr, f, pixels, pixels[std::size_t(f.y - window.yBegin) * std::size_t(W) + std::size_t(f.x)]);
                 };
                 if (pr.point) raster::point(pr.win[0], window, emit);
                 else raster::triangle(pr.win, grid, window, pr.internalEdge, emit);

@@ -7,6 +7,7 @@
 
 #include <array>
 #include <cmath>
+#include <random>
 #include <vector>
 
 using namespace glint;
@@ -199,4 +200,59 @@ TEST_CASE("reference.raster.near_plane_clipping_matches_the_clipped_triangle", "
         }
     CAPTURE(count, area, nearEdge);
     REQUIRE(std::abs(count - area) < 30);  // centres against area: about perimeter/4 at most here
+}
+
+TEST_CASE("reference.raster.span_traversal_visits_what_the_bounding_box_does", "[unit]") {
+    // The per-row span bounds only skip centres that fail some edge's test: over random triangles
+    // (large, thin, tiny, degenerate after snapping; exact and inexact vertices; both fills, both
+    // grids, a band window) both traversals emit the same fragments, field for field.
+    std::mt19937_64 rng(20261213);
+    std::uniform_real_distribution<double> pos(-8.0, 40.0), jitter(-0.02, 0.02), unit(0.0, 1.0);
+    const raster::Window window{kSize, kSize, 5, 27};
+    auto collect = [&](const std::array<raster::WindowVertex, 3>& t, const raster::Grid& grid,
+                       const std::array<bool, 3>& internal, raster::Traversal traversal) {
+        std::vector<raster::Fragment> out;
+        raster::triangle(t, grid, window, internal, [&](const raster::Fragment& f) { out.push_back(f); }, traversal);
+        return out;
+    };
+    std::size_t fragments = 0, trianglesWithFragments = 0;
+    for (int i = 0; i < 4000; ++i) {
+        std::array<raster::WindowVertex, 3> t{};
+        const int shape = i % 4;
+        for (std::size_t k = 0; k < 3; ++k) {
+            t[k].x = pos(rng);
+            t[k].y = pos(rng);
+            if (shape == 1 && k > 0) t[k] = {t[0].x + 30 * jitter(rng), t[0].y + 30 * jitter(rng), 0};  // tiny
+            if (shape == 2 && k == 2) {  // a sliver: the third vertex near the first edge
+                const double u = unit(rng);
+                t[2] = {t[0].x + u * (t[1].x - t[0].x) + jitter(rng), t[0].y + u * (t[1].y - t[0].y) + jitter(rng), 0};
+            }
+            if (shape == 3) {  // on the grid of pixel centres and edges
+                t[k].x = std::round(2 * t[k].x) / 2;
+                t[k].y = std::round(2 * t[k].y) / 2;
+            }
+            t[k].err = unit(rng) < 0.3 ? 0.0 : std::pow(10.0, -4 + 4 * unit(rng));
+        }
+        const raster::Grid grid{i % 3 == 0 ? 4 : 8, i % 2 == 0 ? FillConvention::topLeft : FillConvention::bottomLeft};
+        const std::array<bool, 3> internal{unit(rng) < 0.5, unit(rng) < 0.5, unit(rng) < 0.5};
+        const auto spans = collect(t, grid, internal, raster::Traversal::spans);
+        const auto box = collect(t, grid, internal, raster::Traversal::boundingBox);
+        INFO("triangle " << i << ": (" << t[0].x << "," << t[0].y << ") (" << t[1].x << "," << t[1].y << ") ("
+                         << t[2].x << "," << t[2].y << ")");
+        REQUIRE(spans.size() == box.size());
+        for (std::size_t f = 0; f < box.size(); ++f) {
+            REQUIRE(spans[f].x == box[f].x);
+            REQUIRE(spans[f].y == box[f].y);
+            REQUIRE(spans[f].covered == box[f].covered);
+            REQUIRE(spans[f].certain == box[f].certain);
+            REQUIRE(spans[f].watertight == box[f].watertight);
+            REQUIRE(spans[f].sharedEdge == box[f].sharedEdge);
+            REQUIRE(spans[f].lambda == box[f].lambda);
+        }
+        fragments += box.size();
+        trianglesWithFragments += box.empty() ? 0 : 1;
+    }
+    // The comparison saw real work: most triangles reach the window.
+    CHECK(trianglesWithFragments > 2000);
+    CHECK(fragments > 100000);
 }

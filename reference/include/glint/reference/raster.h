@@ -87,12 +87,17 @@ struct Fragment {
     return fill == FillConvention::topLeft ? dx < 0 : dx > 0;
 }
 
+// How triangle() visits pixels: `spans` tests, per row, only the centres between the row's
+// bounds from the three edges (exact: a centre outside them fails some edge's test); `boundingBox`
+// tests every centre of the bounding box, the plain loop the span bounds are checked against.
+enum class Traversal { spans, boundingBox };
+
 // Calls emit(Fragment) for every pixel of `window` that the triangle may cover, row by row.
 // internal[k]: edge k (from vertex k+1 to k+2) is shared, in the opposite direction, with another
 // triangle drawn from the same vertices (see Fragment::watertight).
 template <class Emit>
 void triangle(const std::array<WindowVertex, 3>& v, const Grid& grid, const Window& window,
-              const std::array<bool, 3>& internal, Emit&& emit) {
+              const std::array<bool, 3>& internal, Emit&& emit, Traversal traversal = Traversal::spans) {
     const int b = grid.subpixelBits;
     std::array<std::int64_t, 3> X{}, Y{};
     for (int i = 0; i < 3; ++i) {
@@ -113,7 +118,7 @@ void triangle(const std::array<WindowVertex, 3>& v, const Grid& grid, const Wind
         std::int64_t dx, dy, x0, y0;  // fixed point, oriented
         bool owns;
         double ddx, ddy, dx0, dy0;  // double, oriented
-        double invLen, err;
+        double len, invLen, err;
     };
     std::array<Edge, 3> e{};
     for (std::size_t k = 0; k < 3; ++k) {
@@ -128,8 +133,9 @@ void triangle(const std::array<WindowVertex, 3>& v, const Grid& grid, const Wind
         g.ddy = orient * (v[c].y - v[a].y);
         g.dx0 = v[a].x;
         g.dy0 = v[a].y;
-        const double len = std::hypot(g.ddx, g.ddy);
-        g.invLen = len > 0 ? 1.0 / len : 0.0;
+        // No overflow: the renderer clips window coordinates to within 2^21 (its guard band).
+        g.len = std::sqrt(g.ddx * g.ddx + g.ddy * g.ddy);
+        g.invLen = g.len > 0 ? 1.0 / g.len : 0.0;
         g.err = std::max(v[a].err, v[c].err);
     }
 
@@ -145,12 +151,42 @@ void triangle(const std::array<WindowVertex, 3>& v, const Grid& grid, const Wind
     const int y1 = pixelBound(std::ceil(maxY - 0.5), window.yBegin - 1, window.yEnd - 1);
     if (x0 > x1 || y0 > y1) return;
 
+    // Span bounds. With E(P) = ddx·(P_y − y0) − ddy·(P_x − x0) an edge's double edge function
+    // (len = its length), a centre passes that edge's test only if E ≥ −M: the double test asks
+    // E > −err·len, and the fixed-point one asks E' ≥ 0 for the snapped edge, whose endpoints move
+    // by at most s each, so that |E' − E| ≤ 2s·|P − A| + s·len + 2s² with |P − A| ≤ D, the
+    // bounding box's diagonal (P and the vertex A both lie in it). An eighth of a pixel more
+    // covers the rounding of the bound itself.
+    const double s = snapError(b);
+    const double diag = std::hypot(maxX - minX, maxY - minY);
+    std::array<double, 3> margin{};
+    for (std::size_t k = 0; k < 3; ++k) {
+        const double len = e[k].len;
+        margin[k] = e[k].err * len + 2 * s * diag + s * len + 2 * s * s + 0.125 * len;
+    }
+
     const std::int64_t half = std::int64_t(1) << (b - 1);
     const bool haveArea = areaDouble != 0;
     for (int y = y0; y <= y1; ++y) {
         const std::int64_t py = (std::int64_t(y) << b) + half;
         const double cy = y + 0.5;
-        for (int x = x0; x <= x1; ++x) {
+        int xa = x0, xb = x1;
+        if (traversal == Traversal::spans) {
+            for (std::size_t k = 0; k < 3 && xa <= xb; ++k) {
+                const Edge& g = e[k];
+                // E ≥ −M  ⇔  ddy·(c_x − x0) ≤ M + ddx·(c_y − y0), with c_x = x + 0.5.
+                const double rhs = margin[k] + g.ddx * (cy - g.dy0);
+                if (std::isnan(rhs)) continue;  // an infinite error bound: no restriction
+                if (g.ddy > 0) {
+                    xb = std::min(xb, pixelBound(std::floor(rhs / g.ddy + g.dx0 - 0.5), x0 - 1, x1));
+                } else if (g.ddy < 0) {
+                    xa = std::max(xa, pixelBound(std::ceil(rhs / g.ddy + g.dx0 - 0.5), x0, x1 + 1));
+                } else if (rhs < 0) {
+                    xb = xa - 1;
+                }
+            }
+        }
+        for (int x = xa; x <= xb; ++x) {
             const std::int64_t px = (std::int64_t(x) << b) + half;
             const double cx = x + 0.5;
             bool covered = !degenerateFixed, certain = !degenerateFixed, maybe = true;

@@ -1,0 +1,85 @@
+// glint_render_bench: frame times of the reference renderer and of a GL backend on one scene
+// (default: bench/sphere.toml, a 512×512 lit sphere of 64×64 segments with one positional light
+// and specular) in flat, smooth (Gouraud) and Phong shading, and their ratio measured in the same
+// run. Not a test: it prints what this machine measures.
+//
+// Both sides render what `glint check` renders: the reference under the conformant policy of the
+// backend's driver, the GL side through the backend (context kept, glFinish and read-back
+// included). The reference's time includes tessellation (render() expands the scene); the GL
+// side is handed the expanded scene, as in `glint check`, so the ratio, if anything, favours GL.
+#include "glint/reference/geometry.h"
+#include "glint/reference/render.h"
+#include "glint/suite/backend.h"
+#include "glint/suite/check.h"
+#include "glint/suite/scene_loader.h"
+#include "glint/suite/timing.h"
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <exception>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+using namespace glint;
+
+int main(int argc, char** argv) {
+    std::string scenePath = std::string(GLINT_SOURCE_DIR) + "/bench/sphere.toml";
+    int runs = 9, threads = 0;
+    std::string backendName = "osmesa";
+    std::vector<std::string> modes = {"flat", "smooth", "phong"};
+    CLI::App app{"Frame times of the reference and of GL on one scene, per shading mode"};
+    app.add_option("SCENE", scenePath, "scene file (default: bench/sphere.toml)");
+    app.add_option("--runs", runs, "timed runs per measurement, after one warm-up")->check(CLI::Range(1, 1000));
+    app.add_option("--threads", threads, "reference threads (0: all cores)")->check(CLI::NonNegativeNumber);
+    app.add_option("--backend", backendName, "osmesa | osmesa-softpipe | none (reference only)");
+    app.add_option("--modes", modes, "shading modes to time")->check(CLI::IsMember({"flat", "smooth", "phong"}));
+    CLI11_PARSE(app, argc, argv);
+
+    try {
+        SceneDesc scene = suite::loadScene(scenePath);
+        const bool withGl = backendName != "none";
+        std::unique_ptr<suite::Backend> backend;
+        if (withGl) backend = suite::makeBackend(backendName);
+        const Policy policy = Policy::conformant(suite::implementationPolicy(withGl ? backendName : "osmesa"));
+        const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+        const char* lpThreads = std::getenv("LP_NUM_THREADS");
+        fmt::print("{}: {}×{}, reference policy {}, reference threads {}", scenePath, scene.width, scene.height,
+                   policy.name, threads > 0 ? unsigned(threads) : cores);
+        if (withGl) fmt::print(", GL {} (LP_NUM_THREADS {})", backendName, lpThreads ? lpThreads : "unset: one per core");
+        fmt::print(", median of {} runs after a warm-up (min–max)\n", runs);
+        fmt::print("{:<7} {:>28} {:>28} {:>10} {:>11}\n", "mode", "reference ms", "GL ms", "ref / GL", "ambiguous");
+        for (const std::string& name : modes) {
+            const ShadeModel mode = name == "flat" ? ShadeModel::flat : name == "smooth" ? ShadeModel::smooth : ShadeModel::phong;
+            scene.shadeModel = mode;
+            RefImage ref;
+            const suite::Timing tr = suite::timeIt(runs, [&] { ref = render(scene, policy, {threads}); });
+            const auto count = [&](Coverage c) { return std::count(ref.coverage.begin(), ref.coverage.end(), c); };
+            const double drawn = double(count(Coverage::interior) + count(Coverage::ambiguous));
+            const std::string ambiguous = fmt::format("{:.3f} %", drawn > 0 ? 100.0 * double(count(Coverage::ambiguous)) / drawn : 0.0);
+            const std::string refCol = fmt::format("{:.2f} ({:.2f}–{:.2f})", tr.median, tr.min, tr.max);
+            if (!withGl) {
+                fmt::print("{:<7} {:>28} {:>28} {:>10} {:>11}\n", name, refCol, "-", "-", ambiguous);
+                continue;
+            }
+            const ExpandedScene expanded = expandScene(scene);
+            const suite::Timing tg = suite::timeIt(runs, [&] { (void)backend->render(scene, expanded); });
+            fmt::print("{:<7} {:>28} {:>28} {:>10.2f} {:>11}\n", name, refCol,
+                       fmt::format("{:.2f} ({:.2f}–{:.2f})", tg.median, tg.min, tg.max), tr.median / tg.median, ambiguous);
+        }
+    } catch (const suite::SceneError& e) {
+        fmt::print(stderr, "glint_render_bench: {}\n", e.what());
+        return 2;
+    } catch (const suite::BackendUnavailable& e) {
+        fmt::print(stderr, "glint_render_bench: backend unavailable: {}\n", e.what());
+        return 3;
+    } catch (const std::exception& e) {
+        fmt::print(stderr, "glint_render_bench: {}\n", e.what());
+        return 2;
+    }
+    return 0;
+}
