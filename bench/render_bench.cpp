@@ -51,25 +51,28 @@ int main(int argc, char** argv) {
         fmt::print("{}: {}×{}, reference policy {}, reference threads {}", scenePath, scene.width, scene.height,
                    policy.name, threads > 0 ? unsigned(threads) : cores);
         if (withGl) fmt::print(", GL {} (LP_NUM_THREADS {})", backendName, lpThreads ? lpThreads : "unset: one per core");
-        fmt::print(", median of {} runs after a warm-up (min–max)\n", runs);
-        fmt::print("{:<7} {:>28} {:>28} {:>10} {:>11}\n", "mode", "reference ms", "GL ms", "ref / GL", "ambiguous");
+        fmt::print(", median of {} runs after a warm-up (min–max); the two sides alternate, ref / GL is the median of the pairs' ratios\n", runs);
+        fmt::print("{:<7} {:>26} {:>26} {:>20} {:>10}\n", "mode", "reference ms", "GL ms", "ref / GL", "ambiguous");
+        auto cell = [](const suite::Timing& t, const char* format) {
+            return fmt::format(fmt::runtime(format), t.median, t.min, t.max);
+        };
         for (const std::string& name : modes) {
-            const ShadeModel mode = name == "flat" ? ShadeModel::flat : name == "smooth" ? ShadeModel::smooth : ShadeModel::phong;
-            scene.shadeModel = mode;
+            scene.shadeModel = name == "flat" ? ShadeModel::flat : name == "smooth" ? ShadeModel::smooth : ShadeModel::phong;
             RefImage ref;
-            const suite::Timing tr = suite::timeIt(runs, [&] { ref = render(scene, policy, {threads}); });
+            auto reference = [&] { ref = render(scene, policy, {threads}); };
+            suite::PairTiming t;
+            if (withGl) {
+                const ExpandedScene expanded = expandScene(scene);
+                t = suite::timePair(runs, reference, [&] { (void)backend->render(scene, expanded); });
+            } else {
+                t.a = suite::timeIt(runs, reference);
+            }
             const auto count = [&](Coverage c) { return std::count(ref.coverage.begin(), ref.coverage.end(), c); };
             const double drawn = double(count(Coverage::interior) + count(Coverage::ambiguous));
-            const std::string ambiguous = fmt::format("{:.3f} %", drawn > 0 ? 100.0 * double(count(Coverage::ambiguous)) / drawn : 0.0);
-            const std::string refCol = fmt::format("{:.2f} ({:.2f}–{:.2f})", tr.median, tr.min, tr.max);
-            if (!withGl) {
-                fmt::print("{:<7} {:>28} {:>28} {:>10} {:>11}\n", name, refCol, "-", "-", ambiguous);
-                continue;
-            }
-            const ExpandedScene expanded = expandScene(scene);
-            const suite::Timing tg = suite::timeIt(runs, [&] { (void)backend->render(scene, expanded); });
-            fmt::print("{:<7} {:>28} {:>28} {:>10.2f} {:>11}\n", name, refCol,
-                       fmt::format("{:.2f} ({:.2f}–{:.2f})", tg.median, tg.min, tg.max), tr.median / tg.median, ambiguous);
+            fmt::print("{:<7} {:>26} {:>26} {:>20} {:>8.3f} %\n", name, cell(t.a, "{:.2f} ({:.2f}–{:.2f})"),
+                       withGl ? cell(t.b, "{:.2f} ({:.2f}–{:.2f})") : "-",
+                       withGl ? cell(t.ratio, "{:.2f} ({:.2f}–{:.2f})") : "-",
+                       drawn > 0 ? 100.0 * double(count(Coverage::ambiguous)) / drawn : 0.0);
         }
     } catch (const suite::SceneError& e) {
         fmt::print(stderr, "glint_render_bench: {}\n", e.what());

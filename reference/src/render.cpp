@@ -14,7 +14,6 @@
 #include <algorithm>
 #include <atomic>
 #include <bit>
-#include <unordered_map>
 #include <tuple>
 #include <array>
 #include <cmath>
@@ -81,7 +80,7 @@ struct Pipeline {
     Shading shading = Shading::smooth;
     std::vector<BatchContext> batches;
     std::vector<Polygon> polygons;
-    std::vector<Prim> prims;
+    std::vector<Prim>& prims;  // Scratch::prims
     // The specialized pipeline (effects.h): the kernel for the scene's effects and the number of
     // leading attributes that can be non-zero. The general path keeps lightVertex() and kAttrs.
     bool specialized = false;
@@ -89,6 +88,8 @@ struct Pipeline {
     PreparedLighting<float> prepared;
     SpecializedLightFn<float> lightFn = nullptr;
     std::size_t attrsUsed = kAttrs;
+    int nextEdgeId = 0;  // shared-edge ids, unique across batches (markInternalEdges)
+    int threads = 1;     // for the vertex stage and the bands
 
     LitColor<float> light(const Vec3<float>& vEye, const Vec3<float>& n, const Material& m) const {
         if (specialized) return lightFn(prepared, vEye, n, m);
@@ -159,65 +160,84 @@ struct LitVertex {
     glm::vec4 flatFront{0.0f}, flatBack{0.0f};
 };
 
-std::vector<LitVertex> shadeVertices(const Pipeline& pl, const DrawBatch& batch) {
+LitVertex shadeVertex(const Pipeline& pl, const DrawBatch& batch, const Vertex& vx, const Mat3<float>& nm,
+                      float rescale, const NormalOptions& no, bool clampSum) {
+    const SceneDesc& s = pl.scene;
+    LitVertex lv;
+    const glm::dvec4 eye = batch.modelview * glm::dvec4(vx.position, 1.0);
+    lv.cv.clip = pl.ex.projection * eye;
+    const VertexErrors e = vertexErrors(pl.ex.projection, batch.modelview, vx.position, lv.cv.clip,
+                                        s.width, s.height, pl.policy.subpixelBits);
+    lv.cv.err = e.position;
+    lv.cv.zErr = e.depth;
+    const Vec3<float> vEye(float(eye.x / eye.w), float(eye.y / eye.w), float(eye.z / eye.w));
+    const Vec3<float> n = normalEye<float>(nm, rescale, vec3Of<float>(vx.normal), no);
+    const Vec4<float> color = vec4Of<float>(vx.color);
+    if (pl.shading == Shading::phong) {
+        for (int i = 0; i < 3; ++i) {
+            lv.cv.a[phong::position + std::size_t(i)] = vEye[i];
+            lv.cv.a[phong::normal + std::size_t(i)] = n[i];
+        }
+        store(lv.cv.a, phong::color, color);
+        return lv;  // flat colours are unused under Phong shading
+    }
+    LitColor<float> front, back;
+    if (s.lighting) {
+        const Material fm = applyColorMaterial(batch.front, s.colorMaterial, Face::front, vx.color);
+        front = pl.light(vEye, n, fm);
+        if (s.lightModel.twoSide) {
+            const Material bm = applyColorMaterial(batch.back, s.colorMaterial, Face::back, vx.color);
+            back = pl.light(vEye, -n, bm);
+        } else {
+            back = front;
+        }
+    } else {
+        front.primary = clampColor(color);
+        back = front;
+    }
+    store(lv.cv.a, gouraud::frontPrimary, front.primary);
+    store(lv.cv.a, gouraud::frontSecondary, front.secondary);
+    store(lv.cv.a, gouraud::backPrimary, back.primary);
+    store(lv.cv.a, gouraud::backSecondary, back.secondary);
+    lv.flatFront = toVec4(colorSum(front, clampSum));
+    lv.flatBack = toVec4(colorSum(back, clampSum));
+    return lv;
+}
+
+// Runs body(begin, end) over [0, n) split into `threads` contiguous chunks, one thread each (the
+// calling thread alone when threads is 1 or n is small).
+template <class Body> void parallelChunks(std::size_t n, int threads, std::size_t minChunk, Body&& body) {
+    const std::size_t chunks = std::clamp<std::size_t>(n / std::max<std::size_t>(minChunk, 1), 1, std::size_t(std::max(threads, 1)));
+    if (chunks == 1) {
+        body(std::size_t(0), n);
+        return;
+    }
+    std::vector<std::thread> pool;
+    for (std::size_t c = 1; c < chunks; ++c) pool.emplace_back([&, c] { body(n * c / chunks, n * (c + 1) / chunks); });
+    body(std::size_t(0), n / chunks);
+    for (std::thread& th : pool) th.join();
+}
+
+void shadeVertices(const Pipeline& pl, const DrawBatch& batch, std::vector<LitVertex>& out) {
     const SceneDesc& s = pl.scene;
     const Mat3<float> nm = normalMatrix<float>(batch.modelview);
     const float rescale = rescaleFactor<float>(batch.modelview);
     const NormalOptions no{s.rescaleNormal, s.normalize};
     const bool clampSum = s.framebuffer == FramebufferFormat::rgba8;
-    std::vector<LitVertex> out;
-    out.reserve(batch.vertices.size());
-    for (const Vertex& vx : batch.vertices) {
-        LitVertex lv;
-        const glm::dvec4 eye = batch.modelview * glm::dvec4(vx.position, 1.0);
-        lv.cv.clip = pl.ex.projection * eye;
-        const VertexErrors e = vertexErrors(pl.ex.projection, batch.modelview, vx.position, lv.cv.clip,
-                                            s.width, s.height, pl.policy.subpixelBits);
-        lv.cv.err = e.position;
-        lv.cv.zErr = e.depth;
-        const Vec3<float> vEye(float(eye.x / eye.w), float(eye.y / eye.w), float(eye.z / eye.w));
-        const Vec3<float> n = normalEye<float>(nm, rescale, vec3Of<float>(vx.normal), no);
-        const Vec4<float> color = vec4Of<float>(vx.color);
-        if (pl.shading == Shading::phong) {
-            for (int i = 0; i < 3; ++i) {
-                lv.cv.a[phong::position + std::size_t(i)] = vEye[i];
-                lv.cv.a[phong::normal + std::size_t(i)] = n[i];
-            }
-            store(lv.cv.a, phong::color, color);
-            out.push_back(lv);  // flat colours are unused under Phong shading
-            continue;
-        }
-        LitColor<float> front, back;
-        if (s.lighting) {
-            const Material fm = applyColorMaterial(batch.front, s.colorMaterial, Face::front, vx.color);
-            front = pl.light(vEye, n, fm);
-            if (s.lightModel.twoSide) {
-                const Material bm = applyColorMaterial(batch.back, s.colorMaterial, Face::back, vx.color);
-                back = pl.light(vEye, -n, bm);
-            } else {
-                back = front;
-            }
-        } else {
-            front.primary = clampColor(color);
-            back = front;
-        }
-        store(lv.cv.a, gouraud::frontPrimary, front.primary);
-        store(lv.cv.a, gouraud::frontSecondary, front.secondary);
-        store(lv.cv.a, gouraud::backPrimary, back.primary);
-        store(lv.cv.a, gouraud::backSecondary, back.secondary);
-        lv.flatFront = toVec4(colorSum(front, clampSum));
-        lv.flatBack = toVec4(colorSum(back, clampSum));
-        out.push_back(lv);
-    }
-    return out;
+    out.resize(batch.vertices.size());
+    // Each vertex on its own: the result does not depend on how they are shared out.
+    parallelChunks(batch.vertices.size(), pl.threads, 2048, [&](std::size_t begin, std::size_t end) {
+        for (std::size_t i = begin; i < end; ++i) out[i] = shadeVertex(pl, batch, batch.vertices[i], nm, rescale, no, clampSum);
+    });
 }
 
 // --- Primitive assembly --------------------------------------------------------------------------
 
 struct Unit {
-    std::vector<std::size_t> v;  // polygon order (the winding GL sees)
+    std::array<std::size_t, 3> v{};  // a triangle in polygon order (the winding GL sees); a point: v[0]
     std::size_t provoking = 0;
-    bool wholePolygon = false;   // rasterized whole by the scanline-trapezoid method
+    bool wholePolygon = false;   // the batch's vertices 0 … polygonSize − 1, rasterized whole by the
+    std::size_t polygonSize = 0; // scanline-trapezoid method (v unused)
 };
 
 // GL 2.1 Table 2.12 and ARB_provoking_vertex, vertices counted from 0.
@@ -246,8 +266,8 @@ std::vector<Unit> assemble(Primitive p, std::size_t n, const SceneDesc& s, const
         case Primitive::triangleStrip:
             for (std::size_t i = 0; i + 2 < n; ++i) {
                 // Odd triangles are wound (i+1, i, i+2) so that all faces of a strip agree.
-                std::vector<std::size_t> t = i % 2 == 0 ? std::vector<std::size_t>{i, i + 1, i + 2}
-                                                        : std::vector<std::size_t>{i + 1, i, i + 2};
+                const std::array<std::size_t, 3> t = i % 2 == 0 ? std::array<std::size_t, 3>{i, i + 1, i + 2}
+                                                                : std::array<std::size_t, 3>{i + 1, i, i + 2};
                 out.push_back({t, last ? i + 2 : i, false});
             }
             break;
@@ -271,9 +291,9 @@ std::vector<Unit> assemble(Primitive p, std::size_t n, const SceneDesc& s, const
             // The polygon's provoking vertex is its first under both conventions.
             if (policy.polygonMode == PolygonMode::scanlineTrapezoid) {
                 Unit u;
-                for (std::size_t i = 0; i < n; ++i) u.v.push_back(i);
                 u.provoking = 0;
                 u.wholePolygon = true;
+                u.polygonSize = n;
                 out.push_back(u);
             } else {
                 for (std::size_t i = 1; i + 1 < n; ++i) out.push_back({{0, i, i + 1}, 0, false});
@@ -353,60 +373,97 @@ bool culled(bool front, CullFace cull) {
     return false;
 }
 
+// The edges of a batch's triangles, in an open-addressing table kept between batches and frames
+// (a batch has tens of thousands): keyed by the undirected edge (the lexicographically smaller
+// endpoint first) and the triangle's window-space orientation, with a bit for each direction it
+// was drawn in. Across a fold (a silhouette, where a front- and a back-facing triangle meet) the
+// neighbour lies on the same side of the edge, so the pair covers nothing beyond it: hence the
+// orientation in the key. A slot is in use when its generation is the table's.
+struct EdgeTable {
+    using Key = std::array<double, 5>;
+    struct Slot {
+        Key key{};
+        std::uint32_t generation = 0;
+        std::uint8_t directions = 0;  // 1: drawn from key's first endpoint to its second; 2: back
+        int id = -1;
+    };
+    std::vector<Slot> slots;  // a power of two in size
+    std::uint32_t generation = 0;
+    std::vector<std::uint32_t> slotOf;      // per edge of each triangle: the k-th edge at 3·i + k
+    std::vector<std::uint8_t> directionOf;
+};
+
 // An edge of a drawn triangle is internal when another drawn triangle of the same batch has the
 // same two window vertices in the opposite direction: GL computes a vertex once per glVertex, so
 // both triangles snap it identically and their union has no crack along the edge, wherever the
 // snapping puts it. Vertices are matched by their exact window coordinates (the same object-space
 // vertex always transforms to the same doubles here); clipper-made vertices match only within
 // the polygon they were made for.
-void markInternalEdges(std::vector<Prim>& prims, std::size_t first) {
-    // Keyed by the directed edge and the triangle's window-space orientation: across a fold (a
-    // silhouette, where a front- and a back-facing triangle meet) the neighbour lies on the same
-    // side of the edge, so the pair covers nothing beyond it.
-    using Key = std::array<double, 5>;
+//
+// Returns the next unused edge id: ids are unique across the whole scene, so that a pixel never
+// pairs fragments of two batches.
+int markInternalEdges(std::vector<Prim>& prims, std::size_t first, int nextId, EdgeTable& t) {
     auto orientation = [](const Prim& p) {
         const auto& w = p.win;
         const double a = (w[1].x - w[0].x) * (w[2].y - w[0].y) - (w[1].y - w[0].y) * (w[2].x - w[0].x);
         return a > 0 ? 1.0 : a < 0 ? -1.0 : 0.0;
     };
-    // + 0.0 makes −0 into +0, so that equal coordinates hash equally.
-    auto key = [](const raster::WindowVertex& a, const raster::WindowVertex& b, double o) {
-        return Key{a.x + 0.0, a.y + 0.0, b.x + 0.0, b.y + 0.0, o};
-    };
-    struct KeyHash {
-        std::size_t operator()(const Key& k) const {
-            std::uint64_t h = 0x9e3779b97f4a7c15u;
-            for (const double d : k) h = (h ^ std::bit_cast<std::uint64_t>(d)) * 0x100000001b3u + (h >> 29);
-            return std::size_t(h);
-        }
-    };
     const std::size_t edges = 3 * (prims.size() - first);
-    std::unordered_map<Key, int, KeyHash> directed(edges);
-    std::unordered_map<Key, int, KeyHash> ids(edges);  // undirected: the lexicographically smaller endpoint first
+    std::size_t capacity = 16;
+    while (capacity < 2 * edges) capacity *= 2;
+    if (t.slots.size() < capacity || ++t.generation == 0) {
+        t.slots.assign(std::max(capacity, t.slots.size()), EdgeTable::Slot{});
+        t.generation = 1;
+    }
+    const std::size_t mask = std::bit_floor(t.slots.size()) - 1;
+    auto find = [&](const EdgeTable::Key& k) {
+        std::uint64_t h = 0x9e3779b97f4a7c15u;
+        for (const double d : k) h = (h ^ std::bit_cast<std::uint64_t>(d)) * 0x100000001b3u + (h >> 29);
+        for (std::size_t i = std::size_t(h ^ (h >> 32)) & mask;; i = (i + 1) & mask)
+            if (t.slots[i].generation != t.generation || t.slots[i].key == k) return i;
+    };
+    t.slotOf.resize(edges);
+    t.directionOf.resize(edges);
     for (std::size_t i = first; i < prims.size(); ++i) {
         const double o = orientation(prims[i]);
         if (prims[i].point || o == 0) continue;
-        for (std::size_t k = 0; k < 3; ++k) ++directed[key(prims[i].win[(k + 1) % 3], prims[i].win[(k + 2) % 3], o)];
+        for (std::size_t k = 0; k < 3; ++k) {
+            const raster::WindowVertex& a = prims[i].win[(k + 1) % 3];
+            const raster::WindowVertex& b = prims[i].win[(k + 2) % 3];
+            // + 0.0 makes −0 into +0, so that equal coordinates hash equally.
+            const bool forward = std::tie(a.x, a.y) < std::tie(b.x, b.y);
+            const EdgeTable::Key key = forward ? EdgeTable::Key{a.x + 0.0, a.y + 0.0, b.x + 0.0, b.y + 0.0, o}
+                                               : EdgeTable::Key{b.x + 0.0, b.y + 0.0, a.x + 0.0, a.y + 0.0, o};
+            const std::size_t at = find(key);
+            EdgeTable::Slot& slot = t.slots[at];
+            if (slot.generation != t.generation) slot = {key, t.generation, 0, -1};
+            const std::uint8_t direction = forward ? 1 : 2;
+            slot.directions |= direction;
+            const std::size_t e = 3 * (i - first) + k;
+            t.slotOf[e] = std::uint32_t(at);
+            t.directionOf[e] = direction;
+        }
     }
     for (std::size_t i = first; i < prims.size(); ++i) {
         Prim& pr = prims[i];
         const double o = orientation(pr);
         if (pr.point || o == 0) continue;
         for (std::size_t k = 0; k < 3; ++k) {
-            const raster::WindowVertex& a = pr.win[(k + 1) % 3];
-            const raster::WindowVertex& b = pr.win[(k + 2) % 3];
-            pr.internalEdge[k] = directed.count(key(b, a, o)) > 0;
+            const std::size_t e = 3 * (i - first) + k;
+            EdgeTable::Slot& slot = t.slots[t.slotOf[e]];
+            pr.internalEdge[k] = (slot.directions & (3 - t.directionOf[e])) != 0;  // drawn the other way too
             if (!pr.internalEdge[k]) continue;
-            const Key undirected = std::tie(a.x, a.y) < std::tie(b.x, b.y) ? key(a, b, o) : key(b, a, o);
-            pr.edgeId[k] = ids.emplace(undirected, int(ids.size())).first->second;
+            if (slot.id < 0) slot.id = nextId++;
+            pr.edgeId[k] = slot.id;
         }
     }
+    return nextId;
 }
 
-void setupBatch(Pipeline& pl, const DrawBatch& batch, int batchIndex) {
+void setupBatch(Pipeline& pl, const DrawBatch& batch, int batchIndex, std::vector<LitVertex>& lit, EdgeTable& edges) {
     const std::size_t firstPrim = pl.prims.size();
     const SceneDesc& s = pl.scene;
-    const std::vector<LitVertex> lit = shadeVertices(pl, batch);
+    shadeVertices(pl, batch, lit);
     const WindowOf wo{s.width, s.height};
     // Window coordinates stay within ±2^20 pixels: fixed point below 2^28, edge products below 2^59.
     const double guard = std::ldexp(1.0, 21) / std::max(s.width, s.height) - 1;
@@ -418,7 +475,9 @@ void setupBatch(Pipeline& pl, const DrawBatch& batch, int batchIndex) {
     });
     std::vector<ClipVertex> poly, scratch;  // reused: one polygon at a time
     std::vector<raster::WindowVertex> win;
-    for (const Unit& u : assemble(batch.primitive, lit.size(), s, pl.policy, clipping)) {
+    const std::vector<Unit> units = assemble(batch.primitive, lit.size(), s, pl.policy, clipping);
+    pl.prims.reserve(pl.prims.size() + units.size());  // one triangle each unless clipped
+    for (const Unit& u : units) {
         if (batch.primitive == Primitive::points) {
             const ClipVertex& v = lit[u.v[0]].cv;
             // A point is discarded when its vertex is outside the clip volume (§2.12).
@@ -438,7 +497,11 @@ void setupBatch(Pipeline& pl, const DrawBatch& batch, int batchIndex) {
             continue;
         }
         poly.clear();
-        for (std::size_t i : u.v) poly.push_back(lit[i].cv);
+        if (u.wholePolygon) {
+            for (std::size_t i = 0; i < u.polygonSize; ++i) poly.push_back(lit[i].cv);
+        } else {
+            for (std::size_t i : u.v) poly.push_back(lit[i].cv);
+        }
         clipPolygon(poly, scratch, guard, s.width, s.height, pl.policy.subpixelBits);
         if (poly.empty()) continue;
         bool positiveW = true;
@@ -494,7 +557,7 @@ void setupBatch(Pipeline& pl, const DrawBatch& batch, int batchIndex) {
             pr.yMax = raster::pixelBound(std::ceil(yMax - 0.5) + 1, -1, s.height);
         }
     }
-    markInternalEdges(pl.prims, firstPrim);
+    pl.nextEdgeId = markInternalEdges(pl.prims, firstPrim, pl.nextEdgeId, edges);
 }
 
 // --- Fragment colour -----------------------------------------------------------------------------
@@ -627,8 +690,8 @@ struct PixelState {
 // by its extra's `more`, in the order they were pushed.
 class BandPixels {
 public:
-    explicit BandPixels(std::size_t n) : pixels_(n) {}
-    void reset() {
+    void reset(std::size_t n) {
+        pixels_.resize(n);
         std::fill(pixels_.begin(), pixels_.end(), PixelState{});
         extras_.clear();
     }
@@ -749,12 +812,29 @@ glm::vec4 quantize(glm::vec4 c, FramebufferFormat fb) {
     return c;
 }
 
+// Working memory kept between render() calls on one thread (render.h). A 512² frame of a
+// 64×64-segment sphere needs about 25 MB of it; handing that back to the system after every
+// frame made the next one fault it all in again (on the 2-core build machine: a sixth of the
+// frame's time, and one frame in three several times slower).
+struct Scratch {
+    std::vector<Prim> prims;
+    std::vector<LitVertex> lit;
+    EdgeTable edges;
+    std::vector<std::vector<std::uint32_t>> bins;              // per band: the primitives that may touch it
+    std::vector<std::vector<glm::vec4>> bandCandidates;        // per band: its ambiguous pixels' candidates
+    std::vector<BandPixels> bandPixels;                        // per worker
+};
+
 }  // namespace
 
 RefImage render(const SceneDesc& scene, const Policy& policy, RenderOptions options) {
     if (policy.subpixelBits < 1 || policy.subpixelBits > 16)
         throw std::invalid_argument("policy: subpixel bits must be in [1, 16]");
-    Pipeline pl{scene, policy, expandScene(scene), Shading::smooth, {}, {}, {}, false, {}, {}, nullptr, kAttrs};
+    // The calling thread's (a thread_local is not captured by the workers' lambdas: name it once).
+    thread_local Scratch callerScratch;
+    Scratch& scratch = callerScratch;
+    scratch.prims.clear();
+    Pipeline pl{scene, policy, expandScene(scene), Shading::smooth, {}, {}, scratch.prims, false, {}, {}, nullptr, kAttrs};
     pl.shading = scene.shadeModel == ShadeModel::flat ? Shading::flat
                  : scene.shadeModel == ShadeModel::phong && scene.lighting ? Shading::phong
                                                                            : Shading::smooth;
@@ -771,9 +851,10 @@ RefImage render(const SceneDesc& scene, const Policy& policy, RenderOptions opti
             pl.attrsUsed = pl.effects.has(Effect::separateSpecular) ? gouraud::backPrimary : gouraud::frontSecondary;
         }
     }
+    pl.threads = options.threads > 0 ? options.threads : int(std::max(1u, std::thread::hardware_concurrency()));
     for (std::size_t i = 0; i < pl.ex.batches.size(); ++i) {
         pl.batches.push_back({pl.ex.batches[i].front, pl.ex.batches[i].back});
-        setupBatch(pl, pl.ex.batches[i], int(i));
+        setupBatch(pl, pl.ex.batches[i], int(i), scratch.lit, scratch.edges);
     }
 
     const int W = scene.width, H = scene.height;
@@ -784,7 +865,9 @@ RefImage render(const SceneDesc& scene, const Policy& policy, RenderOptions opti
     // pixel state, so the result does not depend on which thread took it or how many there are.
     constexpr int kBand = 8;
     const int bands = (H + kBand - 1) / kBand;
-    std::vector<std::vector<std::uint32_t>> bins(std::size_t(std::max(bands, 0)));
+    std::vector<std::vector<std::uint32_t>>& bins = scratch.bins;
+    bins.resize(std::size_t(std::max(bands, 0)));
+    for (std::vector<std::uint32_t>& bin : bins) bin.clear();
     for (std::size_t i = 0; i < pl.prims.size(); ++i) {
         const Prim& pr = pl.prims[i];
         if (pr.yMax < 0 || pr.yMin >= H) continue;
@@ -802,7 +885,9 @@ RefImage render(const SceneDesc& scene, const Policy& policy, RenderOptions opti
     const glm::vec4 background = quantize(glm::vec4(scene.background), scene.framebuffer);
     // Each band's candidates, with out.candidateBegin holding offsets within its band until the
     // bands are joined.
-    std::vector<std::vector<glm::vec4>> bandCandidates(bins.size());
+    std::vector<std::vector<glm::vec4>>& bandCandidates = scratch.bandCandidates;
+    bandCandidates.resize(bins.size());
+    for (std::vector<glm::vec4>& c : bandCandidates) c.clear();
 
     auto resolveBand = [&](int b, const BandPixels& pixels) {
         std::vector<glm::vec4>& cands = bandCandidates[std::size_t(b)];
@@ -840,12 +925,14 @@ RefImage render(const SceneDesc& scene, const Policy& policy, RenderOptions opti
         }
     };
 
+    const int threads = std::clamp(pl.threads, 1, std::max(1, bands));
+    scratch.bandPixels.resize(std::size_t(threads));
     std::atomic<int> nextBand{0};
-    auto work = [&] {
-        BandPixels pixels(std::size_t(kBand) * std::size_t(W));
+    auto work = [&](int t) {
+        BandPixels& pixels = scratch.bandPixels[std::size_t(t)];
         for (int b = nextBand++; b < bands; b = nextBand++) {
             const raster::Window window{W, H, b * kBand, std::min(H, (b + 1) * kBand)};
-            pixels.reset();
+            pixels.reset(std::size_t(kBand) * std::size_t(W));
             for (const std::uint32_t i : bins[std::size_t(b)]) {
                 const Prim& pr = pl.prims[i];
                 auto emit = [&](const raster::Fragment& f) {
@@ -857,13 +944,11 @@ RefImage render(const SceneDesc& scene, const Policy& policy, RenderOptions opti
             resolveBand(b, pixels);
         }
     };
-    int threads = options.threads > 0 ? options.threads : int(std::max(1u, std::thread::hardware_concurrency()));
-    threads = std::clamp(threads, 1, std::max(1, bands));
     if (threads == 1) {
-        work();
+        work(0);
     } else {
         std::vector<std::thread> pool;
-        for (int t = 0; t < threads; ++t) pool.emplace_back(work);
+        for (int t = 0; t < threads; ++t) pool.emplace_back(work, t);
         for (std::thread& th : pool) th.join();
     }
 

@@ -346,8 +346,12 @@ public:
             throw std::invalid_argument(fmt::format("scene size {}×{} is not positive", scene.width, scene.height));
         const auto w = std::size_t(scene.width), h = std::size_t(scene.height);
         const bool rgba8 = scene.framebuffer == FramebufferFormat::rgba8;
-        std::vector<GLfloat> floatBuffer(rgba8 ? 0 : 4 * w * h);
-        std::vector<GLubyte> byteBuffer(rgba8 ? 4 * w * h : 0);
+        // The colour buffer lives with the backend, as a window's would with its context: a fresh
+        // 4 MB buffer per frame spent more time in page faults than llvmpipe spent drawing.
+        std::vector<GLfloat>& floatBuffer = floatBuffer_;
+        std::vector<GLubyte>& byteBuffer = byteBuffer_;
+        if (rgba8) byteBuffer.resize(4 * w * h);
+        else floatBuffer.resize(4 * w * h);
         void* buffer = rgba8 ? static_cast<void*>(byteBuffer.data()) : static_cast<void*>(floatBuffer.data());
         if (!OSMesaMakeCurrent(ctx_, buffer, rgba8 ? GL_UNSIGNED_BYTE : GL_FLOAT, scene.width, scene.height))
             throw BackendError(fmt::format("{}: OSMesaMakeCurrent {}×{} ({}) failed", name_, scene.width,
@@ -549,6 +553,8 @@ private:
     GLuint program_ = 0;
     // Bound whenever no scene is being drawn, so the context never points at a freed buffer.
     std::array<GLfloat, 4> parking_{};
+    std::vector<GLfloat> floatBuffer_;  // the colour buffer of the scene being drawn (float framebuffer)
+    std::vector<GLubyte> byteBuffer_;   // … or of an rgba8 one
 };
 
 }  // namespace

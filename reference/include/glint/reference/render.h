@@ -45,6 +45,9 @@ struct RenderOptions {
     bool generalPipeline = false;
 };
 
+// Thread-safe: concurrent calls share nothing. Each calling thread keeps its working memory
+// (primitives, edge table, band buffers: about 25 MB for a 512² frame of a 64×64-segment sphere)
+// between calls, as a GL context keeps its own, and gives it back when the thread exits.
 [[nodiscard]] RefImage render(const SceneDesc& scene, const Policy& policy, RenderOptions options = {});
 
 }  // namespace glint
