@@ -30,6 +30,7 @@ namespace fs = std::filesystem;
 struct BenchArgs {
     int reps = 5;
     int size = 512;
+    bool sizeGiven = false;  // --effects renders each scene at its own size unless --size is given
     std::string scene;  // substring filter on study scene names (or catalogue paths with --effects)
     bool json = false;
     std::string plot;
@@ -211,7 +212,12 @@ int runEffects(const BenchArgs& a) {
             paths.push_back(e.path());
     std::sort(paths.begin(), paths.end());
     const Policy policy = *Policy::profile("mesa-llvmpipe");
-    if (!a.json) fmt::print("{:<48} {:>10} {:>10} {:>8}  {}\n", "scene (mesa-llvmpipe, 1 thread)", "general", "special", "speed-up", "effects");
+    if (!a.json) {
+        fmt::print("mesa-llvmpipe policy, 1 thread, {}; general and specialized alternate, {} pairs after a warm-up; "
+                   "speed-up: the median of the pairs' ratios (min–max)\n",
+                   a.sizeGiven ? fmt::format("every scene at {}x{}", a.size, a.size) : std::string("each scene at its own size"), a.reps);
+        fmt::print("{:<40} {:>10} {:>10} {:>22}  {}\n", "scene", "general", "special", "speed-up", "effects");
+    }
     std::string j = "[\n";
     for (std::size_t i = 0; i < paths.size(); ++i) {
         SceneDesc s;
@@ -221,18 +227,21 @@ int runEffects(const BenchArgs& a) {
             fmt::print(stderr, "{}\n", e.what());
             return kInputError;
         }
+        if (a.sizeGiven) s.width = s.height = a.size;
         RenderOptions general{1, true}, special{1, false};
-        const Timing tg = timeIt(a.reps, [&] { (void)render(s, policy, general); });
-        const Timing ts = timeIt(a.reps, [&] { (void)render(s, policy, special); });
+        const suite::PairTiming t = suite::timePair(a.reps, [&] { (void)render(s, policy, general); },
+                                                    [&] { (void)render(s, policy, special); });
+        const Timing& tg = t.a;
+        const Timing& ts = t.b;
         const std::string rel = fs::relative(paths[i], a.scenesDir).string();
         const std::vector<std::string> names = deriveEffects(s).names();
         if (a.json) {
-            j += fmt::format("  {{\"scene\": \"{}\", \"general_ms\": {:.4f}, \"specialized_ms\": {:.4f}, \"speedup\": {:.3f}, \"effects\": [{}]}}{}\n",
-                             rel, tg.median, ts.median, tg.median / ts.median,
+            j += fmt::format("  {{\"scene\": \"{}\", \"size\": [{}, {}], \"general_ms\": {:.4f}, \"specialized_ms\": {:.4f}, \"speedup\": {:.3f}, \"speedup_min\": {:.3f}, \"speedup_max\": {:.3f}, \"effects\": [{}]}}{}\n",
+                             rel, s.width, s.height, tg.median, ts.median, t.ratio.median, t.ratio.min, t.ratio.max,
                              fmt::format("\"{}\"", fmt::join(names, "\", \"")), i + 1 < paths.size() ? "," : "");
         } else {
-            fmt::print("{:<48} {:>8.3f}ms {:>8.3f}ms {:>7.2f}x  {}\n", rel, tg.median, ts.median, tg.median / ts.median,
-                       fmt::join(names, " "));
+            fmt::print("{:<40} {:>8.3f}ms {:>8.3f}ms {:>22}  {}\n", rel, tg.median, ts.median,
+                       fmt::format("{:.2f}x ({:.2f}-{:.2f})", t.ratio.median, t.ratio.min, t.ratio.max), fmt::join(names, " "));
         }
     }
     if (a.json) fmt::print("{}]\n", j);
@@ -245,13 +254,17 @@ void addBenchCommand(CLI::App& app, int& exitCode) {
     auto args = std::make_shared<BenchArgs>();
     CLI::App* cmd = app.add_subcommand("bench", "accuracy against time (the accuracy study), or --effects: specialized vs general pipeline");
     cmd->add_option("--reps", args->reps, "timed repetitions per configuration (after one warm-up)")->check(CLI::Range(1, 1000));
-    cmd->add_option("--size", args->size, "study image width and height")->check(CLI::Range(8, 4096));
+    CLI::Option* size = cmd->add_option("--size", args->size, "study image width and height; with --effects, render every scene at this size instead of its own")
+                            ->check(CLI::Range(8, 4096));
     cmd->add_option("--scene", args->scene, "only study scenes (or, with --effects, catalogue paths) containing this text");
     cmd->add_flag("--json", args->json, "print JSON instead of the table");
     cmd->add_option("--plot", args->plot, "write error against time as an SVG");
     cmd->add_flag("--effects", args->effects, "time the specialized against the general pipeline on each catalogue scene");
     cmd->add_option("--scenes", args->scenesDir, "catalogue directory for --effects");
-    cmd->callback([args, &exitCode] { exitCode = args->effects ? runEffects(*args) : runAccuracy(*args); });
+    cmd->callback([args, size, &exitCode] {
+        args->sizeGiven = size->count() > 0;
+        exitCode = args->effects ? runEffects(*args) : runAccuracy(*args);
+    });
 }
 
 }  // namespace glint::cli

@@ -280,7 +280,9 @@ std::vector<AccuracyConfig> studyConfigs() {
         c.normalization = Normalization::fastRsqrt; c.pow = PowMethod::schlick; c.interpolatedVectors = true; });
     vary("llvmpipe-like gouraud (exp2/log2)", [](AccuracyConfig& c) {
         c.frequency = Frequency::gouraud; c.pow = PowMethod::exp2Log2; });
-    vary("long double phong 256 seg", [](AccuracyConfig& c) { c.precision = Precision::float80; c.segments = 256; });
+    // Precision once tessellation error is small: double at 256 segments. (Long double there gave the
+    // same error, 0.0126 LSB, at 2.8 times float's frame time: it was a third of the whole study.)
+    vary("double phong 256 seg", [](AccuracyConfig& c) { c.precision = Precision::float64; c.segments = 256; });
     vary("double phong 128 seg rsqrt+newton", [](AccuracyConfig& c) {
         c.precision = Precision::float64; c.segments = 128; c.normalization = Normalization::fastRsqrtNewton; });
     return out;

@@ -51,6 +51,9 @@ struct ClipVertex {
 // What one batch needs at the pixel.
 struct BatchContext {
     Material front, back;
+    // The specialized pipeline without colour material: the materials' precomputed quantities.
+    bool prepared = false;
+    PreparedMaterial<float> preparedFront, preparedBack;
 };
 
 struct Polygon {  // a polygon kept whole for the scanline-trapezoid method
@@ -91,8 +94,10 @@ struct Pipeline {
     int nextEdgeId = 0;  // shared-edge ids, unique across batches (markInternalEdges)
     int threads = 1;     // for the vertex stage and the bands
 
-    LitColor<float> light(const Vec3<float>& vEye, const Vec3<float>& n, const Material& m) const {
-        if (specialized) return lightFn(prepared, vEye, n, m);
+    // `pm`: m's precomputed quantities (BatchContext), or null.
+    LitColor<float> light(const Vec3<float>& vEye, const Vec3<float>& n, const Material& m,
+                          const PreparedMaterial<float>* pm = nullptr) const {
+        if (specialized) return lightFn(prepared, vEye, n, m, pm);
         return lightVertex<float>(vEye, n, m, scene.lightModel, std::span<const Light>(ex.lightsEye), policy);
     }
 };
@@ -160,7 +165,8 @@ struct LitVertex {
     glm::vec4 flatFront{0.0f}, flatBack{0.0f};
 };
 
-LitVertex shadeVertex(const Pipeline& pl, const DrawBatch& batch, const Vertex& vx, const Mat3<float>& nm,
+LitVertex shadeVertex(const Pipeline& pl, const DrawBatch& batch, const BatchContext& bc, const Vertex& vx,
+                      const Mat3<float>& nm,
                       float rescale, const NormalOptions& no, bool clampSum) {
     const SceneDesc& s = pl.scene;
     LitVertex lv;
@@ -184,10 +190,10 @@ LitVertex shadeVertex(const Pipeline& pl, const DrawBatch& batch, const Vertex& 
     LitColor<float> front, back;
     if (s.lighting) {
         const Material fm = applyColorMaterial(batch.front, s.colorMaterial, Face::front, vx.color);
-        front = pl.light(vEye, n, fm);
+        front = pl.light(vEye, n, fm, bc.prepared ? &bc.preparedFront : nullptr);
         if (s.lightModel.twoSide) {
             const Material bm = applyColorMaterial(batch.back, s.colorMaterial, Face::back, vx.color);
-            back = pl.light(vEye, -n, bm);
+            back = pl.light(vEye, -n, bm, bc.prepared ? &bc.preparedBack : nullptr);
         } else {
             back = front;
         }
@@ -218,7 +224,7 @@ template <class Body> void parallelChunks(std::size_t n, int threads, std::size_
     for (std::thread& th : pool) th.join();
 }
 
-void shadeVertices(const Pipeline& pl, const DrawBatch& batch, std::vector<LitVertex>& out) {
+void shadeVertices(const Pipeline& pl, const DrawBatch& batch, const BatchContext& bc, std::vector<LitVertex>& out) {
     const SceneDesc& s = pl.scene;
     const Mat3<float> nm = normalMatrix<float>(batch.modelview);
     const float rescale = rescaleFactor<float>(batch.modelview);
@@ -227,7 +233,7 @@ void shadeVertices(const Pipeline& pl, const DrawBatch& batch, std::vector<LitVe
     out.resize(batch.vertices.size());
     // Each vertex on its own: the result does not depend on how they are shared out.
     parallelChunks(batch.vertices.size(), pl.threads, 2048, [&](std::size_t begin, std::size_t end) {
-        for (std::size_t i = begin; i < end; ++i) out[i] = shadeVertex(pl, batch, batch.vertices[i], nm, rescale, no, clampSum);
+        for (std::size_t i = begin; i < end; ++i) out[i] = shadeVertex(pl, batch, bc, batch.vertices[i], nm, rescale, no, clampSum);
     });
 }
 
@@ -463,7 +469,7 @@ int markInternalEdges(std::vector<Prim>& prims, std::size_t first, int nextId, E
 void setupBatch(Pipeline& pl, const DrawBatch& batch, int batchIndex, std::vector<LitVertex>& lit, EdgeTable& edges) {
     const std::size_t firstPrim = pl.prims.size();
     const SceneDesc& s = pl.scene;
-    shadeVertices(pl, batch, lit);
+    shadeVertices(pl, batch, pl.batches[std::size_t(batchIndex)], lit);
     const WindowOf wo{s.width, s.height};
     // Window coordinates stay within ±2^20 pixels: fixed point below 2^28, edge products below 2^59.
     const double guard = std::ldexp(1.0, 21) / std::max(s.width, s.height) - 1;
@@ -640,12 +646,18 @@ glm::vec4 shadeFragment(const Pipeline& pl, const Prim& pr, const raster::Fragme
     const SceneDesc& s = pl.scene;
     const Vec3<float> pos = load3(a, phong::position);
     Vec3<float> n = safeNormalize(load3(a, phong::normal));
+    const BatchContext& bc = pl.batches[std::size_t(pr.batch)];
+    const Material& material = pr.back ? bc.back : bc.front;
+    if (pr.back) n = -n;
+    // Without colour material the batch's material is the one lit: the specialized pipeline
+    // neither interpolates the current colour nor copies the material per pixel.
+    if (bc.prepared) {
+        const PreparedMaterial<float>& pm = pr.back ? bc.preparedBack : bc.preparedFront;
+        return toVec4(colorSum(pl.light(pos, n, material, &pm), pl.scene.framebuffer == FramebufferFormat::rgba8));
+    }
     const Vec4<float> color = load4(a, phong::color);
     const Color current(color.x, color.y, color.z, color.w);
-    const BatchContext& bc = pl.batches[std::size_t(pr.batch)];
-    const Face face = pr.back ? Face::back : Face::front;
-    const Material m = applyColorMaterial(pr.back ? bc.back : bc.front, s.colorMaterial, face, current);
-    if (pr.back) n = -n;
+    const Material m = applyColorMaterial(material, s.colorMaterial, pr.back ? Face::back : Face::front, current);
     const LitColor<float> c = pl.light(pos, n, m);
     return toVec4(colorSum(c, pl.scene.framebuffer == FramebufferFormat::rgba8));
 }
@@ -853,7 +865,14 @@ RefImage render(const SceneDesc& scene, const Policy& policy, RenderOptions opti
     }
     pl.threads = options.threads > 0 ? options.threads : int(std::max(1u, std::thread::hardware_concurrency()));
     for (std::size_t i = 0; i < pl.ex.batches.size(); ++i) {
-        pl.batches.push_back({pl.ex.batches[i].front, pl.ex.batches[i].back});
+        BatchContext& bc = pl.batches.emplace_back();
+        bc.front = pl.ex.batches[i].front;
+        bc.back = pl.ex.batches[i].back;
+        if (pl.specialized && !pl.effects.has(Effect::colorMaterial)) {
+            bc.prepared = true;
+            bc.preparedFront = prepareMaterial(pl.prepared, bc.front);
+            bc.preparedBack = prepareMaterial(pl.prepared, bc.back);
+        }
         setupBatch(pl, pl.ex.batches[i], int(i), scratch.lit, scratch.edges);
     }
 

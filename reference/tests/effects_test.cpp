@@ -147,14 +147,17 @@ TEST_CASE("reference.effects.specialized_kernel_matches_light_vertex_bitwise", "
         const Policy policy;
         const PreparedLighting<float> pre = prepareLighting<float>(lights, e, s.lightModel, policy);
         const auto fn = specializedLightFn<float>(kernelMask(e));
+        const PreparedMaterial<float> material = prepareMaterial(pre, s.frontMaterial);
         for (int i = 0; i < 200; ++i) {
             const float a = 0.37f * float(i), b = 0.11f * float(i);
             const Vec3<float> v(std::sin(a) * 0.8f, std::cos(b) * 0.6f, -0.5f + 0.3f * std::sin(a + b));
             const Vec3<float> n = Vec3<float>(std::cos(a), std::sin(b), 0.5f + std::cos(a - b)) * (0.5f + 0.01f * float(i));
             const LitColor<float> g = lightVertex<float>(v, n, s.frontMaterial, s.lightModel, lights, policy);
-            const LitColor<float> k = fn(pre, v, n, s.frontMaterial);
+            const LitColor<float> k = fn(pre, v, n, s.frontMaterial, nullptr);
+            const LitColor<float> kp = fn(pre, v, n, s.frontMaterial, &material);  // the precomputed material
             CAPTURE(variant, i, kernelMask(e), g.primary.x, k.primary.x, g.secondary.x, k.secondary.x);
             CHECK(std::memcmp(&g, &k, sizeof g) == 0);
+            CHECK(std::memcmp(&g, &kp, sizeof g) == 0);
         }
     }
 }

@@ -123,10 +123,42 @@ template <class T>
     return out;
 }
 
-// lightVertex() (lighting.h) with the terms of the effects outside Mask left out.
+// A material's scene-constant quantities, for a face whose material colour material does not
+// change: the very expressions lightVertexSpecialized() would evaluate per call, so that using
+// them changes no bit. `ambient[i]` is a_cm·a_cl of PreparedLighting::lights[i].
+template <class T> struct PreparedMaterial {
+    Vec3<T> acm{T(0)}, dcm{T(0)}, scm{T(0)};
+    Vec3<T> base{T(0)};  // e_cm + a_cm·a_cs
+    T shininess = T(0), alpha = T(0);
+    std::vector<Vec3<T>> ambient;
+};
+
+template <class T>
+[[nodiscard]] PreparedMaterial<T> prepareMaterial(const PreparedLighting<T>& pre, const Material& material) {
+    PreparedMaterial<T> m;
+    m.acm = vec3Of<T>(glm::dvec3(material.ambient));
+    m.dcm = vec3Of<T>(glm::dvec3(material.diffuse));
+    m.scm = vec3Of<T>(glm::dvec3(material.specular));
+    m.base = vec3Of<T>(glm::dvec3(material.emission)) + m.acm * vec3Of<T>(glm::dvec3(pre.model->ambient));
+    m.shininess = T(material.shininess.value());
+    m.alpha = T(material.diffuse.a);
+    for (const PreparedLight<T>& l : pre.lights) m.ambient.push_back(m.acm * l.ambient);
+    return m;
+}
+
+// lightVertex() (lighting.h) with the terms of the effects outside Mask left out. `prepared`:
+// the material's precomputed quantities, or null to compute them from `material`.
 template <class T, unsigned Mask>
 [[nodiscard]] LitColor<T> lightVertexSpecialized(const PreparedLighting<T>& pre, const Vec3<T>& vertexEye,
-                                                 const Vec3<T>& n, const Material& material) {
+                                                 const Vec3<T>& n, const Material& material,
+                                                 const PreparedMaterial<T>* prepared) {
+    if (prepared) return lightVertexSpecialized<T, Mask>(pre, vertexEye, n, *prepared);
+    return lightVertexSpecialized<T, Mask>(pre, vertexEye, n, prepareMaterial(pre, material));
+}
+
+template <class T, unsigned Mask>
+[[nodiscard]] LitColor<T> lightVertexSpecialized(const PreparedLighting<T>& pre, const Vec3<T>& vertexEye,
+                                                 const Vec3<T>& n, const PreparedMaterial<T>& m) {
     constexpr bool specularOn = (Mask & kernel::kSpecular) != 0;
     constexpr bool positionalOn = (Mask & kernel::kPositional) != 0;
     constexpr bool attenuationOn = (Mask & kernel::kAttenuation) != 0;
@@ -134,18 +166,13 @@ template <class T, unsigned Mask>
     constexpr bool localViewerOn = (Mask & kernel::kLocalViewer) != 0;
     const Policy& policy = *pre.policy;
     const LightModel& model = *pre.model;
-    const Vec3<T> acm = vec3Of<T>(glm::dvec3(material.ambient));
-    const Vec3<T> dcm = vec3Of<T>(glm::dvec3(material.diffuse));
-    Vec3<T> sum = vec3Of<T>(glm::dvec3(material.emission)) + acm * vec3Of<T>(glm::dvec3(model.ambient));
+    const Vec3<T>& dcm = m.dcm;
+    Vec3<T> sum = m.base;
     Vec3<T> specularSum(T(0));
-    [[maybe_unused]] Vec3<T> scm(T(0)), vpe(T(0), T(0), T(1));
-    [[maybe_unused]] T shininess = T(0);
-    if constexpr (specularOn) {
-        scm = vec3Of<T>(glm::dvec3(material.specular));
-        shininess = T(material.shininess.value());
-        if constexpr (localViewerOn) vpe = vpEye(vertexEye, true);
-    }
-    for (const PreparedLight<T>& pl : pre.lights) {
+    [[maybe_unused]] Vec3<T> vpe(T(0), T(0), T(1));
+    if constexpr (specularOn && localViewerOn) vpe = vpEye(vertexEye, true);
+    for (std::size_t i = 0; i < pre.lights.size(); ++i) {
+        const PreparedLight<T>& pl = pre.lights[i];
         const Light& light = *pl.light;
         const bool positional = positionalOn && light.isPositional();
         const Vec3<T> vp = positional ? vpUnit(light, vertexEye) : pl.vpDirectional;
@@ -158,7 +185,7 @@ template <class T, unsigned Mask>
             scale = att * sf;
             if (scale == T(0)) continue;
         }
-        const Vec3<T> ambient = acm * pl.ambient;
+        const Vec3<T>& ambient = m.ambient[i];
         const Vec3<T> diffuse = diffuseTerm(n, vp) * dcm * pl.diffuse;
         if constexpr (attenuationOn || spotOn) sum += scale * (ambient + diffuse);
         else sum += ambient + diffuse;
@@ -172,20 +199,22 @@ template <class T, unsigned Mask>
                 } else {
                     base = clampedDot(reflectionVector(n, vp), vpe);
                 }
-                spec = lightingPow(base, shininess, policy);
+                spec = lightingPow(base, m.shininess, policy);
             }
-            const Vec3<T> specular = spec * scm * pl.specular;
+            const Vec3<T> specular = spec * m.scm * pl.specular;
             if constexpr (attenuationOn || spotOn) specularSum += scale * specular;
             else specularSum += specular;
         }
     }
-    const LitColor<T> out = litColor(sum, specularSum, T(material.diffuse.a), model.colorControl);
-    return {clampColor(out.primary), clampColor(out.secondary)};
+    const LitColor<T> out = litColor(sum, specularSum, m.alpha, model.colorControl);
+    // Without specular the secondary colour is +0 in every channel, which clamping keeps.
+    if constexpr (!specularOn) return {clampColor(out.primary), out.secondary};
+    else return {clampColor(out.primary), clampColor(out.secondary)};
 }
 
 template <class T>
 using SpecializedLightFn = LitColor<T> (*)(const PreparedLighting<T>&, const Vec3<T>&, const Vec3<T>&,
-                                           const Material&);
+                                           const Material&, const PreparedMaterial<T>*);
 
 namespace detail {
 template <class T, unsigned... M>
