@@ -28,7 +28,7 @@ namespace {
 namespace fs = std::filesystem;
 
 struct BenchArgs {
-    int reps = 5;
+    int reps = 3;
     int size = 512;
     bool sizeGiven = false;  // --effects renders each scene at its own size unless --size is given
     std::string scene;  // substring filter on study scene names (or catalogue paths with --effects)
