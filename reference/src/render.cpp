@@ -12,17 +12,16 @@
 #include "glint/reference/raster.h"
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <bit>
-#include <tuple>
-#include <array>
 #include <cmath>
 #include <cstdint>
 #include <limits>
-#include <memory>
 #include <span>
 #include <stdexcept>
 #include <thread>
+#include <tuple>
 #include <vector>
 
 namespace glint {
