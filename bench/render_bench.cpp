@@ -4,9 +4,9 @@
 // run. Not a test: it prints what this machine measures.
 //
 // Both sides render what `glint check` renders: the reference under the conformant policy of the
-// backend's driver, the GL side through the backend (context kept, glFinish and read-back
-// included). The reference's time includes tessellation (render() expands the scene); the GL
-// side is handed the expanded scene, as in `glint check`, so the ratio, if anything, favours GL.
+// backend's driver, the GL side through the backend (context kept, glFinish and the copy into
+// glint's image included). Both start from the same expanded scene and draw into images kept
+// from frame to frame: what is timed is scene → pixels, not tessellation or the allocator.
 #include "glint/reference/geometry.h"
 #include "glint/reference/render.h"
 #include "glint/suite/backend.h"
@@ -58,12 +58,18 @@ int main(int argc, char** argv) {
         };
         for (const std::string& name : modes) {
             scene.shadeModel = name == "flat" ? ShadeModel::flat : name == "smooth" ? ShadeModel::smooth : ShadeModel::phong;
+            // Both sides draw into images kept from frame to frame, as into a window: what is timed
+            // is the rendering, not the allocator (this machine's page faults cost ~10 µs each,
+            // and a fresh 4 MB image per frame had doubled llvmpipe's time in one run of three).
             RefImage ref;
-            auto reference = [&] { ref = render(scene, policy, {threads}); };
+            suite::GlImage gl;
+            // Both sides start from the expanded scene (tessellated, transforms composed), as a GL
+            // application hands GL its vertices: tessellation is timed by neither.
+            const ExpandedScene expanded = expandScene(scene);
+            auto reference = [&] { render(scene, expanded, policy, {threads}, ref); };
             suite::PairTiming t;
             if (withGl) {
-                const ExpandedScene expanded = expandScene(scene);
-                t = suite::timePair(runs, reference, [&] { (void)backend->render(scene, expanded); });
+                t = suite::timePair(runs, reference, [&] { backend->render(scene, expanded, gl); });
             } else {
                 t.a = suite::timeIt(runs, reference);
             }

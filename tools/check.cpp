@@ -62,13 +62,12 @@ struct CheckArgs {
 class PerturbedBackend final : public suite::Backend {
 public:
     PerturbedBackend(std::unique_ptr<suite::Backend> inner, std::string key) : inner_(std::move(inner)), key_(std::move(key)) {}
-    suite::GlImage render(const SceneDesc& scene, const ExpandedScene& expanded) override {
-        suite::GlImage out = inner_->render(scene, expanded);
-        if (suite::sceneKey(scene.path) != key_) return out;
+    void render(const SceneDesc& scene, const ExpandedScene& expanded, suite::GlImage& out) override {
+        inner_->render(scene, expanded, out);
+        if (suite::sceneKey(scene.path) != key_) return;
         Image& c = out.color;
         for (int y = c.height / 4; y < 3 * c.height / 4; ++y)
             for (int x = c.width / 4; x < 3 * c.width / 4; ++x) c.at(x, y).r += 2.0f / 255.0f;
-        return out;
     }
     std::string name() const override { return inner_->name(); }
 

@@ -78,7 +78,7 @@ struct Prim {
 struct Pipeline {
     const SceneDesc& scene;
     const Policy& policy;
-    ExpandedScene ex;
+    const ExpandedScene& ex;
     Shading shading = Shading::smooth;
     std::vector<BatchContext> batches;
     std::vector<Polygon> polygons;
@@ -839,13 +839,24 @@ struct Scratch {
 }  // namespace
 
 RefImage render(const SceneDesc& scene, const Policy& policy, RenderOptions options) {
+    RefImage out;
+    render(scene, policy, options, out);
+    return out;
+}
+
+void render(const SceneDesc& scene, const Policy& policy, RenderOptions options, RefImage& into) {
+    render(scene, expandScene(scene), policy, options, into);
+}
+
+void render(const SceneDesc& scene, const ExpandedScene& expanded, const Policy& policy, RenderOptions options,
+            RefImage& out) {
     if (policy.subpixelBits < 1 || policy.subpixelBits > 16)
         throw std::invalid_argument("policy: subpixel bits must be in [1, 16]");
     // The calling thread's (a thread_local is not captured by the workers' lambdas: name it once).
     thread_local Scratch callerScratch;
     Scratch& scratch = callerScratch;
     scratch.prims.clear();
-    Pipeline pl{scene, policy, expandScene(scene), Shading::smooth, {}, {}, scratch.prims, false, {}, {}, nullptr, kAttrs};
+    Pipeline pl{scene, policy, expanded, Shading::smooth, {}, {}, scratch.prims, false, {}, {}, nullptr, kAttrs};
     pl.shading = scene.shadeModel == ShadeModel::flat ? Shading::flat
                  : scene.shadeModel == ShadeModel::phong && scene.lighting ? Shading::phong
                                                                            : Shading::smooth;
@@ -893,13 +904,13 @@ RefImage render(const SceneDesc& scene, const Policy& policy, RenderOptions opti
         for (int b = b0; b <= b1; ++b) bins[std::size_t(b)].push_back(std::uint32_t(i));
     }
 
-    RefImage out;
     out.color.width = W;
     out.color.height = H;
     const std::size_t pixelCount = std::size_t(W) * std::size_t(H);
     out.color.pixels.resize(pixelCount);
     out.coverage.resize(pixelCount);
     out.candidateBegin.resize(pixelCount + 1);
+    out.candidates.clear();
     const glm::vec4 background = quantize(glm::vec4(scene.background), scene.framebuffer);
     // Each band's candidates, with out.candidateBegin holding offsets within its band until the
     // bands are joined.
@@ -981,7 +992,6 @@ RefImage render(const SceneDesc& scene, const Policy& policy, RenderOptions opti
         base += cands.size();
     }
     out.candidateBegin[pixelCount] = std::uint32_t(out.candidates.size());
-    return out;
 }
 
 }  // namespace glint

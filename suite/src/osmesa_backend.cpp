@@ -333,7 +333,8 @@ public:
     }
 
     ~OsmesaBackend() override {
-        if (program_ && OSMesaMakeCurrent(ctx_, parking_.data(), GL_FLOAT, 1, 1)) gl_.deleteProgram(program_);
+        park();
+        if (program_) gl_.deleteProgram(program_);
         OSMesaDestroyContext(ctx_);
     }
     OsmesaBackend(const OsmesaBackend&) = delete;
@@ -341,27 +342,28 @@ public:
 
     [[nodiscard]] std::string name() const override { return name_; }
 
-    [[nodiscard]] GlImage render(const SceneDesc& scene, const ExpandedScene& expanded) override {
+    void render(const SceneDesc& scene, const ExpandedScene& expanded, GlImage& out) override {
         if (scene.width <= 0 || scene.height <= 0)
             throw std::invalid_argument(fmt::format("scene size {}×{} is not positive", scene.width, scene.height));
         const auto w = std::size_t(scene.width), h = std::size_t(scene.height);
         const bool rgba8 = scene.framebuffer == FramebufferFormat::rgba8;
-        // The colour buffer lives with the backend, as a window's would with its context: a fresh
-        // 4 MB buffer per frame spent more time in page faults than llvmpipe spent drawing.
-        std::vector<GLfloat>& floatBuffer = floatBuffer_;
-        std::vector<GLubyte>& byteBuffer = byteBuffer_;
-        if (rgba8) byteBuffer.resize(4 * w * h);
-        else floatBuffer.resize(4 * w * h);
-        void* buffer = rgba8 ? static_cast<void*>(byteBuffer.data()) : static_cast<void*>(floatBuffer.data());
-        if (!OSMesaMakeCurrent(ctx_, buffer, rgba8 ? GL_UNSIGNED_BYTE : GL_FLOAT, scene.width, scene.height))
-            throw BackendError(fmt::format("{}: OSMesaMakeCurrent {}×{} ({}) failed", name_, scene.width,
-                                           scene.height, rgba8 ? "GL_UNSIGNED_BYTE" : "GL_FLOAT"));
-        // Whatever happens below, the scene's buffer dies with this call: leave the context current
-        // on one that lives on.
-        struct Park {
-            OsmesaBackend& self;
-            ~Park() { OSMesaMakeCurrent(self.ctx_, self.parking_.data(), GL_FLOAT, 1, 1); }
-        } park{*this};
+        // The colour buffer lives with the backend, as a window's would with its context, and the
+        // context stays bound to it while scenes keep its size and format. A fresh buffer per
+        // frame, or a rebinding (OSMesaMakeCurrent to another size makes llvmpipe allocate and
+        // clear new renderbuffers, depth included), cost more in page faults than llvmpipe spent
+        // drawing a 512² frame.
+        if (!(bound_.valid && bound_.rgba8 == rgba8 && bound_.width == scene.width && bound_.height == scene.height)) {
+            park();  // the context never points at storage about to move
+            if (rgba8) byteBuffer_.assign(4 * w * h, 0);
+            else floatBuffer_.assign(4 * w * h, 0.0f);
+            void* buffer = rgba8 ? static_cast<void*>(byteBuffer_.data()) : static_cast<void*>(floatBuffer_.data());
+            if (!OSMesaMakeCurrent(ctx_, buffer, rgba8 ? GL_UNSIGNED_BYTE : GL_FLOAT, scene.width, scene.height))
+                throw BackendError(fmt::format("{}: OSMesaMakeCurrent {}×{} ({}) failed", name_, scene.width,
+                                               scene.height, rgba8 ? "GL_UNSIGNED_BYTE" : "GL_FLOAT"));
+            bound_ = {true, rgba8, scene.width, scene.height};
+        }
+        const std::vector<GLfloat>& floatBuffer = floatBuffer_;
+        const std::vector<GLubyte>& byteBuffer = byteBuffer_;
         checkGl("OSMesaMakeCurrent");
         resetState();
         checkGl("state reset");
@@ -378,7 +380,6 @@ public:
         glFinish();
         checkGl("glFinish");
 
-        GlImage out;
         out.renderer = renderer_;
         out.version = version_;
         out.subpixelBits = subpixelBits_;
@@ -396,7 +397,6 @@ public:
                 out.color.pixels[i] = glm::vec4(p[0], p[1], p[2], p[3]);
             }
         }
-        return out;
     }
 
 private:
@@ -555,6 +555,17 @@ private:
     std::array<GLfloat, 4> parking_{};
     std::vector<GLfloat> floatBuffer_;  // the colour buffer of the scene being drawn (float framebuffer)
     std::vector<GLubyte> byteBuffer_;   // … or of an rgba8 one
+    struct Binding {
+        bool valid = false;  // the context is current on floatBuffer_ or byteBuffer_ with these
+        bool rgba8 = false;
+        int width = 0, height = 0;
+    } bound_;
+
+    // Binds the context to the parking buffer (which lives as long as the backend).
+    void park() {
+        OSMesaMakeCurrent(ctx_, parking_.data(), GL_FLOAT, 1, 1);
+        bound_.valid = false;
+    }
 };
 
 }  // namespace

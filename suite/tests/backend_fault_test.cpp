@@ -25,7 +25,7 @@ const fs::path kSourceDir = GLINT_SOURCE_DIR;
 struct FailingBackend final : Backend {
     enum class Mode { glError, contextRefused } mode;
     explicit FailingBackend(Mode m) : mode(m) {}
-    GlImage render(const SceneDesc& scene, const ExpandedScene&) override {
+    void render(const SceneDesc& scene, const ExpandedScene&, GlImage&) override {
         if (mode == Mode::glError) throw BackendError("GL error GL_OUT_OF_MEMORY after batch 0 in " + scene.path);
         throw BackendUnavailable("OSMesaCreateContextExt refused for " + scene.path);
     }

@@ -5,6 +5,7 @@
 // or the background). The comparator (suite/compare.h) consumes these.
 #pragma once
 
+#include "glint/reference/geometry.h"
 #include "glint/reference/policy.h"
 #include "glint/reference/scene.h"
 
@@ -49,5 +50,12 @@ struct RenderOptions {
 // (primitives, edge table, band buffers: about 25 MB for a 512² frame of a 64×64-segment sphere)
 // between calls, as a GL context keeps its own, and gives it back when the thread exits.
 [[nodiscard]] RefImage render(const SceneDesc& scene, const Policy& policy, RenderOptions options = {});
+// The same into `into`, reusing its storage: a caller rendering frame after frame (a benchmark)
+// then allocates nothing per frame.
+void render(const SceneDesc& scene, const Policy& policy, RenderOptions options, RefImage& into);
+// The same from the scene already expanded (geometry.h: expandScene(scene)), as a GL backend
+// receives it: tessellation is then not part of the call.
+void render(const SceneDesc& scene, const ExpandedScene& expanded, const Policy& policy, RenderOptions options,
+            RefImage& into);
 
 }  // namespace glint

@@ -47,7 +47,14 @@ public:
 class Backend {
 public:
     virtual ~Backend() = default;
-    [[nodiscard]] virtual GlImage render(const SceneDesc& scene, const ExpandedScene& expanded) = 0;
+    // Draws the scene into `into`, reusing its storage (a caller drawing frame after frame, like
+    // glint_render_bench, then allocates nothing per frame).
+    virtual void render(const SceneDesc& scene, const ExpandedScene& expanded, GlImage& into) = 0;
+    [[nodiscard]] GlImage render(const SceneDesc& scene, const ExpandedScene& expanded) {
+        GlImage out;
+        render(scene, expanded, out);
+        return out;
+    }
     [[nodiscard]] virtual std::string name() const = 0;
 };
 
