@@ -122,61 +122,79 @@ struct VertexErrors {
     double position = 0, depth = 0;
 };
 
-VertexErrors vertexErrors(const glm::dmat4& projection, const glm::dmat4& modelview, const glm::dvec3& p,
-                          const glm::dvec4& clip, int width, int height, int subpixelBits) {
-    const glm::dmat4 mvp = projection * modelview;
-    const glm::dvec4 v(p, 1.0);
-    std::array<double, 4> sum{};
-    for (int r = 0; r < 4; ++r)
-        for (int c = 0; c < 4; ++c) sum[std::size_t(r)] += std::abs(mvp[c][r] * v[c]);
-    const double gamma = 16 * kFloatEps;
-    const double w = std::abs(clip.w);
-    const glm::dvec3 ndc = glm::dvec3(clip) / clip.w;
-    auto axis = [&](int i, double size) {
-        const double ndcErr = (gamma * sum[std::size_t(i)] + std::abs(ndc[i]) * gamma * sum[3]) / w +
-                              kFloatEps * std::abs(ndc[i]);
-        const double win = (ndc[i] + 1) * size / 2;
-        return size / 2 * ndcErr + kFloatEps * (std::abs(win) + size);
-    };
-    VertexErrors e;
-    const double ex = axis(0, width), ey = axis(1, height);
-    // Depth: the transform bound, float interpolation across the primitive (4ε) and a 24-bit
-    // depth buffer's rounding (2^−25, doubled for a comparison between two rounded values).
-    e.depth = axis(2, 1.0) + 4 * kFloatEps + 0x1p-24;
+// The bound for every vertex of one batch: the matrices it needs are the batch's.
+class VertexErrorModel {
+public:
+    VertexErrorModel(const glm::dmat4& projection, const glm::dmat4& modelview, int width, int height, int subpixelBits)
+        : mvp_(projection * modelview), pf_(projection), mvf_(modelview), pmvf_(pf_ * mvf_), width_(width),
+          height_(height), scale_(std::ldexp(1.0, subpixelBits)), snapError_(raster::snapError(subpixelBits)) {}
 
-    // The exactness test.
-    const glm::mat4 pf(projection), mvf(modelview);
-    const glm::vec4 vf(glm::vec3(p), 1.0f);
-    const glm::vec4 c1 = pf * (mvf * vf), c2 = (pf * mvf) * vf;
-    const glm::dvec2 winD((ndc.x + 1) * width / 2, (ndc.y + 1) * height / 2);
-    auto winOf = [&](const glm::vec4& c) {
-        return glm::dvec2((c.x / c.w + 1.0f) * float(width) / 2.0f, (c.y / c.w + 1.0f) * float(height) / 2.0f);
-    };
-    const double scale = std::ldexp(1.0, subpixelBits);
-    const bool onGrid = std::floor(winD.x * scale) == winD.x * scale && std::floor(winD.y * scale) == winD.y * scale;
-    const bool exact = glm::dvec3(vf) == p && winOf(c1) == winD && winOf(c2) == winD && onGrid;
-    e.position = exact ? 0.0 : raster::snapError(subpixelBits) + std::hypot(ex, ey);
-    return e;
-}
+    [[nodiscard]] VertexErrors operator()(const glm::dvec3& p, const glm::dvec4& clip) const {
+        const glm::dvec4 v(p, 1.0);
+        std::array<double, 4> sum{};
+        for (int r = 0; r < 4; ++r)
+            for (int c = 0; c < 4; ++c) sum[std::size_t(r)] += std::abs(mvp_[c][r] * v[c]);
+        const double gamma = 16 * kFloatEps;
+        const double w = std::abs(clip.w);
+        const glm::dvec3 ndc = glm::dvec3(clip) / clip.w;
+        auto axis = [&](int i, double size) {
+            const double ndcErr = (gamma * sum[std::size_t(i)] + std::abs(ndc[i]) * gamma * sum[3]) / w +
+                                  kFloatEps * std::abs(ndc[i]);
+            const double win = (ndc[i] + 1) * size / 2;
+            return size / 2 * ndcErr + kFloatEps * (std::abs(win) + size);
+        };
+        VertexErrors e;
+        const double ex = axis(0, width_), ey = axis(1, height_);
+        // Depth: the transform bound, float interpolation across the primitive (4ε) and a 24-bit
+        // depth buffer's rounding (2^−25, doubled for a comparison between two rounded values).
+        e.depth = axis(2, 1.0) + 4 * kFloatEps + 0x1p-24;
+
+        // The exactness test.
+        const glm::vec4 vf(glm::vec3(p), 1.0f);
+        const glm::vec4 c1 = pf_ * (mvf_ * vf), c2 = pmvf_ * vf;
+        const glm::dvec2 winD((ndc.x + 1) * width_ / 2, (ndc.y + 1) * height_ / 2);
+        auto winOf = [&](const glm::vec4& c) {
+            return glm::dvec2((c.x / c.w + 1.0f) * float(width_) / 2.0f, (c.y / c.w + 1.0f) * float(height_) / 2.0f);
+        };
+        const bool onGrid =
+            std::floor(winD.x * scale_) == winD.x * scale_ && std::floor(winD.y * scale_) == winD.y * scale_;
+        const bool exact = glm::dvec3(vf) == p && winOf(c1) == winD && winOf(c2) == winD && onGrid;
+        e.position = exact ? 0.0 : snapError_ + std::hypot(ex, ey);
+        return e;
+    }
+
+private:
+    glm::dmat4 mvp_;
+    glm::mat4 pf_, mvf_, pmvf_;  // float P, MV and P·MV, as GL may compose them
+    int width_, height_;
+    double scale_, snapError_;
+};
 
 struct LitVertex {
     ClipVertex cv;
     glm::vec4 flatFront{0.0f}, flatBack{0.0f};
 };
 
-LitVertex shadeVertex(const Pipeline& pl, const DrawBatch& batch, const BatchContext& bc, const Vertex& vx,
-                      const Mat3<float>& nm,
-                      float rescale, const NormalOptions& no, bool clampSum) {
+// What the vertex stage of one batch computes once.
+struct BatchVertexStage {
+    Mat3<float> normalMatrix;
+    float rescale;
+    NormalOptions normals;
+    bool clampSum;  // a fixed-point framebuffer clamps the colour sum
+    VertexErrorModel errors;
+};
+
+LitVertex shadeVertex(const Pipeline& pl, const DrawBatch& batch, const BatchContext& bc, const BatchVertexStage& st,
+                      const Vertex& vx) {
     const SceneDesc& s = pl.scene;
     LitVertex lv;
     const glm::dvec4 eye = batch.modelview * glm::dvec4(vx.position, 1.0);
     lv.cv.clip = pl.ex.projection * eye;
-    const VertexErrors e = vertexErrors(pl.ex.projection, batch.modelview, vx.position, lv.cv.clip,
-                                        s.width, s.height, pl.policy.subpixelBits);
+    const VertexErrors e = st.errors(vx.position, lv.cv.clip);
     lv.cv.err = e.position;
     lv.cv.zErr = e.depth;
     const Vec3<float> vEye(float(eye.x / eye.w), float(eye.y / eye.w), float(eye.z / eye.w));
-    const Vec3<float> n = normalEye<float>(nm, rescale, vec3Of<float>(vx.normal), no);
+    const Vec3<float> n = normalEye<float>(st.normalMatrix, st.rescale, vec3Of<float>(vx.normal), st.normals);
     const Vec4<float> color = vec4Of<float>(vx.color);
     if (pl.shading == Shading::phong) {
         for (int i = 0; i < 3; ++i) {
@@ -204,35 +222,34 @@ LitVertex shadeVertex(const Pipeline& pl, const DrawBatch& batch, const BatchCon
     store(lv.cv.a, gouraud::frontSecondary, front.secondary);
     store(lv.cv.a, gouraud::backPrimary, back.primary);
     store(lv.cv.a, gouraud::backSecondary, back.secondary);
-    lv.flatFront = toVec4(colorSum(front, clampSum));
-    lv.flatBack = toVec4(colorSum(back, clampSum));
+    lv.flatFront = toVec4(colorSum(front, st.clampSum));
+    lv.flatBack = toVec4(colorSum(back, st.clampSum));
     return lv;
 }
 
-// Runs body(begin, end) over [0, n) split into `threads` contiguous chunks, one thread each (the
-// calling thread alone when threads is 1 or n is small).
+// Runs body(chunk, begin, end) over [0, n) split into contiguous chunks of at least minChunk, at
+// most `threads` of them, one thread each; chunk 0 runs on the calling thread.
 template <class Body> void parallelChunks(std::size_t n, int threads, std::size_t minChunk, Body&& body) {
     const std::size_t chunks = std::clamp<std::size_t>(n / std::max<std::size_t>(minChunk, 1), 1, std::size_t(std::max(threads, 1)));
     if (chunks == 1) {
-        body(std::size_t(0), n);
+        body(std::size_t(0), std::size_t(0), n);
         return;
     }
     std::vector<std::thread> pool;
-    for (std::size_t c = 1; c < chunks; ++c) pool.emplace_back([&, c] { body(n * c / chunks, n * (c + 1) / chunks); });
-    body(std::size_t(0), n / chunks);
+    for (std::size_t c = 1; c < chunks; ++c) pool.emplace_back([&, c] { body(c, n * c / chunks, n * (c + 1) / chunks); });
+    body(std::size_t(0), std::size_t(0), n / chunks);
     for (std::thread& th : pool) th.join();
 }
 
 void shadeVertices(const Pipeline& pl, const DrawBatch& batch, const BatchContext& bc, std::vector<LitVertex>& out) {
     const SceneDesc& s = pl.scene;
-    const Mat3<float> nm = normalMatrix<float>(batch.modelview);
-    const float rescale = rescaleFactor<float>(batch.modelview);
-    const NormalOptions no{s.rescaleNormal, s.normalize};
-    const bool clampSum = s.framebuffer == FramebufferFormat::rgba8;
+    const BatchVertexStage stage{normalMatrix<float>(batch.modelview), rescaleFactor<float>(batch.modelview),
+                                 NormalOptions{s.rescaleNormal, s.normalize}, s.framebuffer == FramebufferFormat::rgba8,
+                                 VertexErrorModel(pl.ex.projection, batch.modelview, s.width, s.height, pl.policy.subpixelBits)};
     out.resize(batch.vertices.size());
     // Each vertex on its own: the result does not depend on how they are shared out.
-    parallelChunks(batch.vertices.size(), pl.threads, 2048, [&](std::size_t begin, std::size_t end) {
-        for (std::size_t i = begin; i < end; ++i) out[i] = shadeVertex(pl, batch, bc, batch.vertices[i], nm, rescale, no, clampSum);
+    parallelChunks(batch.vertices.size(), pl.threads, 2048, [&](std::size_t, std::size_t begin, std::size_t end) {
+        for (std::size_t i = begin; i < end; ++i) out[i] = shadeVertex(pl, batch, bc, stage, batch.vertices[i]);
     });
 }
 
@@ -478,89 +495,109 @@ void setupBatch(Pipeline& pl, const DrawBatch& batch, int batchIndex, std::vecto
         const glm::dvec4& c = v.cv.clip;
         return !(std::abs(c.x) <= c.w && std::abs(c.y) <= c.w && std::abs(c.z) <= c.w);
     });
-    std::vector<ClipVertex> poly, scratch;  // reused: one polygon at a time
-    std::vector<raster::WindowVertex> win;
     const std::vector<Unit> units = assemble(batch.primitive, lit.size(), s, pl.policy, clipping);
+    // Units [begin, end) into `prims`, in order (a whole polygon also into pl.polygons).
+    auto assembleUnits = [&](std::size_t begin, std::size_t end, std::vector<Prim>& prims) {
+        std::vector<ClipVertex> poly, scratch;  // reused: one polygon at a time
+        std::vector<raster::WindowVertex> win;
+        for (std::size_t ui = begin; ui < end; ++ui) {
+            const Unit& u = units[ui];
+            if (batch.primitive == Primitive::points) {
+                const ClipVertex& v = lit[u.v[0]].cv;
+                // A point is discarded when its vertex is outside the clip volume (§2.12).
+                if (!(v.clip.w > 0) || v.clip.z < -v.clip.w || v.clip.z > v.clip.w) continue;
+                Prim pr;
+                pr.point = true;
+                pr.batch = batchIndex;
+                pr.win = {wo.xy(v), wo.xy(v), wo.xy(v)};
+                pr.z = {wo.z(v), wo.z(v), wo.z(v)};
+                pr.invW = {1 / v.clip.w, 1 / v.clip.w, 1 / v.clip.w};
+                pr.a = {v.a, v.a, v.a};
+                pr.zErr = v.zErr;
+                pr.flatColor = lit[u.v[0]].flatFront;  // points always take the front colour
+                pr.yMin = int(std::floor(pr.win[0].y)) - 1;
+                pr.yMax = int(std::floor(pr.win[0].y)) + 1;
+                prims.push_back(pr);
+                continue;
+            }
+            poly.clear();
+            if (u.wholePolygon) {
+                for (std::size_t i = 0; i < u.polygonSize; ++i) poly.push_back(lit[i].cv);
+            } else {
+                for (std::size_t i : u.v) poly.push_back(lit[i].cv);
+            }
+            clipPolygon(poly, scratch, guard, s.width, s.height, pl.policy.subpixelBits);
+            if (poly.empty()) continue;
+            bool positiveW = true;
+            for (const ClipVertex& v : poly) positiveW = positiveW && v.clip.w > 0;
+            if (!positiveW) continue;
+
+            // Face: the sign of the polygon's window-space area (§2.14.1, eq. 2.6), per glFrontFace.
+            win.clear();
+            for (const ClipVertex& v : poly) win.push_back(wo.xy(v));
+            double area = 0;
+            for (std::size_t i = 0; i < win.size(); ++i) {
+                const auto& a = win[i];
+                const auto& b = win[(i + 1) % win.size()];
+                area += a.x * b.y - b.x * a.y;
+            }
+            const bool front = s.frontFace == FrontFace::ccw ? area >= 0 : area <= 0;
+            if (culled(front, s.cullFace)) continue;
+            const bool useBack = twoSide && !front;
+            const glm::vec4 flat = useBack ? lit[u.provoking].flatBack : lit[u.provoking].flatFront;
+
+            int polygonIndex = -1;
+            if (u.wholePolygon) {
+                Polygon pg;
+                for (std::size_t i = 0; i < poly.size(); ++i) {
+                    pg.win.emplace_back(win[i].x, win[i].y);
+                    pg.a.push_back(poly[i].a);
+                }
+                polygonIndex = int(pl.polygons.size());
+                pl.polygons.push_back(std::move(pg));
+            }
+            // The clipped polygon is convex: a fan from its first vertex covers it exactly once.
+            for (std::size_t k = 1; k + 1 < poly.size(); ++k) {
+                const std::array<std::size_t, 3> idx = {0, k, k + 1};
+                Prim& pr = prims.emplace_back();
+                pr.batch = batchIndex;
+                pr.back = useBack;
+                pr.flatColor = flat;
+                pr.polygon = polygonIndex;
+                double yMin = 1e300, yMax = -1e300;
+                for (std::size_t c = 0; c < 3; ++c) {
+                    const ClipVertex& v = poly[idx[c]];
+                    pr.win[c] = win[idx[c]];
+                    pr.z[c] = wo.z(v);
+                    pr.invW[c] = 1 / v.clip.w;
+                    pr.a[c] = v.a;
+                    pr.zErr = std::max(pr.zErr, v.zErr);
+                    yMin = std::min(yMin, pr.win[c].y - v.err);
+                    yMax = std::max(yMax, pr.win[c].y + v.err);
+                }
+                // Clamped before the conversion: yMin/yMax carry the vertices' error bounds, which
+                // can exceed int's range (raster::pixelBound).
+                pr.yMin = raster::pixelBound(std::floor(yMin - 0.5) - 1, -1, s.height);
+                pr.yMax = raster::pixelBound(std::ceil(yMax - 0.5) + 1, -1, s.height);
+            }
+        }
+    };
+    // Units are independent but for whole polygons, which append to pl.polygons: those batches,
+    // and small ones, are assembled by this thread alone; the others in contiguous chunks, one
+    // per thread (the vertex stage's split, so each thread reads the vertices it shaded),
+    // concatenated in order.
+    const bool wholePolygons = std::any_of(units.begin(), units.end(), [](const Unit& u) { return u.wholePolygon; });
     pl.prims.reserve(pl.prims.size() + units.size());  // one triangle each unless clipped
-    for (const Unit& u : units) {
-        if (batch.primitive == Primitive::points) {
-            const ClipVertex& v = lit[u.v[0]].cv;
-            // A point is discarded when its vertex is outside the clip volume (§2.12).
-            if (!(v.clip.w > 0) || v.clip.z < -v.clip.w || v.clip.z > v.clip.w) continue;
-            Prim pr;
-            pr.point = true;
-            pr.batch = batchIndex;
-            pr.win = {wo.xy(v), wo.xy(v), wo.xy(v)};
-            pr.z = {wo.z(v), wo.z(v), wo.z(v)};
-            pr.invW = {1 / v.clip.w, 1 / v.clip.w, 1 / v.clip.w};
-            pr.a = {v.a, v.a, v.a};
-            pr.zErr = v.zErr;
-            pr.flatColor = lit[u.v[0]].flatFront;  // points always take the front colour
-            pr.yMin = int(std::floor(pr.win[0].y)) - 1;
-            pr.yMax = int(std::floor(pr.win[0].y)) + 1;
-            pl.prims.push_back(pr);
-            continue;
-        }
-        poly.clear();
-        if (u.wholePolygon) {
-            for (std::size_t i = 0; i < u.polygonSize; ++i) poly.push_back(lit[i].cv);
-        } else {
-            for (std::size_t i : u.v) poly.push_back(lit[i].cv);
-        }
-        clipPolygon(poly, scratch, guard, s.width, s.height, pl.policy.subpixelBits);
-        if (poly.empty()) continue;
-        bool positiveW = true;
-        for (const ClipVertex& v : poly) positiveW = positiveW && v.clip.w > 0;
-        if (!positiveW) continue;
-
-        // Face: the sign of the polygon's window-space area (§2.14.1, eq. 2.6), per glFrontFace.
-        win.clear();
-        for (const ClipVertex& v : poly) win.push_back(wo.xy(v));
-        double area = 0;
-        for (std::size_t i = 0; i < win.size(); ++i) {
-            const auto& a = win[i];
-            const auto& b = win[(i + 1) % win.size()];
-            area += a.x * b.y - b.x * a.y;
-        }
-        const bool front = s.frontFace == FrontFace::ccw ? area >= 0 : area <= 0;
-        if (culled(front, s.cullFace)) continue;
-        const bool useBack = twoSide && !front;
-        const glm::vec4 flat = useBack ? lit[u.provoking].flatBack : lit[u.provoking].flatFront;
-
-        int polygonIndex = -1;
-        if (u.wholePolygon) {
-            Polygon pg;
-            for (std::size_t i = 0; i < poly.size(); ++i) {
-                pg.win.emplace_back(win[i].x, win[i].y);
-                pg.a.push_back(poly[i].a);
-            }
-            polygonIndex = int(pl.polygons.size());
-            pl.polygons.push_back(std::move(pg));
-        }
-        // The clipped polygon is convex: a fan from its first vertex covers it exactly once.
-        for (std::size_t k = 1; k + 1 < poly.size(); ++k) {
-            const std::array<std::size_t, 3> idx = {0, k, k + 1};
-            Prim& pr = pl.prims.emplace_back();
-            pr.batch = batchIndex;
-            pr.back = useBack;
-            pr.flatColor = flat;
-            pr.polygon = polygonIndex;
-            double yMin = 1e300, yMax = -1e300;
-            for (std::size_t c = 0; c < 3; ++c) {
-                const ClipVertex& v = poly[idx[c]];
-                pr.win[c] = win[idx[c]];
-                pr.z[c] = wo.z(v);
-                pr.invW[c] = 1 / v.clip.w;
-                pr.a[c] = v.a;
-                pr.zErr = std::max(pr.zErr, v.zErr);
-                yMin = std::min(yMin, pr.win[c].y - v.err);
-                yMax = std::max(yMax, pr.win[c].y + v.err);
-            }
-            // Clamped before the conversion: yMin/yMax carry the vertices' error bounds, which
-            // can exceed int's range (raster::pixelBound).
-            pr.yMin = raster::pixelBound(std::floor(yMin - 0.5) - 1, -1, s.height);
-            pr.yMax = raster::pixelBound(std::ceil(yMax - 0.5) + 1, -1, s.height);
-        }
+    const std::size_t chunks = wholePolygons ? 1 : std::clamp<std::size_t>(units.size() / 1024, 1, std::size_t(pl.threads));
+    if (chunks == 1) {
+        assembleUnits(0, units.size(), pl.prims);
+    } else {
+        std::vector<std::vector<Prim>> parts(chunks - 1);
+        parallelChunks(units.size(), int(chunks), 1, [&](std::size_t c, std::size_t begin, std::size_t end) {
+            if (c == 0) assembleUnits(begin, end, pl.prims);
+            else assembleUnits(begin, end, parts[c - 1]);
+        });
+        for (const std::vector<Prim>& part : parts) pl.prims.insert(pl.prims.end(), part.begin(), part.end());
     }
     pl.nextEdgeId = markInternalEdges(pl.prims, firstPrim, pl.nextEdgeId, edges);
 }
@@ -665,8 +702,7 @@ glm::vec4 shadeFragment(const Pipeline& pl, const Prim& pr, const raster::Fragme
 
 struct Candidate {
     glm::vec4 color{0.0f};
-    double z = 0;
-    float e = 0;
+    double zNear = 0;  // z − e, e rounded to float: the nearest its depth may be
 };
 
 // What a pixel rarely needs, kept beside its band's pixels: candidates beyond the first, and
@@ -682,20 +718,22 @@ struct PixelExtra {
     std::vector<Candidate> more;
 };
 
-// Trivially copyable and small, so that a band's pixels reset by assignment.
-struct PixelState {
+// Trivially copyable and one cache line, so that a band's pixels reset by assignment and each
+// fragment touches one line.
+struct alignas(64) PixelState {
     glm::vec4 refColor{0.0f};
     double refDepth = 1.0;
     double certainMin = std::numeric_limits<double>::infinity();  // min z + e over certain fragments
     Candidate first;              // the first candidate, when hasFirst
     std::int32_t extra = -1;      // index of its PixelExtra in the band, or −1
-    bool hasFirst = false;
-    bool refSet = false;
-    bool backgroundPossible = true;
-    bool watertightHit = false;  // some fragment is covered by it or its neighbour (Fragment::watertight)
-    bool nearOpenEdge = false;   // some fragment is uncertain at an edge no neighbour shares
+    bool hasFirst : 1 = false;
+    bool refSet : 1 = false;
+    bool backgroundPossible : 1 = true;
+    bool watertightHit : 1 = false;  // some fragment is covered by it or its neighbour (Fragment::watertight)
+    bool nearOpenEdge : 1 = false;   // some fragment is uncertain at an edge no neighbour shares
     [[nodiscard]] bool mayShowBackground() const { return backgroundPossible && (nearOpenEdge || !watertightHit); }
 };
+static_assert(sizeof(PixelState) == 64);
 
 // The pixel state of one band of rows and its extras; candidates of a pixel are `first` followed
 // by its extra's `more`, in the order they were pushed.
@@ -781,7 +819,7 @@ void processFragment(const Pipeline& pl, const Prim& pr, const raster::Fragment&
             if (!paired && x.halfCount < x.halves.size()) x.halves[x.halfCount++] = {id, z + e};
         }
         if (pairBound < px.certainMin) {
-            band.eraseIf(px, [&](const Candidate& c) { return c.z - double(c.e) > pairBound; });
+            band.eraseIf(px, [&](const Candidate& c) { return c.zNear > pairBound; });
             px.certainMin = pairBound;
         }
         if (!refPasses && !candidate) return;
@@ -793,11 +831,11 @@ void processFragment(const Pipeline& pl, const Prim& pr, const raster::Fragment&
         }
         if (!candidate) return;
         if (f.certain) {
-            band.eraseIf(px, [&](const Candidate& c) { return c.z - double(c.e) > z + e; });
+            band.eraseIf(px, [&](const Candidate& c) { return c.zNear > z + e; });
             px.certainMin = std::min(px.certainMin, z + e);
             if (z + e < 1.0) px.backgroundPossible = false;
         }
-        band.push(px, {color, z, float(e)});
+        band.push(px, {color, z - double(float(e))});
         return;
     }
     if (!f.certain) {
@@ -813,7 +851,7 @@ void processFragment(const Pipeline& pl, const Prim& pr, const raster::Fragment&
         band.eraseIf(px, [](const Candidate&) { return true; });
         px.backgroundPossible = false;
     }
-    band.push(px, {color, z, float(e)});
+    band.push(px, {color, z - double(float(e))});
 }
 
 glm::vec4 quantize(glm::vec4 c, FramebufferFormat fb) {

@@ -256,3 +256,20 @@ TEST_CASE("reference.raster.span_traversal_visits_what_the_bounding_box_does", "
     CHECK(trianglesWithFragments > 2000);
     CHECK(fragments > 100000);
 }
+
+TEST_CASE("reference.raster.snap_scaled_rounds_as_nearbyint", "[unit]") {
+    // snapScaled's add-and-subtract rounding against nearbyint: ties both ways (k + 1/2 on the
+    // grid rounds to the even neighbour), negative values, values near the 2^51 switch-over.
+    std::mt19937_64 rng(7);
+    std::uniform_real_distribution<double> u(-3e6, 3e6);
+    for (int bits : {4, 8, 16}) {
+        const double scale = std::ldexp(1.0, bits);
+        std::vector<double> values = {0.0, -0.0, 0.5 / scale, 1.5 / scale, 2.5 / scale, -0.5 / scale, -2.5 / scale,
+                                      std::ldexp(1.0, 51 - bits) - 1, -std::ldexp(1.0, 51 - bits), std::ldexp(1.0, 52 - bits)};
+        for (int i = 0; i < 20000; ++i) values.push_back(i % 2 ? u(rng) : std::round(u(rng) * 2 * scale) / (2 * scale));
+        for (double v : values) {
+            INFO("v " << v << " bits " << bits);
+            REQUIRE(raster::snapScaled(v, scale) == raster::snap(v, bits));
+        }
+    }
+}

@@ -63,6 +63,16 @@ struct Fragment {
     return std::int64_t(std::nearbyint(std::ldexp(v, bits)));
 }
 
+// The same with scale = 2^bits given (v·scale is exact), without a call into libm: below 2^51,
+// adding and subtracting 1.5·2^52 rounds to the nearest integer, ties to even, exactly as
+// nearbyint does in the default rounding mode.
+[[nodiscard]] inline std::int64_t snapScaled(double v, double scale) {
+    const double x = v * scale;
+    if (!(std::abs(x) < 0x1p51)) return std::int64_t(std::nearbyint(x));
+    constexpr double kRound = 0x1.8p52;
+    return std::int64_t((x + kRound) - kRound);
+}
+
 // A pixel index bound (an already floored or ceiled v) clamped to [lo, hi] before it becomes an
 // int: a vertex's error bound can be astronomically large (a vertex the clipper creates inherits
 // its parents', ~1/w for a parent at w = 1e-30), and converting a double outside int's range is
@@ -99,10 +109,11 @@ template <class Emit>
 void triangle(const std::array<WindowVertex, 3>& v, const Grid& grid, const Window& window,
               const std::array<bool, 3>& internal, Emit&& emit, Traversal traversal = Traversal::spans) {
     const int b = grid.subpixelBits;
+    const double scale = std::ldexp(1.0, b);  // 2^b
     std::array<std::int64_t, 3> X{}, Y{};
     for (int i = 0; i < 3; ++i) {
-        X[std::size_t(i)] = snap(v[std::size_t(i)].x, b);
-        Y[std::size_t(i)] = snap(v[std::size_t(i)].y, b);
+        X[std::size_t(i)] = snapScaled(v[std::size_t(i)].x, scale);
+        Y[std::size_t(i)] = snapScaled(v[std::size_t(i)].y, scale);
     }
     const std::int64_t areaFixed = (X[1] - X[0]) * (Y[2] - Y[0]) - (Y[1] - Y[0]) * (X[2] - X[0]);
     const double areaDouble = (v[1].x - v[0].x) * (v[2].y - v[0].y) - (v[1].y - v[0].y) * (v[2].x - v[0].x);
@@ -157,8 +168,8 @@ void triangle(const std::array<WindowVertex, 3>& v, const Grid& grid, const Wind
     // by at most s each, so that |E' − E| ≤ 2s·|P − A| + s·len + 2s² with |P − A| ≤ D, the
     // bounding box's diagonal (P and the vertex A both lie in it). An eighth of a pixel more
     // covers the rounding of the bound itself.
-    const double s = snapError(b);
-    const double diag = std::hypot(maxX - minX, maxY - minY);
+    const double s = std::sqrt(0.5) / scale;  // snapError(b)
+    const double diag = std::sqrt((maxX - minX) * (maxX - minX) + (maxY - minY) * (maxY - minY));
     std::array<double, 3> margin{};
     for (std::size_t k = 0; k < 3; ++k) {
         const double len = e[k].len;
