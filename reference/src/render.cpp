@@ -647,7 +647,29 @@ Attrs scanlineAttrs(const Polygon& pg, double cx, double cy) {
     return out;
 }
 
-glm::vec4 shadeFragment(const Pipeline& pl, const Prim& pr, const raster::Fragment& f) {
+// Phong: the equation per pixel at the interpolated position with the renormalized normal. Kept
+// out of line, so that the flat and Gouraud paths of shadeFragment stay small enough to inline.
+[[gnu::noinline]] glm::vec4 phongFragment(const Pipeline& pl, const Prim& pr, const Attrs& a) {
+    const SceneDesc& s = pl.scene;
+    const Vec3<float> pos = load3(a, phong::position);
+    Vec3<float> n = safeNormalize(load3(a, phong::normal));
+    const BatchContext& bc = pl.batches[std::size_t(pr.batch)];
+    const Material& material = pr.back ? bc.back : bc.front;
+    if (pr.back) n = -n;
+    // Without colour material the batch's material is the one lit: the specialized pipeline
+    // neither interpolates the current colour nor copies the material per pixel.
+    if (bc.prepared) {
+        const PreparedMaterial<float>& pm = pr.back ? bc.preparedBack : bc.preparedFront;
+        return toVec4(colorSum(pl.light(pos, n, material, &pm), pl.scene.framebuffer == FramebufferFormat::rgba8));
+    }
+    const Vec4<float> color = load4(a, phong::color);
+    const Color current(color.x, color.y, color.z, color.w);
+    const Material m = applyColorMaterial(material, s.colorMaterial, pr.back ? Face::back : Face::front, current);
+    const LitColor<float> c = pl.light(pos, n, m);
+    return toVec4(colorSum(c, pl.scene.framebuffer == FramebufferFormat::rgba8));
+}
+
+inline glm::vec4 shadeFragment(const Pipeline& pl, const Prim& pr, const raster::Fragment& f) {
     if (pl.shading == Shading::flat || pr.point) {
         if (!(pr.point && pl.shading == Shading::phong)) return pr.flatColor;
     }
@@ -678,24 +700,7 @@ glm::vec4 shadeFragment(const Pipeline& pl, const Prim& pr, const raster::Fragme
         c.secondary = load4(a, pr.back ? gouraud::backSecondary : gouraud::frontSecondary);
         return toVec4(colorSum(c, pl.scene.framebuffer == FramebufferFormat::rgba8));
     }
-    // Phong: the equation per pixel at the interpolated position with the renormalized normal.
-    const SceneDesc& s = pl.scene;
-    const Vec3<float> pos = load3(a, phong::position);
-    Vec3<float> n = safeNormalize(load3(a, phong::normal));
-    const BatchContext& bc = pl.batches[std::size_t(pr.batch)];
-    const Material& material = pr.back ? bc.back : bc.front;
-    if (pr.back) n = -n;
-    // Without colour material the batch's material is the one lit: the specialized pipeline
-    // neither interpolates the current colour nor copies the material per pixel.
-    if (bc.prepared) {
-        const PreparedMaterial<float>& pm = pr.back ? bc.preparedBack : bc.preparedFront;
-        return toVec4(colorSum(pl.light(pos, n, material, &pm), pl.scene.framebuffer == FramebufferFormat::rgba8));
-    }
-    const Vec4<float> color = load4(a, phong::color);
-    const Color current(color.x, color.y, color.z, color.w);
-    const Material m = applyColorMaterial(material, s.colorMaterial, pr.back ? Face::back : Face::front, current);
-    const LitColor<float> c = pl.light(pos, n, m);
-    return toVec4(colorSum(c, pl.scene.framebuffer == FramebufferFormat::rgba8));
+    return phongFragment(pl, pr, a);
 }
 
 // --- Pixels --------------------------------------------------------------------------------------
