@@ -38,6 +38,10 @@ int main(int argc, char** argv) {
     app.add_option("--threads", threads, "reference threads (0: all cores)")->check(CLI::NonNegativeNumber);
     app.add_option("--backend", backendName, "osmesa | osmesa-softpipe | none (reference only)");
     app.add_option("--modes", modes, "shading modes to time")->check(CLI::IsMember({"flat", "smooth", "phong"}));
+    bool sequential = false;
+    app.add_flag("--sequential", sequential,
+                 "time all reference frames, then all GL frames (each side with warm caches; ref / GL is then the "
+                 "ratio of the medians) instead of alternating them");
     CLI11_PARSE(app, argc, argv);
 
     try {
@@ -51,7 +55,9 @@ int main(int argc, char** argv) {
         fmt::print("{}: {}×{}, reference policy {}, reference threads {}", scenePath, scene.width, scene.height,
                    policy.name, threads > 0 ? unsigned(threads) : cores);
         if (withGl) fmt::print(", GL {} (LP_NUM_THREADS {})", backendName, lpThreads ? lpThreads : "unset: one per core");
-        fmt::print(", median of {} runs after a warm-up (min–max); the two sides alternate, ref / GL is the median of the pairs' ratios\n", runs);
+        fmt::print(", median of {} runs after a warm-up (min–max); {}\n", runs,
+                   sequential ? "one side after the other, ref / GL is the ratio of the medians"
+                              : "the two sides alternate, ref / GL is the median of the pairs' ratios");
         fmt::print("{:<7} {:>26} {:>26} {:>20} {:>10}\n", "mode", "reference ms", "GL ms", "ref / GL", "ambiguous");
         auto cell = [](const suite::Timing& t, const char* format) {
             return fmt::format(fmt::runtime(format), t.median, t.min, t.max);
@@ -69,7 +75,14 @@ int main(int argc, char** argv) {
             auto reference = [&] { render(scene, expanded, policy, {threads}, ref); };
             suite::PairTiming t;
             if (withGl) {
-                t = suite::timePair(runs, reference, [&] { backend->render(scene, expanded, gl); });
+                auto drawGl = [&] { backend->render(scene, expanded, gl); };
+                if (sequential) {
+                    t.a = suite::timeIt(runs, reference);
+                    t.b = suite::timeIt(runs, drawGl);
+                    t.ratio.median = t.a.median / t.b.median;
+                } else {
+                    t = suite::timePair(runs, reference, drawGl);
+                }
             } else {
                 t.a = suite::timeIt(runs, reference);
             }
@@ -77,7 +90,7 @@ int main(int argc, char** argv) {
             const double drawn = double(count(Coverage::interior) + count(Coverage::ambiguous));
             fmt::print("{:<7} {:>26} {:>26} {:>20} {:>8.3f} %\n", name, cell(t.a, "{:.2f} ({:.2f}–{:.2f})"),
                        withGl ? cell(t.b, "{:.2f} ({:.2f}–{:.2f})") : "-",
-                       withGl ? cell(t.ratio, "{:.2f} ({:.2f}–{:.2f})") : "-",
+                       withGl ? cell(t.ratio, sequential ? "{:.2f}" : "{:.2f} ({:.2f}–{:.2f})") : "-",
                        drawn > 0 ? 100.0 * double(count(Coverage::ambiguous)) / drawn : 0.0);
         }
     } catch (const suite::SceneError& e) {

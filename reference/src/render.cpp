@@ -17,6 +17,7 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <span>
 #include <stdexcept>
@@ -241,15 +242,67 @@ template <class Body> void parallelChunks(std::size_t n, int threads, std::size_
     for (std::thread& th : pool) th.join();
 }
 
-void shadeVertices(const Pipeline& pl, const DrawBatch& batch, const BatchContext& bc, std::vector<LitVertex>& out) {
+// A batch's vertex list repeats each vertex of a mesh once per triangle that uses it (six times
+// in a sphere): the vertex stage shades each distinct input once. Inputs count as the same only
+// when bit for bit equal, so sharing a result changes nothing; `representative[i]` is the first
+// vertex equal to vertex i.
+struct VertexCache {
+    std::vector<std::int32_t> slots;  // open addressing over vertex indices, −1 empty
+    std::vector<std::uint32_t> representative;
+    std::vector<std::uint32_t> distinct;  // the representatives, in order
+};
+
+void findDistinctVertices(const std::vector<Vertex>& vertices, VertexCache& cache) {
+    static_assert(sizeof(Vertex) == 10 * sizeof(double), "Vertex is ten doubles, no padding");
+    auto bits = [&](std::size_t i) {
+        std::array<std::uint64_t, 10> b{};
+        std::memcpy(b.data(), &vertices[i], sizeof(Vertex));
+        return b;
+    };
+    std::size_t capacity = 16;
+    while (capacity < 2 * vertices.size()) capacity *= 2;
+    cache.slots.assign(capacity, -1);
+    cache.representative.resize(vertices.size());
+    cache.distinct.clear();
+    for (std::size_t i = 0; i < vertices.size(); ++i) {
+        const std::array<std::uint64_t, 10> key = bits(i);
+        std::uint64_t h = 0x9e3779b97f4a7c15u;
+        for (const std::uint64_t w : key) h = (h ^ w) * 0x100000001b3u + (h >> 29);
+        for (std::size_t at = std::size_t(h ^ (h >> 32)) & (capacity - 1);; at = (at + 1) & (capacity - 1)) {
+            const std::int32_t j = cache.slots[at];
+            if (j < 0) {
+                cache.slots[at] = std::int32_t(i);
+                cache.representative[i] = std::uint32_t(i);
+                cache.distinct.push_back(std::uint32_t(i));
+                break;
+            }
+            if (bits(std::size_t(j)) == key) {
+                cache.representative[i] = std::uint32_t(j);
+                break;
+            }
+        }
+    }
+}
+
+void shadeVertices(const Pipeline& pl, const DrawBatch& batch, const BatchContext& bc, VertexCache& cache,
+                   std::vector<LitVertex>& out) {
     const SceneDesc& s = pl.scene;
     const BatchVertexStage stage{normalMatrix<float>(batch.modelview), rescaleFactor<float>(batch.modelview),
                                  NormalOptions{s.rescaleNormal, s.normalize}, s.framebuffer == FramebufferFormat::rgba8,
                                  VertexErrorModel(pl.ex.projection, batch.modelview, s.width, s.height, pl.policy.subpixelBits)};
-    out.resize(batch.vertices.size());
+    const std::size_t n = batch.vertices.size();
+    out.resize(n);
+    findDistinctVertices(batch.vertices, cache);
     // Each vertex on its own: the result does not depend on how they are shared out.
-    parallelChunks(batch.vertices.size(), pl.threads, 2048, [&](std::size_t, std::size_t begin, std::size_t end) {
-        for (std::size_t i = begin; i < end; ++i) out[i] = shadeVertex(pl, batch, bc, stage, batch.vertices[i]);
+    parallelChunks(cache.distinct.size(), pl.threads, 1024, [&](std::size_t, std::size_t begin, std::size_t end) {
+        for (std::size_t k = begin; k < end; ++k) {
+            const std::uint32_t i = cache.distinct[k];
+            out[i] = shadeVertex(pl, batch, bc, stage, batch.vertices[i]);
+        }
+    });
+    parallelChunks(n, pl.threads, 4096, [&](std::size_t, std::size_t begin, std::size_t end) {
+        for (std::size_t i = begin; i < end; ++i)
+            if (cache.representative[i] != i) out[i] = out[cache.representative[i]];
     });
 }
 
@@ -482,10 +535,11 @@ int markInternalEdges(std::vector<Prim>& prims, std::size_t first, int nextId, E
     return nextId;
 }
 
-void setupBatch(Pipeline& pl, const DrawBatch& batch, int batchIndex, std::vector<LitVertex>& lit, EdgeTable& edges) {
+void setupBatch(Pipeline& pl, const DrawBatch& batch, int batchIndex, std::vector<LitVertex>& lit, VertexCache& vertexCache,
+                EdgeTable& edges) {
     const std::size_t firstPrim = pl.prims.size();
     const SceneDesc& s = pl.scene;
-    shadeVertices(pl, batch, pl.batches[std::size_t(batchIndex)], lit);
+    shadeVertices(pl, batch, pl.batches[std::size_t(batchIndex)], vertexCache, lit);
     const WindowOf wo{s.width, s.height};
     // Window coordinates stay within ±2^20 pixels: fixed point below 2^28, edge products below 2^59.
     const double guard = std::ldexp(1.0, 21) / std::max(s.width, s.height) - 1;
@@ -873,6 +927,7 @@ glm::vec4 quantize(glm::vec4 c, FramebufferFormat fb) {
 struct Scratch {
     std::vector<Prim> prims;
     std::vector<LitVertex> lit;
+    VertexCache vertexCache;
     EdgeTable edges;
     std::vector<std::vector<std::uint32_t>> bins;              // per band: the primitives that may touch it
     std::vector<std::vector<glm::vec4>> bandCandidates;        // per band: its ambiguous pixels' candidates
@@ -926,7 +981,7 @@ void render(const SceneDesc& scene, const ExpandedScene& expanded, const Policy&
             bc.preparedFront = prepareMaterial(pl.prepared, bc.front);
             bc.preparedBack = prepareMaterial(pl.prepared, bc.back);
         }
-        setupBatch(pl, pl.ex.batches[i], int(i), scratch.lit, scratch.edges);
+        setupBatch(pl, pl.ex.batches[i], int(i), scratch.lit, scratch.vertexCache, scratch.edges);
     }
 
     const int W = scene.width, H = scene.height;
