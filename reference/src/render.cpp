@@ -536,7 +536,7 @@ int markInternalEdges(std::vector<Prim>& prims, std::size_t first, int nextId, E
 }
 
 void setupBatch(Pipeline& pl, const DrawBatch& batch, int batchIndex, std::vector<LitVertex>& lit, VertexCache& vertexCache,
-                EdgeTable& edges) {
+                std::vector<std::vector<Prim>>& primParts, EdgeTable& edges) {
     const std::size_t firstPrim = pl.prims.size();
     const SceneDesc& s = pl.scene;
     shadeVertices(pl, batch, pl.batches[std::size_t(batchIndex)], vertexCache, lit);
@@ -646,7 +646,9 @@ void setupBatch(Pipeline& pl, const DrawBatch& batch, int batchIndex, std::vecto
     if (chunks == 1) {
         assembleUnits(0, units.size(), pl.prims);
     } else {
-        std::vector<std::vector<Prim>> parts(chunks - 1);
+        std::vector<std::vector<Prim>>& parts = primParts;
+        parts.resize(chunks - 1);
+        for (std::vector<Prim>& part : parts) part.clear();
         parallelChunks(units.size(), int(chunks), 1, [&](std::size_t c, std::size_t begin, std::size_t end) {
             if (c == 0) assembleUnits(begin, end, pl.prims);
             else assembleUnits(begin, end, parts[c - 1]);
@@ -928,6 +930,7 @@ struct Scratch {
     std::vector<Prim> prims;
     std::vector<LitVertex> lit;
     VertexCache vertexCache;
+    std::vector<std::vector<Prim>> primParts;  // primitive assembly: the chunks after the first
     EdgeTable edges;
     std::vector<std::vector<std::uint32_t>> bins;              // per band: the primitives that may touch it
     std::vector<std::vector<glm::vec4>> bandCandidates;        // per band: its ambiguous pixels' candidates
@@ -981,7 +984,7 @@ void render(const SceneDesc& scene, const ExpandedScene& expanded, const Policy&
             bc.preparedFront = prepareMaterial(pl.prepared, bc.front);
             bc.preparedBack = prepareMaterial(pl.prepared, bc.back);
         }
-        setupBatch(pl, pl.ex.batches[i], int(i), scratch.lit, scratch.vertexCache, scratch.edges);
+        setupBatch(pl, pl.ex.batches[i], int(i), scratch.lit, scratch.vertexCache, scratch.primParts, scratch.edges);
     }
 
     const int W = scene.width, H = scene.height;
