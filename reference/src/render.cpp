@@ -93,6 +93,8 @@ struct Pipeline {
     std::size_t attrsUsed = kAttrs;
     int nextEdgeId = 0;  // shared-edge ids, unique across batches (markInternalEdges)
     int threads = 1;     // for the vertex stage and the bands
+    // The specialized Phong pixel (phongFragmentSpecialized), or null: phongFragment.
+    glm::vec4 (*phongFn)(const Pipeline&, const Prim&, const Attrs&) = nullptr;
 
     // `pm`: m's precomputed quantities (BatchContext), or null.
     LitColor<float> light(const Vec3<float>& vEye, const Vec3<float>& n, const Material& m,
@@ -109,6 +111,8 @@ void store(Attrs& a, std::size_t at, const Vec4<float>& v) {
 }
 Vec4<float> load4(const Attrs& a, std::size_t at) { return {a[at], a[at + 1], a[at + 2], a[at + 3]}; }
 Vec3<float> load3(const Attrs& a, std::size_t at) { return {a[at], a[at + 1], a[at + 2]}; }
+
+using PhongFragmentFn = glm::vec4 (*)(const Pipeline&, const Prim&, const Attrs&);
 
 // --- Vertex stage --------------------------------------------------------------------------------
 
@@ -725,6 +729,23 @@ Attrs scanlineAttrs(const Polygon& pg, double cx, double cy) {
     return toVec4(colorSum(c, pl.scene.framebuffer == FramebufferFormat::rgba8));
 }
 
+// The specialized pipeline's Phong pixel without colour material: the kernel for Mask inlined
+// into it, one instantiation per mask, chosen once per scene (Pipeline::phongFn).
+template <unsigned Mask> glm::vec4 phongFragmentSpecialized(const Pipeline& pl, const Prim& pr, const Attrs& a) {
+    const Vec3<float> pos = load3(a, phong::position);
+    Vec3<float> n = safeNormalize(load3(a, phong::normal));
+    const BatchContext& bc = pl.batches[std::size_t(pr.batch)];
+    if (pr.back) n = -n;
+    const PreparedMaterial<float>& pm = pr.back ? bc.preparedBack : bc.preparedFront;
+    return toVec4(colorSum(lightVertexSpecialized<float, Mask>(pl.prepared, pos, n, pm),
+                           pl.scene.framebuffer == FramebufferFormat::rgba8));
+}
+
+template <unsigned... M>
+constexpr std::array<PhongFragmentFn, sizeof...(M)> phongFragmentTable(std::integer_sequence<unsigned, M...>) {
+    return {&phongFragmentSpecialized<M>...};
+}
+
 inline glm::vec4 shadeFragment(const Pipeline& pl, const Prim& pr, const raster::Fragment& f) {
     if (pl.shading == Shading::flat || pr.point) {
         if (!(pr.point && pl.shading == Shading::phong)) return pr.flatColor;
@@ -756,7 +777,7 @@ inline glm::vec4 shadeFragment(const Pipeline& pl, const Prim& pr, const raster:
         c.secondary = load4(a, pr.back ? gouraud::backSecondary : gouraud::frontSecondary);
         return toVec4(colorSum(c, pl.scene.framebuffer == FramebufferFormat::rgba8));
     }
-    return phongFragment(pl, pr, a);
+    return pl.phongFn ? pl.phongFn(pl, pr, a) : phongFragment(pl, pr, a);
 }
 
 // --- Pixels --------------------------------------------------------------------------------------
@@ -966,6 +987,10 @@ void render(const SceneDesc& scene, const ExpandedScene& expanded, const Policy&
         pl.effects = deriveEffects(scene);
         pl.prepared = prepareLighting<float>(pl.ex.lightsEye, pl.effects, scene.lightModel, policy);
         pl.lightFn = specializedLightFn<float>(kernelMask(pl.effects));
+        if (pl.shading == Shading::phong && !pl.effects.has(Effect::colorMaterial)) {
+            static constexpr auto table = phongFragmentTable(std::make_integer_sequence<unsigned, kernel::kMaskCount>{});
+            pl.phongFn = table[kernelMask(pl.effects)];
+        }
         if (pl.shading == Shading::phong) {
             // Position and normal; the current colour only feeds colour material.
             pl.attrsUsed = pl.effects.has(Effect::colorMaterial) ? phong::color + 4 : phong::color;

@@ -156,9 +156,12 @@ template <class T, unsigned Mask>
     return lightVertexSpecialized<T, Mask>(pre, vertexEye, n, prepareMaterial(pre, material));
 }
 
+// Always inlined into its callers (the table's entry points below and the specialized Phong
+// pixel), which is the point of instantiating it per mask.
 template <class T, unsigned Mask>
-[[nodiscard]] LitColor<T> lightVertexSpecialized(const PreparedLighting<T>& pre, const Vec3<T>& vertexEye,
-                                                 const Vec3<T>& n, const PreparedMaterial<T>& m) {
+[[nodiscard, gnu::always_inline]] inline LitColor<T> lightVertexSpecialized(const PreparedLighting<T>& pre,
+                                                                          const Vec3<T>& vertexEye, const Vec3<T>& n,
+                                                                          const PreparedMaterial<T>& m) {
     constexpr bool specularOn = (Mask & kernel::kSpecular) != 0;
     constexpr bool positionalOn = (Mask & kernel::kPositional) != 0;
     constexpr bool attenuationOn = (Mask & kernel::kAttenuation) != 0;

@@ -159,7 +159,8 @@ template <class T> struct LitColor {
     Vec4<T> secondary{T(0)};  // the specular sum with SEPARATE_SPECULAR_COLOR; alpha always 0
 };
 
-template <class T> [[nodiscard]] Vec4<T> clampColor(const Vec4<T>& c) {
+// Always inlined: on the per-pixel path an out-of-line call cost more than the clamp.
+template <class T> [[nodiscard, gnu::always_inline]] inline Vec4<T> clampColor(const Vec4<T>& c) {
     return glm::clamp(c, Vec4<T>(T(0)), Vec4<T>(T(1)));
 }
 
