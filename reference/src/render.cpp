@@ -462,12 +462,15 @@ struct EdgeTable {
     using Key = std::array<double, 5>;
     struct Slot {
         Key key{};
-        std::uint32_t generation = 0;
+        std::uint16_t generation = 0;
         std::uint8_t directions = 0;  // 1: drawn from key's first endpoint to its second; 2: back
         int id = -1;
     };
-    std::vector<Slot> slots;  // a power of two in size
-    std::uint32_t generation = 0;
+    static_assert(sizeof(Slot) == 48);
+    // A power of two above the batch's directed edges, so never full; a mesh draws each edge
+    // twice, which keeps it about a third full (a soup of separate triangles fills it more).
+    std::vector<Slot> slots;
+    std::uint16_t generation = 0;
     std::vector<std::uint32_t> slotOf;      // per edge of each triangle: the k-th edge at 3·i + k
     std::vector<std::uint8_t> directionOf;
 };
@@ -489,7 +492,7 @@ int markInternalEdges(std::vector<Prim>& prims, std::size_t first, int nextId, E
     };
     const std::size_t edges = 3 * (prims.size() - first);
     std::size_t capacity = 16;
-    while (capacity < 2 * edges) capacity *= 2;
+    while (capacity <= edges) capacity *= 2;
     if (t.slots.size() < capacity || ++t.generation == 0) {
         t.slots.assign(std::max(capacity, t.slots.size()), EdgeTable::Slot{});
         t.generation = 1;
