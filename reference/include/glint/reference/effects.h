@@ -11,13 +11,16 @@
 // drops are those whose value is exactly zero or one for every input: a zero colour product
 // contributes +0, a directional light's attenuation is 1, an omni light's spot factor is 1, a
 // positional light with k = (1, 0, 0) has 1/(1 + 0·d + 0·d²) = 1. Quantities constant over the
-// scene (a directional light's VP, its half vector under the infinite viewer, light colours in T)
-// are computed once with the very expressions lighting.h uses per vertex.
+// scene (a directional light's VP, its half vector under the infinite viewer, light colours in T,
+// and without colour material the material's colours and products: PreparedMaterial) are
+// computed once with the very expressions lighting.h uses per vertex.
 // The one input where the two differ is outside every scene the loader accepts: a non-unit normal
 // so long that (n ⊙ ĥ)^s overflows to ∞ while s_cm·s_cl = 0 (the general path then gives ∞·0 = NaN,
 // the specialized one 0).
 //
-// Not specialized: geometry, clipping, rasterization and the depth test, which no effect changes.
+// render.cpp also instantiates its Phong pixel per mask, with this kernel inlined, and carries
+// only the attributes the effects can make non-zero. Not specialized: geometry, clipping,
+// rasterization and the depth test, which no effect changes.
 #pragma once
 
 #include "glint/reference/lighting.h"
