@@ -246,6 +246,14 @@ template <class Body> void parallelChunks(std::size_t n, int threads, std::size_
     for (std::thread& th : pool) th.join();
 }
 
+// The first slot to probe for a key of 64-bit words (or doubles, by their bits) in an
+// open-addressing table of mask + 1 slots. The vertex cache and the edge table both use it.
+template <class Word, std::size_t N> std::size_t firstSlot(const std::array<Word, N>& key, std::size_t mask) {
+    std::uint64_t h = 0x9e3779b97f4a7c15u;
+    for (const Word w : key) h = (h ^ std::bit_cast<std::uint64_t>(w)) * 0x100000001b3u + (h >> 29);
+    return std::size_t(h ^ (h >> 32)) & mask;
+}
+
 // A batch's vertex list repeats each vertex of a mesh once per triangle that uses it (six times
 // in a sphere): the vertex stage shades each distinct input once. Inputs count as the same only
 // when bit for bit equal, so sharing a result changes nothing; `representative[i]` is the first
@@ -270,9 +278,7 @@ void findDistinctVertices(const std::vector<Vertex>& vertices, VertexCache& cach
     cache.distinct.clear();
     for (std::size_t i = 0; i < vertices.size(); ++i) {
         const std::array<std::uint64_t, 10> key = bits(i);
-        std::uint64_t h = 0x9e3779b97f4a7c15u;
-        for (const std::uint64_t w : key) h = (h ^ w) * 0x100000001b3u + (h >> 29);
-        for (std::size_t at = std::size_t(h ^ (h >> 32)) & (capacity - 1);; at = (at + 1) & (capacity - 1)) {
+        for (std::size_t at = firstSlot(key, capacity - 1);; at = (at + 1) & (capacity - 1)) {
             const std::int32_t j = cache.slots[at];
             if (j < 0) {
                 cache.slots[at] = std::int32_t(i);
@@ -499,9 +505,7 @@ int markInternalEdges(std::vector<Prim>& prims, std::size_t first, int nextId, E
     }
     const std::size_t mask = std::bit_floor(t.slots.size()) - 1;
     auto find = [&](const EdgeTable::Key& k) {
-        std::uint64_t h = 0x9e3779b97f4a7c15u;
-        for (const double d : k) h = (h ^ std::bit_cast<std::uint64_t>(d)) * 0x100000001b3u + (h >> 29);
-        for (std::size_t i = std::size_t(h ^ (h >> 32)) & mask;; i = (i + 1) & mask)
+        for (std::size_t i = firstSlot(k, mask);; i = (i + 1) & mask)
             if (t.slots[i].generation != t.generation || t.slots[i].key == k) return i;
     };
     t.slotOf.resize(edges);
@@ -1102,13 +1106,8 @@ void render(const SceneDesc& scene, const ExpandedScene& expanded, const Policy&
             resolveBand(b, pixels);
         }
     };
-    if (threads == 1) {
-        work(0);
-    } else {
-        std::vector<std::thread> pool;
-        for (int t = 0; t < threads; ++t) pool.emplace_back(work, t);
-        for (std::thread& th : pool) th.join();
-    }
+    // One worker per thread (chunk c is worker c); the bands themselves are taken from nextBand.
+    parallelChunks(std::size_t(threads), threads, 1, [&](std::size_t c, std::size_t, std::size_t) { work(int(c)); });
 
     // Join the bands' candidates into one CSR array.
     std::size_t base = 0;

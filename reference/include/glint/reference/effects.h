@@ -29,6 +29,7 @@
 #include <array>
 #include <optional>
 #include <span>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -128,12 +129,13 @@ template <class T>
 
 // A material's scene-constant quantities, for a face whose material colour material does not
 // change: the very expressions lightVertexSpecialized() would evaluate per call, so that using
-// them changes no bit. `ambient[i]` is a_cm·a_cl of PreparedLighting::lights[i].
+// them changes no bit. `ambient[i]` is a_cm·a_cl of PreparedLighting::lights[i]. A fixed array,
+// not a vector: with colour material the kernel prepares one per vertex or pixel.
 template <class T> struct PreparedMaterial {
     Vec3<T> acm{T(0)}, dcm{T(0)}, scm{T(0)};
     Vec3<T> base{T(0)};  // e_cm + a_cm·a_cs
     T shininess = T(0), alpha = T(0);
-    std::vector<Vec3<T>> ambient;
+    std::array<Vec3<T>, kMaxLights> ambient{};
 };
 
 template <class T>
@@ -145,7 +147,8 @@ template <class T>
     m.base = vec3Of<T>(glm::dvec3(material.emission)) + m.acm * vec3Of<T>(glm::dvec3(pre.model->ambient));
     m.shininess = T(material.shininess.value());
     m.alpha = T(material.diffuse.a);
-    for (const PreparedLight<T>& l : pre.lights) m.ambient.push_back(m.acm * l.ambient);
+    if (pre.lights.size() > m.ambient.size()) throw std::invalid_argument("prepareMaterial: more than 8 lights");
+    for (std::size_t i = 0; i < pre.lights.size(); ++i) m.ambient[i] = m.acm * pre.lights[i].ambient;
     return m;
 }
 
