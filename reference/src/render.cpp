@@ -41,11 +41,16 @@ namespace phong { constexpr std::size_t position = 0, normal = 3, color = 6; }
 
 enum class Shading { flat, smooth, phong };
 
+// A vertex's identity for shared edges (markInternalEdges): two vertices with the same id get the
+// same window position from GL, bit for bit. kCreated: made by the clipper, not yet numbered.
+constexpr std::uint32_t kCreated = 0xffffffffu;
+
 struct ClipVertex {
     glm::dvec4 clip{0.0};
     Attrs a{};
     double err = 0;   // window position error bound (pixels); 0: exact
     double zErr = 0;  // window depth error bound
+    std::uint32_t id = kCreated;
 };
 
 // What one batch needs at the pixel.
@@ -71,6 +76,7 @@ struct Prim {
     int polygon = -1;    // index into polygons: colours by the scanline-trapezoid method
     int batch = 0;
     bool point = false;
+    std::array<std::uint32_t, 3> vertexId{};  // ClipVertex::id of each vertex
     std::array<bool, 3> internalEdge{};  // edge k (vertex k+1 → k+2) shared with a neighbour
     std::array<int, 3> edgeId{-1, -1, -1};  // the shared edge's id, the same in both triangles
     int yMin = 0, yMax = -1;  // rows it may touch
@@ -175,9 +181,21 @@ private:
     double scale_, snapError_;
 };
 
+struct WindowOf {
+    int width, height;
+    raster::WindowVertex xy(const ClipVertex& v) const {
+        return {(v.clip.x / v.clip.w + 1) * width / 2, (v.clip.y / v.clip.w + 1) * height / 2, v.err};
+    }
+    double z(const ClipVertex& v) const { return (v.clip.z / v.clip.w + 1) / 2; }
+};
+
 struct LitVertex {
     ClipVertex cv;
     glm::vec4 flatFront{0.0f}, flatBack{0.0f};
+    // Its window position, depth and 1/w, for primitives that need no clipping (the clipper
+    // computes these itself for the vertices it keeps).
+    raster::WindowVertex win;
+    double z = 0, invW = 0;
 };
 
 // What the vertex stage of one batch computes once.
@@ -246,23 +264,27 @@ template <class Body> void parallelChunks(std::size_t n, int threads, std::size_
     for (std::thread& th : pool) th.join();
 }
 
+// A batch's vertex list repeats each vertex of a mesh once per triangle that uses it (six times
+// in a sphere): the vertex stage shades each distinct input once. Inputs count as the same only
+// when bit for bit equal, so sharing a result changes nothing.
+//
+// Vertices with the same object position (−0 and +0 alike), whatever their normal or colour,
+// share an id (ClipVertex::id): GL transforms equal positions by the batch's one modelview-
+// projection to equal window positions, so the edges they span can be shared (markInternalEdges).
+struct VertexCache {
+    std::vector<std::int32_t> slots;  // open addressing over vertex indices, −1 empty
+    std::vector<std::uint32_t> distinctOf;  // per input vertex: its index in `distinct`
+    std::vector<std::uint32_t> distinct;    // the first vertex of each distinct value, in order
+    std::vector<std::uint32_t> positionId;  // per distinct vertex
+};
+
 // The first slot to probe for a key of 64-bit words (or doubles, by their bits) in an
-// open-addressing table of mask + 1 slots. The vertex cache and the edge table both use it.
+// open-addressing table of mask + 1 slots.
 template <class Word, std::size_t N> std::size_t firstSlot(const std::array<Word, N>& key, std::size_t mask) {
     std::uint64_t h = 0x9e3779b97f4a7c15u;
     for (const Word w : key) h = (h ^ std::bit_cast<std::uint64_t>(w)) * 0x100000001b3u + (h >> 29);
     return std::size_t(h ^ (h >> 32)) & mask;
 }
-
-// A batch's vertex list repeats each vertex of a mesh once per triangle that uses it (six times
-// in a sphere): the vertex stage shades each distinct input once. Inputs count as the same only
-// when bit for bit equal, so sharing a result changes nothing; `representative[i]` is the first
-// vertex equal to vertex i.
-struct VertexCache {
-    std::vector<std::int32_t> slots;  // open addressing over vertex indices, −1 empty
-    std::vector<std::uint32_t> representative;
-    std::vector<std::uint32_t> distinct;  // the representatives, in order
-};
 
 void findDistinctVertices(const std::vector<Vertex>& vertices, VertexCache& cache) {
     static_assert(sizeof(Vertex) == 10 * sizeof(double), "Vertex is ten doubles, no padding");
@@ -274,7 +296,7 @@ void findDistinctVertices(const std::vector<Vertex>& vertices, VertexCache& cach
     std::size_t capacity = 16;
     while (capacity < 2 * vertices.size()) capacity *= 2;
     cache.slots.assign(capacity, -1);
-    cache.representative.resize(vertices.size());
+    cache.distinctOf.resize(vertices.size());
     cache.distinct.clear();
     for (std::size_t i = 0; i < vertices.size(); ++i) {
         const std::array<std::uint64_t, 10> key = bits(i);
@@ -282,37 +304,62 @@ void findDistinctVertices(const std::vector<Vertex>& vertices, VertexCache& cach
             const std::int32_t j = cache.slots[at];
             if (j < 0) {
                 cache.slots[at] = std::int32_t(i);
-                cache.representative[i] = std::uint32_t(i);
+                cache.distinctOf[i] = std::uint32_t(cache.distinct.size());
                 cache.distinct.push_back(std::uint32_t(i));
                 break;
             }
             if (bits(std::size_t(j)) == key) {
-                cache.representative[i] = std::uint32_t(j);
+                cache.distinctOf[i] = cache.distinctOf[std::size_t(j)];
+                break;
+            }
+        }
+    }
+    // Position ids over the distinct vertices: the slots now hold indices into `distinct`.
+    auto position = [&](std::size_t d) {
+        const glm::dvec3& p = vertices[cache.distinct[d]].position;
+        return std::array<double, 3>{p.x + 0.0, p.y + 0.0, p.z + 0.0};  // + 0.0: −0 becomes +0
+    };
+    std::size_t positions = 16;
+    while (positions < 2 * cache.distinct.size()) positions *= 2;
+    cache.slots.assign(positions, -1);
+    cache.positionId.resize(cache.distinct.size());
+    for (std::size_t d = 0; d < cache.distinct.size(); ++d) {
+        const std::array<double, 3> key = position(d);
+        for (std::size_t at = firstSlot(key, positions - 1);; at = (at + 1) & (positions - 1)) {
+            const std::int32_t j = cache.slots[at];
+            if (j < 0) {
+                cache.slots[at] = std::int32_t(d);
+                cache.positionId[d] = std::uint32_t(d);
+                break;
+            }
+            if (position(std::size_t(j)) == key) {
+                cache.positionId[d] = std::uint32_t(j);
                 break;
             }
         }
     }
 }
 
+// Shades the batch's distinct vertices into `out`, indexed as cache.distinct.
 void shadeVertices(const Pipeline& pl, const DrawBatch& batch, const BatchContext& bc, VertexCache& cache,
                    std::vector<LitVertex>& out) {
     const SceneDesc& s = pl.scene;
     const BatchVertexStage stage{normalMatrix<float>(batch.modelview), rescaleFactor<float>(batch.modelview),
                                  NormalOptions{s.rescaleNormal, s.normalize}, s.framebuffer == FramebufferFormat::rgba8,
                                  VertexErrorModel(pl.ex.projection, batch.modelview, s.width, s.height, pl.policy.subpixelBits)};
-    const std::size_t n = batch.vertices.size();
-    out.resize(n);
     findDistinctVertices(batch.vertices, cache);
+    out.resize(cache.distinct.size());
+    const WindowOf wo{s.width, s.height};
     // Each vertex on its own: the result does not depend on how they are shared out.
     parallelChunks(cache.distinct.size(), pl.threads, 1024, [&](std::size_t, std::size_t begin, std::size_t end) {
         for (std::size_t k = begin; k < end; ++k) {
-            const std::uint32_t i = cache.distinct[k];
-            out[i] = shadeVertex(pl, batch, bc, stage, batch.vertices[i]);
+            LitVertex& lv = out[k];
+            lv = shadeVertex(pl, batch, bc, stage, batch.vertices[cache.distinct[k]]);
+            lv.cv.id = cache.positionId[k];
+            lv.win = wo.xy(lv.cv);
+            lv.z = wo.z(lv.cv);
+            lv.invW = 1 / lv.cv.clip.w;
         }
-    });
-    parallelChunks(n, pl.threads, 4096, [&](std::size_t, std::size_t begin, std::size_t end) {
-        for (std::size_t i = begin; i < end; ++i)
-            if (cache.representative[i] != i) out[i] = out[cache.representative[i]];
     });
 }
 
@@ -440,14 +487,6 @@ void clipPolygon(std::vector<ClipVertex>& poly, std::vector<ClipVertex>& scratch
 
 // --- Setup ---------------------------------------------------------------------------------------
 
-struct WindowOf {
-    int width, height;
-    raster::WindowVertex xy(const ClipVertex& v) const {
-        return {(v.clip.x / v.clip.w + 1) * width / 2, (v.clip.y / v.clip.w + 1) * height / 2, v.err};
-    }
-    double z(const ClipVertex& v) const { return (v.clip.z / v.clip.w + 1) / 2; }
-};
-
 bool culled(bool front, CullFace cull) {
     switch (cull) {
         case CullFace::none: return false;
@@ -459,20 +498,19 @@ bool culled(bool front, CullFace cull) {
 }
 
 // The edges of a batch's triangles, in an open-addressing table kept between batches and frames
-// (a batch has tens of thousands): keyed by the undirected edge (the lexicographically smaller
-// endpoint first) and the triangle's window-space orientation, with a bit for each direction it
-// was drawn in. Across a fold (a silhouette, where a front- and a back-facing triangle meet) the
-// neighbour lies on the same side of the edge, so the pair covers nothing beyond it: hence the
-// orientation in the key. A slot is in use when its generation is the table's.
+// (a batch has tens of thousands): keyed by the undirected edge (its two vertex ids, the smaller
+// first) and the triangle's window-space orientation, with a bit for each direction it was drawn
+// in. Across a fold (a silhouette, where a front- and a back-facing triangle meet) the neighbour
+// lies on the same side of the edge, so the pair covers nothing beyond it: hence the orientation
+// in the key. A slot is in use when its generation is the table's.
 struct EdgeTable {
-    using Key = std::array<double, 5>;
     struct Slot {
-        Key key{};
+        std::uint64_t key = 0;  // smaller id · 2^33 + larger id · 2 + (orientation > 0)
         std::uint16_t generation = 0;
-        std::uint8_t directions = 0;  // 1: drawn from key's first endpoint to its second; 2: back
+        std::uint8_t directions = 0;  // 1: drawn from the smaller id to the larger; 2: back
         int id = -1;
     };
-    static_assert(sizeof(Slot) == 48);
+    static_assert(sizeof(Slot) == 16);
     // A power of two above the batch's directed edges, so never full; a mesh draws each edge
     // twice, which keeps it about a third full (a soup of separate triangles fills it more).
     std::vector<Slot> slots;
@@ -481,12 +519,15 @@ struct EdgeTable {
     std::vector<std::uint8_t> directionOf;
 };
 
+// Vertex ids stay below 2^31, so that an edge's key fits 64 bits (setupBatch checks).
+constexpr std::uint32_t kMaxVertexId = 0x7fffffffu;
+
 // An edge of a drawn triangle is internal when another drawn triangle of the same batch has the
-// same two window vertices in the opposite direction: GL computes a vertex once per glVertex, so
-// both triangles snap it identically and their union has no crack along the edge, wherever the
-// snapping puts it. Vertices are matched by their exact window coordinates (the same object-space
-// vertex always transforms to the same doubles here); clipper-made vertices match only within
-// the polygon they were made for.
+// same two vertices in the opposite direction: GL computes a vertex once per glVertex, and equal
+// object positions transform to equal window positions, so both triangles snap the edge's ends
+// identically and their union has no crack along it, wherever the snapping puts them. Vertices
+// are matched by id (ClipVertex::id): a vertex the clipper made is shared only by the triangles
+// of the polygon it was made for.
 //
 // Returns the next unused edge id: ids are unique across the whole scene, so that a pixel never
 // pairs fragments of two batches.
@@ -494,7 +535,7 @@ int markInternalEdges(std::vector<Prim>& prims, std::size_t first, int nextId, E
     auto orientation = [](const Prim& p) {
         const auto& w = p.win;
         const double a = (w[1].x - w[0].x) * (w[2].y - w[0].y) - (w[1].y - w[0].y) * (w[2].x - w[0].x);
-        return a > 0 ? 1.0 : a < 0 ? -1.0 : 0.0;
+        return a > 0 ? 1 : a < 0 ? -1 : 0;
     };
     const std::size_t edges = 3 * (prims.size() - first);
     std::size_t capacity = 16;
@@ -504,22 +545,20 @@ int markInternalEdges(std::vector<Prim>& prims, std::size_t first, int nextId, E
         t.generation = 1;
     }
     const std::size_t mask = std::bit_floor(t.slots.size()) - 1;
-    auto find = [&](const EdgeTable::Key& k) {
-        for (std::size_t i = firstSlot(k, mask);; i = (i + 1) & mask)
-            if (t.slots[i].generation != t.generation || t.slots[i].key == k) return i;
+    auto find = [&](std::uint64_t key) {
+        const std::uint64_t h = key * 0x9e3779b97f4a7c15u;
+        for (std::size_t i = std::size_t(h ^ (h >> 29)) & mask;; i = (i + 1) & mask)
+            if (t.slots[i].generation != t.generation || t.slots[i].key == key) return i;
     };
     t.slotOf.resize(edges);
     t.directionOf.resize(edges);
     for (std::size_t i = first; i < prims.size(); ++i) {
-        const double o = orientation(prims[i]);
+        const int o = orientation(prims[i]);
         if (prims[i].point || o == 0) continue;
         for (std::size_t k = 0; k < 3; ++k) {
-            const raster::WindowVertex& a = prims[i].win[(k + 1) % 3];
-            const raster::WindowVertex& b = prims[i].win[(k + 2) % 3];
-            // + 0.0 makes −0 into +0, so that equal coordinates hash equally.
-            const bool forward = std::tie(a.x, a.y) < std::tie(b.x, b.y);
-            const EdgeTable::Key key = forward ? EdgeTable::Key{a.x + 0.0, a.y + 0.0, b.x + 0.0, b.y + 0.0, o}
-                                               : EdgeTable::Key{b.x + 0.0, b.y + 0.0, a.x + 0.0, a.y + 0.0, o};
+            const std::uint64_t a = prims[i].vertexId[(k + 1) % 3], b = prims[i].vertexId[(k + 2) % 3];
+            const bool forward = a < b;
+            const std::uint64_t key = (std::min(a, b) << 33) | (std::max(a, b) << 1) | (o > 0 ? 1u : 0u);
             const std::size_t at = find(key);
             EdgeTable::Slot& slot = t.slots[at];
             if (slot.generation != t.generation) slot = {key, t.generation, 0, -1};
@@ -532,8 +571,7 @@ int markInternalEdges(std::vector<Prim>& prims, std::size_t first, int nextId, E
     }
     for (std::size_t i = first; i < prims.size(); ++i) {
         Prim& pr = prims[i];
-        const double o = orientation(pr);
-        if (pr.point || o == 0) continue;
+        if (pr.point || orientation(pr) == 0) continue;
         for (std::size_t k = 0; k < 3; ++k) {
             const std::size_t e = 3 * (i - first) + k;
             EdgeTable::Slot& slot = t.slots[t.slotOf[e]];
@@ -546,11 +584,21 @@ int markInternalEdges(std::vector<Prim>& prims, std::size_t first, int nextId, E
     return nextId;
 }
 
+// One vertex of a polygon on its way to triangles: its clip vertex, window values and id.
+struct PolyVertex {
+    const ClipVertex* cv;
+    raster::WindowVertex win;
+    double z, invW;
+    std::uint32_t id;
+};
+
 void setupBatch(Pipeline& pl, const DrawBatch& batch, int batchIndex, std::vector<LitVertex>& lit, VertexCache& vertexCache,
                 std::vector<std::vector<Prim>>& primParts, EdgeTable& edges) {
     const std::size_t firstPrim = pl.prims.size();
     const SceneDesc& s = pl.scene;
     shadeVertices(pl, batch, pl.batches[std::size_t(batchIndex)], vertexCache, lit);
+    // Input vertex i, shaded.
+    auto vertex = [&](std::size_t i) -> const LitVertex& { return lit[vertexCache.distinctOf[i]]; };
     const WindowOf wo{s.width, s.height};
     // Window coordinates stay within ±2^20 pixels: fixed point below 2^28, edge products below 2^59.
     const double guard = std::ldexp(1.0, 21) / std::max(s.width, s.height) - 1;
@@ -560,69 +608,90 @@ void setupBatch(Pipeline& pl, const DrawBatch& batch, int batchIndex, std::vecto
         const glm::dvec4& c = v.cv.clip;
         return !(std::abs(c.x) <= c.w && std::abs(c.y) <= c.w && std::abs(c.z) <= c.w);
     });
-    const std::vector<Unit> units = assemble(batch.primitive, lit.size(), s, pl.policy, clipping);
+    // Inside the clip volume and the guard band, no plane clips anything: the vertices' own window
+    // values serve.
+    const bool clipper = clipping || guard < 1;
+    const std::vector<Unit> units = assemble(batch.primitive, batch.vertices.size(), s, pl.policy, clipping);
+    // Ids of clipper-made vertices: unit u's polygon vertex j gets createdBase + 16·u + j (a clipped
+    // triangle has at most 9 vertices; a whole polygon is its batch's only unit).
+    const std::uint64_t createdBase = lit.size();
+    const std::uint64_t maxPolygon = units.size() == 1 ? units[0].polygonSize + 8 : 16;
+    if (createdBase + 16 * std::uint64_t(units.size()) + maxPolygon > kMaxVertexId)
+        throw std::length_error("render: a batch has too many vertices");
     // Units [begin, end) into `prims`, in order (a whole polygon also into pl.polygons).
     auto assembleUnits = [&](std::size_t begin, std::size_t end, std::vector<Prim>& prims) {
         std::vector<ClipVertex> poly, scratch;  // reused: one polygon at a time
-        std::vector<raster::WindowVertex> win;
+        std::vector<PolyVertex> pv;
         for (std::size_t ui = begin; ui < end; ++ui) {
             const Unit& u = units[ui];
             if (batch.primitive == Primitive::points) {
-                const ClipVertex& v = lit[u.v[0]].cv;
+                const LitVertex& lv = vertex(u.v[0]);
+                const ClipVertex& v = lv.cv;
                 // A point is discarded when its vertex is outside the clip volume (§2.12).
                 if (!(v.clip.w > 0) || v.clip.z < -v.clip.w || v.clip.z > v.clip.w) continue;
                 Prim pr;
                 pr.point = true;
                 pr.batch = batchIndex;
-                pr.win = {wo.xy(v), wo.xy(v), wo.xy(v)};
-                pr.z = {wo.z(v), wo.z(v), wo.z(v)};
-                pr.invW = {1 / v.clip.w, 1 / v.clip.w, 1 / v.clip.w};
+                pr.win = {lv.win, lv.win, lv.win};
+                pr.z = {lv.z, lv.z, lv.z};
+                pr.invW = {lv.invW, lv.invW, lv.invW};
                 pr.a = {v.a, v.a, v.a};
                 pr.zErr = v.zErr;
-                pr.flatColor = lit[u.v[0]].flatFront;  // points always take the front colour
+                pr.flatColor = lv.flatFront;  // points always take the front colour
                 pr.yMin = int(std::floor(pr.win[0].y)) - 1;
                 pr.yMax = int(std::floor(pr.win[0].y)) + 1;
                 prims.push_back(pr);
                 continue;
             }
-            poly.clear();
-            if (u.wholePolygon) {
-                for (std::size_t i = 0; i < u.polygonSize; ++i) poly.push_back(lit[i].cv);
+            pv.clear();
+            auto each = [&](auto&& f) {
+                if (u.wholePolygon) {
+                    for (std::size_t i = 0; i < u.polygonSize; ++i) f(vertex(i));
+                } else {
+                    for (std::size_t i : u.v) f(vertex(i));
+                }
+            };
+            if (!clipper) {
+                each([&](const LitVertex& lv) { pv.push_back({&lv.cv, lv.win, lv.z, lv.invW, lv.cv.id}); });
             } else {
-                for (std::size_t i : u.v) poly.push_back(lit[i].cv);
+                poly.clear();
+                each([&](const LitVertex& lv) { poly.push_back(lv.cv); });
+                clipPolygon(poly, scratch, guard, s.width, s.height, pl.policy.subpixelBits);
+                for (std::size_t j = 0; j < poly.size(); ++j) {
+                    const ClipVertex& v = poly[j];
+                    const std::uint32_t id = v.id != kCreated ? v.id : std::uint32_t(createdBase + 16 * ui + j);
+                    pv.push_back({&v, wo.xy(v), wo.z(v), 1 / v.clip.w, id});
+                }
             }
-            clipPolygon(poly, scratch, guard, s.width, s.height, pl.policy.subpixelBits);
-            if (poly.empty()) continue;
+            if (pv.empty()) continue;
             bool positiveW = true;
-            for (const ClipVertex& v : poly) positiveW = positiveW && v.clip.w > 0;
+            for (const PolyVertex& v : pv) positiveW = positiveW && v.cv->clip.w > 0;
             if (!positiveW) continue;
 
             // Face: the sign of the polygon's window-space area (§2.14.1, eq. 2.6), per glFrontFace.
-            win.clear();
-            for (const ClipVertex& v : poly) win.push_back(wo.xy(v));
             double area = 0;
-            for (std::size_t i = 0; i < win.size(); ++i) {
-                const auto& a = win[i];
-                const auto& b = win[(i + 1) % win.size()];
+            for (std::size_t i = 0; i < pv.size(); ++i) {
+                const raster::WindowVertex& a = pv[i].win;
+                const raster::WindowVertex& b = pv[(i + 1) % pv.size()].win;
                 area += a.x * b.y - b.x * a.y;
             }
             const bool front = s.frontFace == FrontFace::ccw ? area >= 0 : area <= 0;
             if (culled(front, s.cullFace)) continue;
             const bool useBack = twoSide && !front;
-            const glm::vec4 flat = useBack ? lit[u.provoking].flatBack : lit[u.provoking].flatFront;
+            const glm::vec4 flat = useBack ? vertex(u.provoking).flatBack : vertex(u.provoking).flatFront;
 
             int polygonIndex = -1;
             if (u.wholePolygon) {
                 Polygon pg;
-                for (std::size_t i = 0; i < poly.size(); ++i) {
-                    pg.win.emplace_back(win[i].x, win[i].y);
-                    pg.a.push_back(poly[i].a);
+                for (const PolyVertex& v : pv) {
+                    pg.win.emplace_back(v.win.x, v.win.y);
+                    pg.a.push_back(v.cv->a);
                 }
                 polygonIndex = int(pl.polygons.size());
                 pl.polygons.push_back(std::move(pg));
             }
             // The clipped polygon is convex: a fan from its first vertex covers it exactly once.
-            for (std::size_t k = 1; k + 1 < poly.size(); ++k) {
+            for (std::size_t k = 1; k + 1 < pv.size(); ++k) {
                 const std::array<std::size_t, 3> idx = {0, k, k + 1};
                 Prim& pr = prims.emplace_back();
                 pr.batch = batchIndex;
@@ -631,14 +700,15 @@ void setupBatch(Pipeline& pl, const DrawBatch& batch, int batchIndex, std::vecto
                 pr.polygon = polygonIndex;
                 double yMin = 1e300, yMax = -1e300;
                 for (std::size_t c = 0; c < 3; ++c) {
-                    const ClipVertex& v = poly[idx[c]];
-                    pr.win[c] = win[idx[c]];
-                    pr.z[c] = wo.z(v);
-                    pr.invW[c] = 1 / v.clip.w;
-                    pr.a[c] = v.a;
-                    pr.zErr = std::max(pr.zErr, v.zErr);
-                    yMin = std::min(yMin, pr.win[c].y - v.err);
-                    yMax = std::max(yMax, pr.win[c].y + v.err);
+                    const PolyVertex& v = pv[idx[c]];
+                    pr.win[c] = v.win;
+                    pr.z[c] = v.z;
+                    pr.invW[c] = v.invW;
+                    pr.a[c] = v.cv->a;
+                    pr.vertexId[c] = v.id;
+                    pr.zErr = std::max(pr.zErr, v.cv->zErr);
+                    yMin = std::min(yMin, v.win.y - v.cv->err);
+                    yMax = std::max(yMax, v.win.y + v.cv->err);
                 }
                 // Clamped before the conversion: yMin/yMax carry the vertices' error bounds, which
                 // can exceed int's range (raster::pixelBound).
@@ -649,8 +719,7 @@ void setupBatch(Pipeline& pl, const DrawBatch& batch, int batchIndex, std::vecto
     };
     // Units are independent but for whole polygons, which append to pl.polygons: those batches,
     // and small ones, are assembled by this thread alone; the others in contiguous chunks, one
-    // per thread (the vertex stage's split, so each thread reads the vertices it shaded),
-    // concatenated in order.
+    // per thread, concatenated in order.
     const bool wholePolygons = std::any_of(units.begin(), units.end(), [](const Unit& u) { return u.wholePolygon; });
     pl.prims.reserve(pl.prims.size() + units.size());  // one triangle each unless clipped
     const std::size_t chunks = wholePolygons ? 1 : std::clamp<std::size_t>(units.size() / 1024, 1, std::size_t(pl.threads));
@@ -753,7 +822,7 @@ constexpr std::array<PhongFragmentFn, sizeof...(M)> phongFragmentTable(std::inte
     return {&phongFragmentSpecialized<M>...};
 }
 
-inline glm::vec4 shadeFragment(const Pipeline& pl, const Prim& pr, const raster::Fragment& f) {
+[[gnu::always_inline]] inline glm::vec4 shadeFragment(const Pipeline& pl, const Prim& pr, const raster::Fragment& f) {
     if (pl.shading == Shading::flat || pr.point) {
         if (!(pr.point && pl.shading == Shading::phong)) return pr.flatColor;
     }

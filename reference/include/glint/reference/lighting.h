@@ -219,7 +219,9 @@ template <class T>
 // framebuffer keeps it, as CLAMP_FRAGMENT_COLOR's default FIXED_ONLY says (GL 3.0 §3.9,
 // ARB_color_buffer_float) and llvmpipe does: with SEPARATE_SPECULAR_COLOR a float pixel can
 // reach 2 in a channel. (GL 2.1 predates float framebuffers and always clamps.)
-template <class T> [[nodiscard]] Vec4<T> colorSum(const LitColor<T>& c, bool clampSum = true) {
+// Always inlined: out of line, its vec4 came back in two registers and was reassembled through
+// memory, a store-forwarding stall on every Gouraud fragment.
+template <class T> [[nodiscard, gnu::always_inline]] inline Vec4<T> colorSum(const LitColor<T>& c, bool clampSum = true) {
     const Vec4<T> sum = c.primary + c.secondary;
     return clampSum ? clampColor(sum) : sum;
 }

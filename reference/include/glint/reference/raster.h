@@ -130,6 +130,7 @@ void triangle(const std::array<WindowVertex, 3>& v, const Grid& grid, const Wind
         bool owns;
         double ddx, ddy, dx0, dy0;  // double, oriented
         double len, invLen, err;
+        double invDdy;  // 1 / ddy (0 when ddy is 0), for the span bounds
     };
     std::array<Edge, 3> e{};
     for (std::size_t k = 0; k < 3; ++k) {
@@ -148,6 +149,7 @@ void triangle(const std::array<WindowVertex, 3>& v, const Grid& grid, const Wind
         g.len = std::sqrt(g.ddx * g.ddx + g.ddy * g.ddy);
         g.invLen = g.len > 0 ? 1.0 / g.len : 0.0;
         g.err = std::max(v[a].err, v[c].err);
+        g.invDdy = g.ddy != 0 ? 1.0 / g.ddy : 0.0;
     }
 
     const double minX = std::min({v[0].x, v[1].x, v[2].x}) - maxErr;
@@ -167,7 +169,8 @@ void triangle(const std::array<WindowVertex, 3>& v, const Grid& grid, const Wind
     // E > −err·len, and the fixed-point one asks E' ≥ 0 for the snapped edge, whose endpoints move
     // by at most s each, so that |E' − E| ≤ 2s·|P − A| + s·len + 2s² with |P − A| ≤ D, the
     // bounding box's diagonal (P and the vertex A both lie in it). An eighth of a pixel more
-    // covers the rounding of the bound itself.
+    // covers the rounding of the bound itself (a few ulps of a coordinate below 2^21, the bound's
+    // quotient taken as a product with 1/ddy included).
     const double s = std::sqrt(0.5) / scale;  // snapError(b)
     const double diag = std::sqrt((maxX - minX) * (maxX - minX) + (maxY - minY) * (maxY - minY));
     std::array<double, 3> margin{};
@@ -178,6 +181,8 @@ void triangle(const std::array<WindowVertex, 3>& v, const Grid& grid, const Wind
 
     const std::int64_t half = std::int64_t(1) << (b - 1);
     const bool haveArea = areaDouble != 0;
+    // ed[k] = orient · (twice the signed area of (centre, edge k)): λ_k = ed[k] / (orient · A).
+    const double invArea = haveArea ? 1.0 / (orient * areaDouble) : 0.0;
     for (int y = y0; y <= y1; ++y) {
         const std::int64_t py = (std::int64_t(y) << b) + half;
         const double cy = y + 0.5;
@@ -189,27 +194,36 @@ void triangle(const std::array<WindowVertex, 3>& v, const Grid& grid, const Wind
                 const double rhs = margin[k] + g.ddx * (cy - g.dy0);
                 if (std::isnan(rhs)) continue;  // an infinite error bound: no restriction
                 if (g.ddy > 0) {
-                    xb = std::min(xb, pixelBound(std::floor(rhs / g.ddy + g.dx0 - 0.5), x0 - 1, x1));
+                    xb = std::min(xb, pixelBound(std::floor(rhs * g.invDdy + g.dx0 - 0.5), x0 - 1, x1));
                 } else if (g.ddy < 0) {
-                    xa = std::max(xa, pixelBound(std::ceil(rhs / g.ddy + g.dx0 - 0.5), x0, x1 + 1));
+                    xa = std::max(xa, pixelBound(std::ceil(rhs * g.invDdy + g.dx0 - 0.5), x0, x1 + 1));
                 } else if (rhs < 0) {
                     xb = xa - 1;
                 }
             }
         }
+        // Per row: each edge's fixed-point function at the first centre (it then steps by
+        // −dy·2^b, exactly) and the row's part of its double function.
+        std::array<std::int64_t, 3> ef{};
+        std::array<double, 3> rowTerm{};
+        for (std::size_t k = 0; k < 3; ++k) {
+            const Edge& g = e[k];
+            ef[k] = g.dx * (py - g.y0) - g.dy * (((std::int64_t(xa) << b) + half) - g.x0);
+            rowTerm[k] = g.ddx * (cy - g.dy0);
+        }
         for (int x = xa; x <= xb; ++x) {
-            const std::int64_t px = (std::int64_t(x) << b) + half;
             const double cx = x + 0.5;
             bool covered = !degenerateFixed, certain = !degenerateFixed, maybe = true;
             bool watertight = !degenerateFixed;
             int uncertainEdges = 0, lastUncertain = -1;
             std::array<double, 3> ed{};
+            std::array<std::int64_t, 3> here = ef;
+            for (std::size_t k = 0; k < 3; ++k) ef[k] -= e[k].dy << b;
             for (std::size_t k = 0; k < 3; ++k) {
                 const Edge& g = e[k];
-                const std::int64_t ef = g.dx * (py - g.y0) - g.dy * (px - g.x0);
                 // The side of this edge is meaningful even when the snapped triangle has no area.
-                const bool inside = ef > 0 || (ef == 0 && g.owns);
-                ed[k] = g.ddx * (cy - g.dy0) - g.ddy * (cx - g.dx0);
+                const bool inside = here[k] > 0 || (here[k] == 0 && g.owns);
+                ed[k] = rowTerm[k] - g.ddy * (cx - g.dx0);
                 bool c = inside, m = inside;
                 if (g.err > 0) {
                     const double dist = ed[k] * g.invLen;
@@ -235,9 +249,7 @@ void triangle(const std::array<WindowVertex, 3>& v, const Grid& grid, const Wind
             f.watertight = watertight && !certain;
             f.sharedEdge = f.watertight && uncertainEdges == 1 ? lastUncertain : -1;
             if (haveArea) {
-                // ed[k] = orient · (twice the signed area of (centre, edge k)): λ_k = ed[k] / (orient · A).
-                const double inv = 1.0 / (orient * areaDouble);
-                f.lambda = {ed[0] * inv, ed[1] * inv, ed[2] * inv};
+                f.lambda = {ed[0] * invArea, ed[1] * invArea, ed[2] * invArea};
             } else {
                 f.lambda = {1.0 / 3, 1.0 / 3, 1.0 / 3};
             }
