@@ -272,72 +272,87 @@ template <class Body> void parallelChunks(std::size_t n, int threads, std::size_
 // share an id (ClipVertex::id): GL transforms equal positions by the batch's one modelview-
 // projection to equal window positions, so the edges they span can be shared (markInternalEdges).
 struct VertexCache {
-    std::vector<std::int32_t> slots;  // open addressing over vertex indices, −1 empty
+    struct Slot {
+        std::int32_t index = -1;  // −1: empty
+        std::uint32_t tag = 0;    // the high half of its key's hash, compared before the key
+    };
+    std::vector<Slot> slots;      // open addressing over vertex indices
+    std::vector<std::uint64_t> hashes;  // per input vertex
     std::vector<std::uint32_t> distinctOf;  // per input vertex: its index in `distinct`
     std::vector<std::uint32_t> distinct;    // the first vertex of each distinct value, in order
     std::vector<std::uint32_t> positionId;  // per distinct vertex
 };
 
-// The first slot to probe for a key of 64-bit words (or doubles, by their bits) in an
-// open-addressing table of mask + 1 slots.
-template <class Word, std::size_t N> std::size_t firstSlot(const std::array<Word, N>& key, std::size_t mask) {
+// A hash of 64-bit words (or doubles, by their bits).
+template <class Word, std::size_t N> std::uint64_t hashWords(const std::array<Word, N>& key) {
     std::uint64_t h = 0x9e3779b97f4a7c15u;
     for (const Word w : key) h = (h ^ std::bit_cast<std::uint64_t>(w)) * 0x100000001b3u + (h >> 29);
-    return std::size_t(h ^ (h >> 32)) & mask;
+    return h ^ (h >> 32);
 }
 
-void findDistinctVertices(const std::vector<Vertex>& vertices, VertexCache& cache) {
-    static_assert(sizeof(Vertex) == 10 * sizeof(double), "Vertex is ten doubles, no padding");
-    auto bits = [&](std::size_t i) {
-        std::array<std::uint64_t, 10> b{};
-        std::memcpy(b.data(), &vertices[i], sizeof(Vertex));
-        return b;
-    };
+// Groups items 0 … n − 1 by key, given their keys' hashes: calls `first(i)` for the first item
+// of each key and `same(i, j)` for a later item i equal to the earlier j, in order. `slots` is
+// working space.
+template <class Equal, class First, class Same>
+void groupByKey(std::size_t n, const std::vector<std::uint64_t>& hashes, std::vector<VertexCache::Slot>& slots,
+                Equal equal, First first, Same same) {
     std::size_t capacity = 16;
-    while (capacity < 2 * vertices.size()) capacity *= 2;
-    cache.slots.assign(capacity, -1);
-    cache.distinctOf.resize(vertices.size());
-    cache.distinct.clear();
-    for (std::size_t i = 0; i < vertices.size(); ++i) {
-        const std::array<std::uint64_t, 10> key = bits(i);
-        for (std::size_t at = firstSlot(key, capacity - 1);; at = (at + 1) & (capacity - 1)) {
-            const std::int32_t j = cache.slots[at];
-            if (j < 0) {
-                cache.slots[at] = std::int32_t(i);
-                cache.distinctOf[i] = std::uint32_t(cache.distinct.size());
-                cache.distinct.push_back(std::uint32_t(i));
+    while (capacity < 2 * n) capacity *= 2;
+    slots.assign(capacity, VertexCache::Slot{});
+    const std::size_t mask = capacity - 1;
+    for (std::size_t i = 0; i < n; ++i) {
+        const std::uint32_t tag = std::uint32_t(hashes[i] >> 32);
+        for (std::size_t at = std::size_t(hashes[i]) & mask;; at = (at + 1) & mask) {
+            VertexCache::Slot& slot = slots[at];
+            if (slot.index < 0) {
+                slot = {std::int32_t(i), tag};
+                first(i);
                 break;
             }
-            if (bits(std::size_t(j)) == key) {
-                cache.distinctOf[i] = cache.distinctOf[std::size_t(j)];
+            if (slot.tag == tag && equal(i, std::size_t(slot.index))) {
+                same(i, std::size_t(slot.index));
                 break;
             }
         }
     }
-    // Position ids over the distinct vertices: the slots now hold indices into `distinct`.
+}
+
+void findDistinctVertices(const std::vector<Vertex>& vertices, int threads, VertexCache& cache) {
+    static_assert(sizeof(Vertex) == 10 * sizeof(double), "Vertex is ten doubles, no padding");
+    const std::size_t n = vertices.size();
+    cache.hashes.resize(n);
+    // The hashes on all threads; the grouping, which depends on order, on this one.
+    parallelChunks(n, threads, 4096, [&](std::size_t, std::size_t begin, std::size_t end) {
+        for (std::size_t i = begin; i < end; ++i) {
+            std::array<std::uint64_t, 10> bits{};
+            std::memcpy(bits.data(), &vertices[i], sizeof(Vertex));
+            cache.hashes[i] = hashWords(bits);
+        }
+    });
+    cache.distinctOf.resize(n);
+    cache.distinct.clear();
+    groupByKey(
+        n, cache.hashes, cache.slots,
+        [&](std::size_t i, std::size_t j) { return std::memcmp(&vertices[i], &vertices[j], sizeof(Vertex)) == 0; },
+        [&](std::size_t i) {
+            cache.distinctOf[i] = std::uint32_t(cache.distinct.size());
+            cache.distinct.push_back(std::uint32_t(i));
+        },
+        [&](std::size_t i, std::size_t j) { cache.distinctOf[i] = cache.distinctOf[j]; });
+
+    // Position ids over the distinct vertices.
     auto position = [&](std::size_t d) {
         const glm::dvec3& p = vertices[cache.distinct[d]].position;
         return std::array<double, 3>{p.x + 0.0, p.y + 0.0, p.z + 0.0};  // + 0.0: −0 becomes +0
     };
-    std::size_t positions = 16;
-    while (positions < 2 * cache.distinct.size()) positions *= 2;
-    cache.slots.assign(positions, -1);
-    cache.positionId.resize(cache.distinct.size());
-    for (std::size_t d = 0; d < cache.distinct.size(); ++d) {
-        const std::array<double, 3> key = position(d);
-        for (std::size_t at = firstSlot(key, positions - 1);; at = (at + 1) & (positions - 1)) {
-            const std::int32_t j = cache.slots[at];
-            if (j < 0) {
-                cache.slots[at] = std::int32_t(d);
-                cache.positionId[d] = std::uint32_t(d);
-                break;
-            }
-            if (position(std::size_t(j)) == key) {
-                cache.positionId[d] = std::uint32_t(j);
-                break;
-            }
-        }
-    }
+    const std::size_t distinct = cache.distinct.size();
+    cache.hashes.resize(distinct);
+    for (std::size_t d = 0; d < distinct; ++d) cache.hashes[d] = hashWords(position(d));
+    cache.positionId.resize(distinct);
+    groupByKey(
+        distinct, cache.hashes, cache.slots, [&](std::size_t d, std::size_t e) { return position(d) == position(e); },
+        [&](std::size_t d) { cache.positionId[d] = std::uint32_t(d); },
+        [&](std::size_t d, std::size_t e) { cache.positionId[d] = cache.positionId[e]; });
 }
 
 // Shades the batch's distinct vertices into `out`, indexed as cache.distinct.
@@ -347,7 +362,7 @@ void shadeVertices(const Pipeline& pl, const DrawBatch& batch, const BatchContex
     const BatchVertexStage stage{normalMatrix<float>(batch.modelview), rescaleFactor<float>(batch.modelview),
                                  NormalOptions{s.rescaleNormal, s.normalize}, s.framebuffer == FramebufferFormat::rgba8,
                                  VertexErrorModel(pl.ex.projection, batch.modelview, s.width, s.height, pl.policy.subpixelBits)};
-    findDistinctVertices(batch.vertices, cache);
+    findDistinctVertices(batch.vertices, pl.threads, cache);
     out.resize(cache.distinct.size());
     const WindowOf wo{s.width, s.height};
     // Each vertex on its own: the result does not depend on how they are shared out.
@@ -1012,7 +1027,9 @@ void processFragment(const Pipeline& pl, const Prim& pr, const raster::Fragment&
     band.push(px, {color, z - double(float(e))});
 }
 
-glm::vec4 quantize(glm::vec4 c, FramebufferFormat fb) {
+// Always inlined: a vec4 returned from a call comes back in two registers and is reassembled through
+// memory, a store-forwarding stall per pixel (the same holds for colorSum and shadeFragment).
+[[gnu::always_inline]] inline glm::vec4 quantize(glm::vec4 c, FramebufferFormat fb) {
     if (fb == FramebufferFormat::float32) return c;
     // Float → unorm8 rounds to nearest (§2.1.5).
     for (int i = 0; i < 4; ++i) c[i] = std::nearbyint(std::clamp(c[i], 0.0f, 1.0f) * 255.0f) / 255.0f;
@@ -1094,7 +1111,7 @@ void render(const SceneDesc& scene, const ExpandedScene& expanded, const Policy&
     // The image is worked in bands of rows. Each band lists the primitives that may touch it, in
     // submission order, and is rasterized and resolved whole by one thread into a band-sized
     // pixel state, so the result does not depend on which thread took it or how many there are.
-    constexpr int kBand = 8;
+    constexpr int kBand = 16;
     const int bands = (H + kBand - 1) / kBand;
     std::vector<std::vector<std::uint32_t>>& bins = scratch.bins;
     bins.resize(std::size_t(std::max(bands, 0)));

@@ -1,4 +1,5 @@
-// Primitive assembly (provoking vertex, quad split), depth ties, thread determinism, band width.
+// Primitive assembly (provoking vertex, quad split), depth ties, thread determinism, band width,
+// shared edges.
 #include "glint/reference/render.h"
 
 #include "render_helpers.h"
@@ -222,4 +223,48 @@ TEST_CASE("reference.render.sphere_ambiguous_band_is_thin", "[unit]") {
         REQUIRE(interior > 20000);
         REQUIRE(double(ambiguous) < 0.01 * double(ambiguous + interior));
     }
+}
+
+TEST_CASE("reference.render.shared_edges_are_matched_by_object_position", "[unit]") {
+    // Two triangles of a square share its diagonal y = x, which passes exactly through the pixel
+    // centres (i + ½, i + ½). The corners are not exact in float (0.1), so each centre on the
+    // diagonal is within the vertex error of it for both triangles: GL covers it with one or the
+    // other, never neither, because both snap the diagonal's ends identically. The second
+    // triangle's copies of the ends have other colours (so the vertex stage shades them apart),
+    // but the same positions, and that makes the edge shared.
+    SceneDesc s = test::windowScene(64, 64);
+    s.background = Color(0, 0, 1, 1);
+    const double lo = 0.1, hi = 64.1;
+    const Color red(1, 0, 0, 1), green(0, 1, 0, 1);
+    auto render2 = [&](double shiftX) {
+        SceneDesc scene = s;
+        scene.objects.push_back(test::object(Primitive::triangles,
+                                             {{lo, lo, 0}, {hi, lo, 0}, {hi, hi, 0},             // below the diagonal
+                                              {lo + shiftX, lo, 0}, {hi, hi, 0}, {lo, hi, 0}},   // above it
+                                             {red, red, red, green, green, green}));
+        return render(scene, Policy{});
+    };
+    const glm::vec4 background(s.background);
+    auto backgroundPossibleOnDiagonal = [&](const RefImage& img) {
+        int count = 0;
+        for (int i = 0; i < 64; ++i) {
+            const std::vector<glm::vec4> c = test::candidatesOf(img, i, i);
+            count += std::find(c.begin(), c.end(), background) != c.end() ? 1 : 0;
+        }
+        return count;
+    };
+    const RefImage shared = render2(0.0);
+    for (int i = 0; i < 64; ++i) {
+        CAPTURE(i);
+        // Either triangle may own the centre: two candidates, neither the background.
+        REQUIRE(shared.coverage[test::index(shared, i, i)] == Coverage::ambiguous);
+        REQUIRE(test::candidatesOf(shared, i, i).size() == 2);
+    }
+    REQUIRE(backgroundPossibleOnDiagonal(shared) == 0);
+
+    // Negative control: one end moved by 1e-12 in the second triangle. The two edges are no
+    // longer the same vertices, GL may leave a crack between them, and the background becomes
+    // possible along the diagonal.
+    const RefImage apart = render2(1e-12);
+    REQUIRE(backgroundPossibleOnDiagonal(apart) > 32);
 }
