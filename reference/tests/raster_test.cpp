@@ -7,7 +7,9 @@
 
 #include <array>
 #include <cmath>
+#include <limits>
 #include <random>
+#include <utility>
 #include <vector>
 
 using namespace glint;
@@ -270,6 +272,30 @@ TEST_CASE("reference.raster.snap_scaled_rounds_as_nearbyint", "[unit]") {
         for (double v : values) {
             INFO("v " << v << " bits " << bits);
             REQUIRE(raster::snapScaled(v, scale) == raster::snap(v, bits));
+        }
+    }
+}
+
+TEST_CASE("reference.raster.floor_and_ceil_bounds_match_the_libm_ones", "[unit]") {
+    // floorBound/ceilBound (the span bounds' clamped rounding without a libm call) against
+    // pixelBound of std::floor/std::ceil: integers, halves, values just beside integers, negative
+    // values above and below the lower bound, values past both bounds, infinities and NaN.
+    std::mt19937_64 rng(11);
+    std::uniform_real_distribution<double> u(-40, 600);
+    std::vector<double> values = {0.0, -0.0, 0.5, -0.5, -1.0, -1.5, 511.0, 511.5, 512.0, 1e300, -1e300,
+                                  std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
+                                  std::numeric_limits<double>::quiet_NaN()};
+    for (int k = -3; k < 520; ++k) {
+        values.push_back(k);
+        values.push_back(std::nextafter(double(k), -1e9));
+        values.push_back(std::nextafter(double(k), 1e9));
+    }
+    for (int i = 0; i < 20000; ++i) values.push_back(u(rng));
+    for (const auto& [lo, hi] : {std::pair{-1, 511}, std::pair{0, 512}, std::pair{37, 41}, std::pair{5, 5}}) {
+        for (double v : values) {
+            INFO("v " << v << " in [" << lo << ", " << hi << "]");
+            REQUIRE(raster::floorBound(v, lo, hi) == raster::pixelBound(std::floor(v), lo, hi));
+            REQUIRE(raster::ceilBound(v, lo, hi) == raster::pixelBound(std::ceil(v), lo, hi));
         }
     }
 }

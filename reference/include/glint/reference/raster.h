@@ -83,6 +83,22 @@ struct Fragment {
     return int(v);
 }
 
+// pixelBound(std::floor(v), lo, hi) and pixelBound(std::ceil(v), lo, hi) for bounds lo ≤ hi
+// within ±2^30, without a rounding call: v is clamped first, so that the int conversion (which
+// truncates) is exact up to the adjustment. NaN gives lo.
+[[nodiscard]] inline int floorBound(double v, int lo, int hi) {
+    if (!(v > double(lo))) return lo;
+    if (!(v < double(hi))) return hi;
+    const int t = int(v);
+    return t - (double(t) > v ? 1 : 0);
+}
+[[nodiscard]] inline int ceilBound(double v, int lo, int hi) {
+    if (!(v > double(lo))) return lo;
+    if (!(v < double(hi))) return hi;
+    const int t = int(v);
+    return t + (double(t) < v ? 1 : 0);
+}
+
 // A vertex rounded to the 1/2^b grid moves by at most 2^−(b+1) on each axis: √2·2^−(b+1) in all.
 [[nodiscard]] inline double snapError(int bits) { return std::sqrt(2.0) * std::ldexp(1.0, -(bits + 1)); }
 
@@ -194,9 +210,9 @@ void triangle(const std::array<WindowVertex, 3>& v, const Grid& grid, const Wind
                 const double rhs = margin[k] + g.ddx * (cy - g.dy0);
                 if (std::isnan(rhs)) continue;  // an infinite error bound: no restriction
                 if (g.ddy > 0) {
-                    xb = std::min(xb, pixelBound(std::floor(rhs * g.invDdy + g.dx0 - 0.5), x0 - 1, x1));
+                    xb = std::min(xb, floorBound(rhs * g.invDdy + g.dx0 - 0.5, x0 - 1, x1));
                 } else if (g.ddy < 0) {
-                    xa = std::max(xa, pixelBound(std::ceil(rhs * g.invDdy + g.dx0 - 0.5), x0, x1 + 1));
+                    xa = std::max(xa, ceilBound(rhs * g.invDdy + g.dx0 - 0.5, x0, x1 + 1));
                 } else if (rhs < 0) {
                     xb = xa - 1;
                 }
