@@ -14,6 +14,8 @@
 #include <algorithm>
 #include <array>
 #include <atomic>
+#include <chrono>
+#include <exception>
 #include <bit>
 #include <cmath>
 #include <cstdint>
@@ -23,6 +25,7 @@
 #include <stdexcept>
 #include <thread>
 #include <tuple>
+#include <type_traits>
 #include <vector>
 
 namespace glint {
@@ -82,6 +85,8 @@ struct Prim {
     int yMin = 0, yMax = -1;  // rows it may touch
 };
 
+class Team;
+
 struct Pipeline {
     const SceneDesc& scene;
     const Policy& policy;
@@ -98,7 +103,8 @@ struct Pipeline {
     SpecializedLightFn<float> lightFn = nullptr;
     std::size_t attrsUsed = kAttrs;
     int nextEdgeId = 0;  // shared-edge ids, unique across batches (markInternalEdges)
-    int threads = 1;     // for the vertex stage and the bands
+    int threads = 1;     // for the vertex stage, assembly and the bands
+    Team* team = nullptr;  // their threads
     // The specialized Phong pixel (phongFragmentSpecialized), or null: phongFragment.
     glm::vec4 (*phongFn)(const Pipeline&, const Prim&, const Attrs&) = nullptr;
 
@@ -250,19 +256,94 @@ LitVertex shadeVertex(const Pipeline& pl, const DrawBatch& batch, const BatchCon
     return lv;
 }
 
-// Runs body(chunk, begin, end) over [0, n) split into contiguous chunks of at least minChunk, at
-// most `threads` of them, one thread each; chunk 0 runs on the calling thread.
-template <class Body> void parallelChunks(std::size_t n, int threads, std::size_t minChunk, Body&& body) {
-    const std::size_t chunks = std::clamp<std::size_t>(n / std::max<std::size_t>(minChunk, 1), 1, std::size_t(std::max(threads, 1)));
-    if (chunks == 1) {
-        body(std::size_t(0), std::size_t(0), n);
-        return;
+// The calling thread and size() − 1 workers, for one render() call. Each parallel phase of the
+// frame is handed out by bumping `phase_`; between phases the workers spin for up to kSpin before
+// they sleep on it, so that a phase following a short serial step starts at once. (Starting
+// threads per phase cost more than the vertex stage itself on the 2-core build machine: a
+// halted vCPU takes that long to wake.)
+class Team {
+public:
+    explicit Team(int threads) : size_(std::max(threads, 1)) {
+        for (int t = 1; t < size_; ++t) workers_.emplace_back([this, t] { serve(std::size_t(t)); });
     }
-    std::vector<std::thread> pool;
-    for (std::size_t c = 1; c < chunks; ++c) pool.emplace_back([&, c] { body(c, n * c / chunks, n * (c + 1) / chunks); });
-    body(std::size_t(0), std::size_t(0), n / chunks);
-    for (std::thread& th : pool) th.join();
-}
+    Team(const Team&) = delete;
+    Team& operator=(const Team&) = delete;
+    [[nodiscard]] int size() const { return size_; }
+    ~Team() {
+        stop_.store(true, std::memory_order_relaxed);
+        phase_.fetch_add(1, std::memory_order_release);
+        phase_.notify_all();
+        for (std::thread& w : workers_) w.join();
+    }
+
+    // Runs body(chunk, begin, end) over [0, n) split into contiguous chunks of at least minChunk,
+    // at most maxChunks and size() of them, one thread each; chunk 0 runs on the calling thread.
+    // The split depends only on n and the chunk count, never on timing.
+    template <class Body> void run(std::size_t n, int maxChunks, std::size_t minChunk, Body&& body) {
+        const std::size_t chunks = std::clamp<std::size_t>(n / std::max<std::size_t>(minChunk, 1), 1,
+                                                           std::size_t(std::clamp(maxChunks, 1, size_)));
+        if (chunks == 1) {
+            body(std::size_t(0), std::size_t(0), n);
+            return;
+        }
+        using B = std::remove_reference_t<Body>;
+        job_ = {n, chunks, [](void* f, std::size_t c, std::size_t b, std::size_t e) { (*static_cast<B*>(f))(c, b, e); },
+                static_cast<void*>(&body)};
+        // Every worker acknowledges every phase, so that none still reads job_ when the next is set.
+        pending_.store(size_ - 1, std::memory_order_relaxed);
+        phase_.fetch_add(1, std::memory_order_release);
+        phase_.notify_all();
+        std::exception_ptr failure;
+        try {
+            body(std::size_t(0), std::size_t(0), n / chunks);
+        } catch (...) {
+            failure = std::current_exception();  // rethrown once the workers are done with `body`
+        }
+        awaitChange(pending_, [&] { return pending_.load(std::memory_order_acquire) == 0; });
+        if (failure) std::rethrow_exception(failure);
+    }
+
+private:
+    struct Job {
+        std::size_t n = 0, chunks = 0;
+        void (*call)(void*, std::size_t, std::size_t, std::size_t) = nullptr;
+        void* body = nullptr;
+    };
+    static constexpr auto kSpin = std::chrono::milliseconds(2);
+
+    // Spins until done(), for up to kSpin, then sleeps on `a` between checks.
+    template <class T, class Done> static void awaitChange(std::atomic<T>& a, Done done) {
+        const auto start = std::chrono::steady_clock::now();
+        for (unsigned spin = 0; !done(); ++spin) {
+#if defined(__x86_64__) || defined(__i386__)
+            __builtin_ia32_pause();
+#endif
+            if (spin % 256 == 255 && std::chrono::steady_clock::now() - start > kSpin) {
+                const T seen = a.load(std::memory_order_acquire);
+                if (!done()) a.wait(seen, std::memory_order_acquire);
+            }
+        }
+    }
+
+    void serve(std::size_t t) {
+        std::uint64_t seen = 0;
+        for (;;) {
+            awaitChange(phase_, [&] { return phase_.load(std::memory_order_acquire) != seen; });
+            seen = phase_.load(std::memory_order_acquire);
+            if (stop_.load(std::memory_order_relaxed)) return;
+            const Job job = job_;
+            if (t < job.chunks) job.call(job.body, t, job.n * t / job.chunks, job.n * (t + 1) / job.chunks);
+            if (pending_.fetch_sub(1, std::memory_order_acq_rel) == 1) pending_.notify_one();
+        }
+    }
+
+    int size_;
+    std::vector<std::thread> workers_;
+    Job job_;
+    std::atomic<std::uint64_t> phase_{0};
+    std::atomic<int> pending_{0};
+    std::atomic<bool> stop_{false};
+};
 
 // A batch's vertex list repeats each vertex of a mesh once per triangle that uses it (six times
 // in a sphere): the vertex stage shades each distinct input once. Inputs count as the same only
@@ -317,12 +398,12 @@ void groupByKey(std::size_t n, const std::vector<std::uint64_t>& hashes, std::ve
     }
 }
 
-void findDistinctVertices(const std::vector<Vertex>& vertices, int threads, VertexCache& cache) {
+void findDistinctVertices(const std::vector<Vertex>& vertices, Team& team, VertexCache& cache) {
     static_assert(sizeof(Vertex) == 10 * sizeof(double), "Vertex is ten doubles, no padding");
     const std::size_t n = vertices.size();
     cache.hashes.resize(n);
     // The hashes on all threads; the grouping, which depends on order, on this one.
-    parallelChunks(n, threads, 4096, [&](std::size_t, std::size_t begin, std::size_t end) {
+    team.run(n, team.size(), 4096, [&](std::size_t, std::size_t begin, std::size_t end) {
         for (std::size_t i = begin; i < end; ++i) {
             std::array<std::uint64_t, 10> bits{};
             std::memcpy(bits.data(), &vertices[i], sizeof(Vertex));
@@ -362,11 +443,11 @@ void shadeVertices(const Pipeline& pl, const DrawBatch& batch, const BatchContex
     const BatchVertexStage stage{normalMatrix<float>(batch.modelview), rescaleFactor<float>(batch.modelview),
                                  NormalOptions{s.rescaleNormal, s.normalize}, s.framebuffer == FramebufferFormat::rgba8,
                                  VertexErrorModel(pl.ex.projection, batch.modelview, s.width, s.height, pl.policy.subpixelBits)};
-    findDistinctVertices(batch.vertices, pl.threads, cache);
+    findDistinctVertices(batch.vertices, *pl.team, cache);
     out.resize(cache.distinct.size());
     const WindowOf wo{s.width, s.height};
     // Each vertex on its own: the result does not depend on how they are shared out.
-    parallelChunks(cache.distinct.size(), pl.threads, 1024, [&](std::size_t, std::size_t begin, std::size_t end) {
+    pl.team->run(cache.distinct.size(), pl.threads, 1024, [&](std::size_t, std::size_t begin, std::size_t end) {
         for (std::size_t k = begin; k < end; ++k) {
             LitVertex& lv = out[k];
             lv = shadeVertex(pl, batch, bc, stage, batch.vertices[cache.distinct[k]]);
@@ -744,7 +825,7 @@ void setupBatch(Pipeline& pl, const DrawBatch& batch, int batchIndex, std::vecto
         std::vector<std::vector<Prim>>& parts = primParts;
         parts.resize(chunks - 1);
         for (std::vector<Prim>& part : parts) part.clear();
-        parallelChunks(units.size(), int(chunks), 1, [&](std::size_t c, std::size_t begin, std::size_t end) {
+        pl.team->run(units.size(), int(chunks), 1, [&](std::size_t c, std::size_t begin, std::size_t end) {
             if (c == 0) assembleUnits(begin, end, pl.prims);
             else assembleUnits(begin, end, parts[c - 1]);
         });
@@ -1093,6 +1174,8 @@ void render(const SceneDesc& scene, const ExpandedScene& expanded, const Policy&
         }
     }
     pl.threads = options.threads > 0 ? options.threads : int(std::max(1u, std::thread::hardware_concurrency()));
+    Team team(pl.threads);
+    pl.team = &team;
     for (std::size_t i = 0; i < pl.ex.batches.size(); ++i) {
         BatchContext& bc = pl.batches.emplace_back();
         bc.front = pl.ex.batches[i].front;
@@ -1193,7 +1276,7 @@ void render(const SceneDesc& scene, const ExpandedScene& expanded, const Policy&
         }
     };
     // One worker per thread (chunk c is worker c); the bands themselves are taken from nextBand.
-    parallelChunks(std::size_t(threads), threads, 1, [&](std::size_t c, std::size_t, std::size_t) { work(int(c)); });
+    pl.team->run(std::size_t(threads), threads, 1, [&](std::size_t c, std::size_t, std::size_t) { work(int(c)); });
 
     // Join the bands' candidates into one CSR array.
     std::size_t base = 0;
