@@ -257,10 +257,12 @@ LitVertex shadeVertex(const Pipeline& pl, const DrawBatch& batch, const BatchCon
 }
 
 // The calling thread and size() − 1 workers, for one render() call. Each parallel phase of the
-// frame is handed out by bumping `phase_`; between phases the workers spin for up to kSpin before
-// they sleep on it, so that a phase following a short serial step starts at once. (Starting
-// threads per phase cost more than the vertex stage itself on the 2-core build machine: a
-// halted vCPU takes that long to wake.)
+// frame is handed out by bumping `phase_`; between phases the workers poll it, yielding the CPU
+// at each look, for up to kSpin before they sleep on it, so that a phase following a short serial
+// step starts at once. (Starting threads per phase cost more than the vertex stage itself on the
+// 2-core build machine: a halted vCPU takes that long to wake. Polling without yielding was worse
+// still whenever a worker shared a CPU with the caller: it held the CPU for whole time slices,
+// and frames rendered between GL frames took twice as long.)
 class Team {
 public:
     explicit Team(int threads) : size_(std::max(threads, 1)) {
@@ -311,14 +313,12 @@ private:
     };
     static constexpr auto kSpin = std::chrono::milliseconds(2);
 
-    // Spins until done(), for up to kSpin, then sleeps on `a` between checks.
+    // Polls done(), yielding in between, for up to kSpin, then sleeps on `a` between checks.
     template <class T, class Done> static void awaitChange(std::atomic<T>& a, Done done) {
         const auto start = std::chrono::steady_clock::now();
         for (unsigned spin = 0; !done(); ++spin) {
-#if defined(__x86_64__) || defined(__i386__)
-            __builtin_ia32_pause();
-#endif
-            if (spin % 256 == 255 && std::chrono::steady_clock::now() - start > kSpin) {
+            std::this_thread::yield();
+            if (spin % 16 == 15 && std::chrono::steady_clock::now() - start > kSpin) {
                 const T seen = a.load(std::memory_order_acquire);
                 if (!done()) a.wait(seen, std::memory_order_acquire);
             }
