@@ -612,7 +612,7 @@ struct EdgeTable {
     std::vector<Slot> slots;
     std::uint16_t generation = 0;
     std::vector<std::uint32_t> slotOf;      // per edge of each triangle: the k-th edge at 3·i + k
-    std::vector<std::uint8_t> directionOf;
+    std::vector<std::uint8_t> directionOf;  // 1 or 2 as Slot::directions; 0: the triangle has no edges
 };
 
 // Vertex ids stay below 2^31, so that an edge's key fits 64 bits (setupBatch checks).
@@ -647,7 +647,7 @@ int markInternalEdges(std::vector<Prim>& prims, std::size_t first, int nextId, E
             if (t.slots[i].generation != t.generation || t.slots[i].key == key) return i;
     };
     t.slotOf.resize(edges);
-    t.directionOf.resize(edges);
+    t.directionOf.assign(edges, 0);  // 0: no edge (a point, or a triangle without area)
     for (std::size_t i = first; i < prims.size(); ++i) {
         const int o = orientation(prims[i]);
         if (prims[i].point || o == 0) continue;
@@ -667,7 +667,7 @@ int markInternalEdges(std::vector<Prim>& prims, std::size_t first, int nextId, E
     }
     for (std::size_t i = first; i < prims.size(); ++i) {
         Prim& pr = prims[i];
-        if (pr.point || orientation(pr) == 0) continue;
+        if (t.directionOf[3 * (i - first)] == 0) continue;
         for (std::size_t k = 0; k < 3; ++k) {
             const std::size_t e = 3 * (i - first) + k;
             EdgeTable::Slot& slot = t.slots[t.slotOf[e]];
