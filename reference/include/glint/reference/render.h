@@ -6,12 +6,14 @@
 #pragma once
 
 #include "glint/reference/geometry.h"
+#include "glint/reference/image.h"
 #include "glint/reference/policy.h"
 #include "glint/reference/scene.h"
 
 #include <glm/glm.hpp>
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 namespace glint {
@@ -20,14 +22,6 @@ enum class Coverage : std::uint8_t {
     background,  // no primitive may cover the centre
     interior,    // exactly one value is legal
     ambiguous,   // the centre is within the snapping error of an edge: see candidates
-};
-
-// RGBA float, rows bottom-up like GL's framebuffer (row 0 is window y = 0).
-struct Image {
-    int width = 0, height = 0;
-    std::vector<glm::vec4> pixels;
-    [[nodiscard]] glm::vec4& at(int x, int y) { return pixels[std::size_t(y) * std::size_t(width) + std::size_t(x)]; }
-    [[nodiscard]] const glm::vec4& at(int x, int y) const { return pixels[std::size_t(y) * std::size_t(width) + std::size_t(x)]; }
 };
 
 struct RefImage {
@@ -46,15 +40,38 @@ struct RenderOptions {
     bool generalPipeline = false;
 };
 
-// Thread-safe: concurrent calls share nothing. Each calling thread keeps its working memory
+// The reference renderer as an object that keeps its worker threads and its working memory
 // (primitives, edge table, band buffers: about 25 MB for a 512² frame of a 64×64-segment sphere)
-// between calls, as a GL context keeps its own, and gives it back when the thread exits.
+// from frame to frame, as a GL context keeps its own: a caller rendering frame after frame into
+// the same RefImage then allocates nothing and starts no thread per frame. Between frames the
+// workers sleep. One thread at a time may use a Renderer; two Renderers share nothing.
+class Renderer {
+public:
+    Renderer();
+    ~Renderer();
+    Renderer(Renderer&&) noexcept;
+    Renderer& operator=(Renderer&&) noexcept;
+
+    // The scene already expanded (geometry.h: expandScene(scene)), as a GL backend receives it
+    // (tessellation is then not part of the call), into `into`, reusing its storage.
+    void render(const SceneDesc& scene, const ExpandedScene& expanded, const Policy& policy, RenderOptions options,
+                RefImage& into);
+    void render(const SceneDesc& scene, const Policy& policy, RenderOptions options, RefImage& into);
+    [[nodiscard]] RefImage render(const SceneDesc& scene, const Policy& policy, RenderOptions options = {});
+
+    // Joins the worker threads now (the next frame starts them again); the memory is kept.
+    void releaseThreads();
+
+private:
+    struct State;
+    std::unique_ptr<State> state_;
+};
+
+// One frame each, for callers that do not keep a Renderer. Thread-safe: concurrent calls share
+// nothing. Each calling thread keeps its working memory between calls (a Renderer of its own,
+// given back when the thread exits), but not its worker threads, which each call starts and joins.
 [[nodiscard]] RefImage render(const SceneDesc& scene, const Policy& policy, RenderOptions options = {});
-// The same into `into`, reusing its storage: a caller rendering frame after frame (a benchmark)
-// then allocates nothing per frame.
 void render(const SceneDesc& scene, const Policy& policy, RenderOptions options, RefImage& into);
-// The same from the scene already expanded (geometry.h: expandScene(scene)), as a GL backend
-// receives it: tessellation is then not part of the call.
 void render(const SceneDesc& scene, const ExpandedScene& expanded, const Policy& policy, RenderOptions options,
             RefImage& into);
 

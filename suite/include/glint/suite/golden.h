@@ -11,8 +11,8 @@
 // Not done here: rendering (the caller renders; this file only stores and compares images).
 #pragma once
 
+#include "glint/reference/image.h"
 #include "glint/reference/policy.h"
-#include "glint/reference/render.h"
 #include "glint/reference/scene.h"
 
 #include <cstdint>

@@ -3,7 +3,7 @@
 // which knows coverage classes and candidates, is compare.h.
 #pragma once
 
-#include "glint/reference/render.h"
+#include "glint/reference/image.h"
 
 #include <string>
 

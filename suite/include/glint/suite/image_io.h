@@ -3,7 +3,7 @@
 // temporary name in the same directory and renamed into place, so a reader never sees half a file.
 #pragma once
 
-#include "glint/reference/render.h"
+#include "glint/reference/image.h"
 
 #include <stdexcept>
 #include <string>

@@ -6,7 +6,7 @@
 // exceptions.
 #pragma once
 
-#include "glint/reference/render.h"
+#include "glint/reference/image.h"
 #include "glint/suite/image_diff.h"
 
 #include <string>

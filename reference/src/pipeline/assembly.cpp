@@ -1,0 +1,321 @@
+// Primitive assembly, clipping, face determination and culling: GL 2.1 §2.6.1 (what glBegin's
+// modes group), table 2.12 with ARB_provoking_vertex (the provoking vertex that flat shading
+// takes its colour from), §2.12 (clipping, and the point's discard), §2.14.1 eq. 2.6 (the face a
+// polygon shows, from its window-space area) and §3.5.1 (culling).
+//
+// Not implemented: see assembly.h.
+#include "pipeline/assembly.h"
+
+#include "runtime/team.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <stdexcept>
+#include <utility>
+
+namespace glint::pipeline {
+
+// GL 2.1 table 2.12 and ARB_provoking_vertex, vertices counted from 0.
+std::vector<AssembledPrimitive> assemble(Primitive mode, std::size_t n, const SceneDesc& scene, const Policy& policy,
+                                         bool clipping) {
+    std::vector<AssembledPrimitive> out;
+    const bool last = scene.provokingVertex == ProvokingVertex::last;
+    const bool quadsLast = last || !policy.quadsFollowProvokingVertex;
+    const QuadSplit split = clipping ? policy.quadSplitWhenClipping : policy.quadSplit;
+    auto quad = [&](std::array<std::size_t, 4> q, std::size_t provoking) {
+        if (split == QuadSplit::mesa) {
+            out.push_back({{q[0], q[1], q[3]}, provoking});
+            out.push_back({{q[1], q[2], q[3]}, provoking});
+        } else {
+            out.push_back({{q[0], q[1], q[2]}, provoking});
+            out.push_back({{q[0], q[2], q[3]}, provoking});
+        }
+    };
+    switch (mode) {
+        case Primitive::points:
+            for (std::size_t i = 0; i < n; ++i) out.push_back({{i}, i});
+            break;
+        case Primitive::triangles:
+            for (std::size_t i = 0; i + 2 < n; i += 3) out.push_back({{i, i + 1, i + 2}, last ? i + 2 : i});
+            break;
+        case Primitive::triangleStrip:
+            for (std::size_t i = 0; i + 2 < n; ++i) {
+                // Odd triangles are wound (i+1, i, i+2) so that all faces of a strip agree.
+                const std::array<std::size_t, 3> t = i % 2 == 0 ? std::array<std::size_t, 3>{i, i + 1, i + 2}
+                                                                : std::array<std::size_t, 3>{i + 1, i, i + 2};
+                out.push_back({t, last ? i + 2 : i});
+            }
+            break;
+        case Primitive::triangleFan:
+            for (std::size_t i = 0; i + 2 < n; ++i) out.push_back({{0, i + 1, i + 2}, last ? i + 2 : i + 1});
+            break;
+        case Primitive::quads:
+            for (std::size_t i = 0; i + 3 < n; i += 4) quad({i, i + 1, i + 2, i + 3}, quadsLast ? i + 3 : i);
+            break;
+        case Primitive::quadStrip:
+            // Quad k is (v2k, v2k+1, v2k+3, v2k+2). Under `last` it is split as the draw module
+            // does after rotating it to end at its provoking vertex v2k+3 — the order geometry.cpp
+            // uses when it expands a quad strip into quads.
+            for (std::size_t i = 0; i + 3 < n; i += 2) {
+                if (quadsLast) quad({i + 2, i, i + 1, i + 3}, i + 3);
+                else quad({i, i + 1, i + 3, i + 2}, i);
+            }
+            break;
+        case Primitive::polygon:
+            if (n < 3) break;
+            // The polygon's provoking vertex is its first under both conventions.
+            if (policy.polygonMode == PolygonMode::scanlineTrapezoid) {
+                AssembledPrimitive whole;
+                whole.provoking = 0;
+                whole.wholePolygon = true;
+                whole.polygonSize = n;
+                out.push_back(whole);
+            } else {
+                for (std::size_t i = 1; i + 1 < n; ++i) out.push_back({{0, i, i + 1}, 0});
+            }
+            break;
+    }
+    return out;
+}
+
+namespace {
+
+// --- Clipping (§2.12) ----------------------------------------------------------------------------
+
+ClipVertex lerp(const ClipVertex& a, const ClipVertex& b, double t) {
+    ClipVertex r;
+    r.clip = a.clip + t * (b.clip - a.clip);
+    for (std::size_t i = 0; i < kAttrs; ++i) r.a[i] = float(double(a.a[i]) + t * (double(b.a[i]) - double(a.a[i])));
+    return r;
+}
+
+// Sutherland–Hodgman against the near and far planes (−w ≤ z ≤ w) and a guard band on x and y
+// far outside the viewport (|x|, |y| ≤ g·w), which only keeps window coordinates small enough for
+// int64 edge functions and changes no pixel. Attributes are interpolated linearly in clip space,
+// which is exact for perspective-correct interpolation afterwards (§2.14.8). A vertex the clipper
+// creates is never exact: to its parents' bound it adds the snapping error and GL's float rounding
+// of t and of the interpolated clip coordinates, 32ε relative to the window coordinates' magnitude
+// (with the viewport size, since x_w = (x/w + 1)·W/2 loses ε·W/2 near the centre).
+// Clips `poly` in place (`scratch` is working space); an empty result: nothing is left.
+void clipPolygon(std::vector<ClipVertex>& poly, std::vector<ClipVertex>& scratch, double guard, int width,
+                 int height, int subpixelBits) {
+    auto created = [&](const ClipVertex& a, const ClipVertex& b, double t) {
+        ClipVertex r = lerp(a, b, t);
+        const double xw = (r.clip.x / r.clip.w + 1) * width / 2, yw = (r.clip.y / r.clip.w + 1) * height / 2;
+        r.err = std::max(a.err, b.err) + raster::snapError(subpixelBits) +
+                32 * kFloatEps * (std::abs(xw) + std::abs(yw) + width + height);
+        r.zErr = std::max(a.zErr, b.zErr) + 32 * kFloatEps;
+        return r;
+    };
+    const std::array<glm::dvec4, 6> planes = {glm::dvec4(0, 0, 1, 1),     glm::dvec4(0, 0, -1, 1),
+                                              glm::dvec4(1, 0, 0, guard), glm::dvec4(-1, 0, 0, guard),
+                                              glm::dvec4(0, 1, 0, guard), glm::dvec4(0, -1, 0, guard)};
+    for (const glm::dvec4& plane : planes) {
+        bool allInside = true;
+        for (const ClipVertex& v : poly) allInside = allInside && glm::dot(plane, v.clip) >= 0;
+        if (allInside) continue;
+        scratch.clear();
+        for (std::size_t i = 0; i < poly.size(); ++i) {
+            const ClipVertex& a = poly[i];
+            const ClipVertex& b = poly[(i + 1) % poly.size()];
+            const double da = glm::dot(plane, a.clip), db = glm::dot(plane, b.clip);
+            if (da >= 0) scratch.push_back(a);
+            if ((da >= 0) != (db >= 0)) scratch.push_back(created(a, b, da / (da - db)));
+        }
+        std::swap(poly, scratch);
+        if (poly.size() < 3) {
+            poly.clear();
+            return;
+        }
+    }
+}
+
+// --- Face and culling (§2.14.1, §3.5.1) ------------------------------------------------------------
+
+bool culled(bool front, CullFace cull) {
+    switch (cull) {
+        case CullFace::none: return false;
+        case CullFace::front: return front;
+        case CullFace::back: return !front;
+        case CullFace::frontAndBack: return true;
+    }
+    return false;
+}
+
+// One vertex of a clipped polygon on its way to triangles: its clip vertex, window values and id.
+struct ClippedVertex {
+    const ClipVertex* vertex;
+    raster::WindowVertex window;
+    double z, invW;
+    std::uint32_t id;
+};
+
+// What assembleBatch's primitives share.
+struct BatchAssembly {
+    Pipeline& pipeline;
+    const DrawBatch& batch;
+    int batchIndex;
+    const std::vector<ShadedVertex>& shaded;
+    const DistinctVertices& vertices;
+    const std::vector<AssembledPrimitive>& primitives;
+    double guard;     // the guard band, in units of w
+    bool clipper;     // run the clipper (else no plane can clip anything)
+    std::uint64_t createdBase;  // ids of clipper-made vertices start here
+
+    // Input vertex i, shaded.
+    [[nodiscard]] const ShadedVertex& vertex(std::size_t i) const { return shaded[vertices.distinctOf[i]]; }
+
+    void point(const AssembledPrimitive& p, std::vector<RasterPrimitive>& out) const {
+        const ShadedVertex& shadedVertex = vertex(p.vertices[0]);
+        const ClipVertex& v = shadedVertex.vertex;
+        // A point is discarded when its vertex is outside the clip volume (§2.12).
+        if (!(v.clip.w > 0) || v.clip.z < -v.clip.w || v.clip.z > v.clip.w) return;
+        RasterPrimitive& prim = out.emplace_back();
+        prim.point = true;
+        prim.batch = batchIndex;
+        prim.window = {shadedVertex.window, shadedVertex.window, shadedVertex.window};
+        prim.z = {shadedVertex.z, shadedVertex.z, shadedVertex.z};
+        prim.invW = {shadedVertex.invW, shadedVertex.invW, shadedVertex.invW};
+        prim.a = {v.a, v.a, v.a};
+        prim.zErr = v.zErr;
+        prim.flatColor = shadedVertex.flatFront;  // points always take the front colour
+        prim.yMin = int(std::floor(prim.window[0].y)) - 1;
+        prim.yMax = int(std::floor(prim.window[0].y)) + 1;
+    }
+
+    // Primitives [begin, end) into `out`, in order. `poly`, `scratch` and `clipped` are working space.
+    void run(std::size_t begin, std::size_t end, std::vector<RasterPrimitive>& out) const {
+        const SceneDesc& s = pipeline.scene;
+        const Viewport viewport{s.width, s.height};
+        const bool twoSide = s.lighting && s.lightModel.twoSide;
+        std::vector<ClipVertex> poly, scratch;  // reused: one polygon at a time
+        std::vector<ClippedVertex> clipped;
+        for (std::size_t index = begin; index < end; ++index) {
+            const AssembledPrimitive& p = primitives[index];
+            if (batch.primitive == Primitive::points) {
+                point(p, out);
+                continue;
+            }
+            clipped.clear();
+            auto each = [&](auto&& f) {
+                if (p.wholePolygon) {
+                    for (std::size_t i = 0; i < p.polygonSize; ++i) f(vertex(i));
+                } else {
+                    for (std::size_t i : p.vertices) f(vertex(i));
+                }
+            };
+            if (!clipper) {
+                each([&](const ShadedVertex& v) { clipped.push_back({&v.vertex, v.window, v.z, v.invW, v.vertex.id}); });
+            } else {
+                poly.clear();
+                each([&](const ShadedVertex& v) { poly.push_back(v.vertex); });
+                clipPolygon(poly, scratch, guard, s.width, s.height, pipeline.policy.subpixelBits);
+                for (std::size_t j = 0; j < poly.size(); ++j) {
+                    const ClipVertex& v = poly[j];
+                    const std::uint32_t id = v.id != kCreated ? v.id : std::uint32_t(createdBase + 16 * index + j);
+                    clipped.push_back({&v, viewport.window(v), viewport.depth(v), 1 / v.clip.w, id});
+                }
+            }
+            if (clipped.empty()) continue;
+            bool positiveW = true;
+            for (const ClippedVertex& v : clipped) positiveW = positiveW && v.vertex->clip.w > 0;
+            if (!positiveW) continue;
+
+            // Face: the sign of the polygon's window-space area (§2.14.1, eq. 2.6), per glFrontFace.
+            double area = 0;
+            for (std::size_t i = 0; i < clipped.size(); ++i) {
+                const raster::WindowVertex& a = clipped[i].window;
+                const raster::WindowVertex& b = clipped[(i + 1) % clipped.size()].window;
+                area += a.x * b.y - b.x * a.y;
+            }
+            const bool front = s.frontFace == FrontFace::ccw ? area >= 0 : area <= 0;
+            if (culled(front, s.cullFace)) continue;
+            const bool useBack = twoSide && !front;
+            const glm::vec4 flat = useBack ? vertex(p.provoking).flatBack : vertex(p.provoking).flatFront;
+
+            int polygonIndex = -1;
+            if (p.wholePolygon) {
+                ScanlinePolygon polygon;
+                for (const ClippedVertex& v : clipped) {
+                    polygon.window.emplace_back(v.window.x, v.window.y);
+                    polygon.attrs.push_back(v.vertex->a);
+                }
+                polygonIndex = int(pipeline.polygons.size());
+                pipeline.polygons.push_back(std::move(polygon));
+            }
+            // The clipped polygon is convex: a fan from its first vertex covers it exactly once.
+            for (std::size_t k = 1; k + 1 < clipped.size(); ++k) {
+                const std::array<std::size_t, 3> fan = {0, k, k + 1};
+                RasterPrimitive& prim = out.emplace_back();
+                prim.batch = batchIndex;
+                prim.back = useBack;
+                prim.flatColor = flat;
+                prim.polygon = polygonIndex;
+                double yMin = 1e300, yMax = -1e300;
+                for (std::size_t c = 0; c < 3; ++c) {
+                    const ClippedVertex& v = clipped[fan[c]];
+                    prim.window[c] = v.window;
+                    prim.z[c] = v.z;
+                    prim.invW[c] = v.invW;
+                    prim.a[c] = v.vertex->a;
+                    prim.vertexId[c] = v.id;
+                    prim.zErr = std::max(prim.zErr, v.vertex->zErr);
+                    yMin = std::min(yMin, v.window.y - v.vertex->err);
+                    yMax = std::max(yMax, v.window.y + v.vertex->err);
+                }
+                // Clamped before the conversion: yMin/yMax carry the vertices' error bounds, which
+                // can exceed int's range (raster::pixelBound).
+                prim.yMin = raster::pixelBound(std::floor(yMin - 0.5) - 1, -1, s.height);
+                prim.yMax = raster::pixelBound(std::ceil(yMax - 0.5) + 1, -1, s.height);
+            }
+        }
+    }
+};
+
+}  // namespace
+
+void assembleBatch(Pipeline& pipeline, const DrawBatch& batch, int batchIndex, const std::vector<ShadedVertex>& shaded,
+                   const DistinctVertices& vertices, std::vector<std::vector<RasterPrimitive>>& parts) {
+    const SceneDesc& s = pipeline.scene;
+    // Window coordinates stay within ±2^20 pixels: fixed point below 2^28, edge products below 2^59.
+    const double guard = std::ldexp(1.0, 21) / std::max(s.width, s.height) - 1;
+    const bool clipping = std::any_of(shaded.begin(), shaded.end(), [](const ShadedVertex& v) {
+        const glm::dvec4& c = v.vertex.clip;
+        return !(std::abs(c.x) <= c.w && std::abs(c.y) <= c.w && std::abs(c.z) <= c.w);
+    });
+    const std::vector<AssembledPrimitive> primitives =
+        assemble(batch.primitive, batch.vertices.size(), s, pipeline.policy, clipping);
+    // Ids of clipper-made vertices: primitive p's polygon vertex j gets createdBase + 16·p + j (a
+    // clipped triangle has at most 9 vertices; a whole polygon is its batch's only primitive).
+    const std::uint64_t createdBase = shaded.size();
+    const std::uint64_t maxPolygon = primitives.size() == 1 ? primitives[0].polygonSize + 8 : 16;
+    if (createdBase + 16 * std::uint64_t(primitives.size()) + maxPolygon > kMaxVertexId)
+        throw std::length_error("render: a batch has too many vertices");
+    // Inside the clip volume and the guard band, no plane clips anything: the vertices' own window
+    // values serve.
+    const BatchAssembly assembly{pipeline, batch,  batchIndex,        shaded, vertices, primitives,
+                                 guard,    clipping || guard < 1, createdBase};
+
+    // Primitives are independent but for whole polygons, which append to pipeline.polygons: those
+    // batches, and small ones, are assembled by this thread alone; the others in contiguous
+    // chunks, one per thread, concatenated in order.
+    const bool wholePolygons = std::any_of(primitives.begin(), primitives.end(),
+                                           [](const AssembledPrimitive& p) { return p.wholePolygon; });
+    std::vector<RasterPrimitive>& out = pipeline.primitives;
+    out.reserve(out.size() + primitives.size());  // one triangle each unless clipped
+    const std::size_t chunks =
+        wholePolygons ? 1 : std::clamp<std::size_t>(primitives.size() / 1024, 1, std::size_t(pipeline.threads));
+    if (chunks == 1) {
+        assembly.run(0, primitives.size(), out);
+        return;
+    }
+    parts.resize(chunks - 1);
+    for (std::vector<RasterPrimitive>& part : parts) part.clear();
+    pipeline.team->run(primitives.size(), int(chunks), 1, [&](std::size_t c, std::size_t begin, std::size_t end) {
+        assembly.run(begin, end, c == 0 ? out : parts[c - 1]);
+    });
+    for (const std::vector<RasterPrimitive>& part : parts) out.insert(out.end(), part.begin(), part.end());
+}
+
+}  // namespace glint::pipeline

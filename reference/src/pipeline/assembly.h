@@ -1,0 +1,40 @@
+// Primitive assembly (GL 2.1 §2.6.1, table 2.12 and ARB_provoking_vertex for the provoking
+// vertex, Policy for the quad split), clipping (§2.12) and the face and culling of a polygon
+// (§2.14.1 eq. 2.6, §3.5.1): a batch's shaded vertices become the points and triangles the
+// rasterizer draws.
+//
+// Not implemented: lines and line loops, edge flags, user clip planes, glPolygonMode other than
+// FILL, polygon offset and stipple, the raster position's clipping.
+#pragma once
+
+#include "pipeline/pipeline.h"
+#include "pipeline/vertex_stage.h"
+
+#include "glint/reference/geometry.h"
+
+#include <cstddef>
+#include <vector>
+
+namespace glint::pipeline {
+
+// One primitive as glBegin's mode groups the vertices: a triangle in polygon order (the winding
+// GL sees) or a point (vertices[0]), with its provoking vertex, or a whole polygon.
+struct AssembledPrimitive {
+    std::array<std::size_t, 3> vertices{};
+    std::size_t provoking = 0;
+    bool wholePolygon = false;    // the batch's vertices 0 … polygonSize − 1, rasterized whole by the
+    std::size_t polygonSize = 0;  // scanline-trapezoid method (`vertices` unused)
+};
+
+// The primitives of n vertices drawn with `mode`. `clipping`: some vertex of the batch lies
+// outside the clip volume (Policy::quadSplitWhenClipping).
+[[nodiscard]] std::vector<AssembledPrimitive> assemble(Primitive mode, std::size_t n, const SceneDesc& scene,
+                                                       const Policy& policy, bool clipping);
+
+// The batch's primitives, clipped, face-determined and culled, appended to pipeline.primitives in
+// submission order (a whole polygon also to pipeline.polygons). `shaded` and `vertices` are the
+// vertex stage's (shadeVertices); `parts` is working space.
+void assembleBatch(Pipeline& pipeline, const DrawBatch& batch, int batchIndex, const std::vector<ShadedVertex>& shaded,
+                   const DistinctVertices& vertices, std::vector<std::vector<RasterPrimitive>>& parts);
+
+}  // namespace glint::pipeline

@@ -1,0 +1,105 @@
+// The storage of one band of rows while its fragments arrive: per pixel the reference's own
+// colour and depth and the candidates GL may leave there (fragment.cpp decides what goes in).
+// Laid out so that the common pixel, with one candidate, touches one cache line.
+#pragma once
+
+#include <glm/glm.hpp>
+
+#include <algorithm>
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+namespace glint::pipeline {
+
+struct Candidate {
+    glm::vec4 color{0.0f};
+    double zNear = 0;  // z − e, e rounded to float: the nearest its depth may be
+};
+
+// What a pixel rarely needs, kept beside its band's pixels: candidates beyond the first, and
+// fragments uncertain at one shared edge waiting for the neighbour across it (once both have
+// arrived the pair surely covers the pixel, no farther than the farther of the two).
+struct PixelExtra {
+    struct HalfPair {
+        int edge = -1;
+        double zFar = 0;
+    };
+    std::array<HalfPair, 4> halves{};
+    std::uint8_t halfCount = 0;
+    std::vector<Candidate> more;
+};
+
+// Trivially copyable and one cache line, so that a band's pixels reset by assignment and each
+// fragment touches one line.
+struct alignas(64) PixelState {
+    glm::vec4 refColor{0.0f};
+    double refDepth = 1.0;
+    double certainMin = std::numeric_limits<double>::infinity();  // min z + e over certain fragments
+    Candidate first;          // the first candidate, when hasFirst
+    std::int32_t extra = -1;  // index of its PixelExtra in the band, or −1
+    bool hasFirst : 1 = false;
+    bool refSet : 1 = false;
+    bool backgroundPossible : 1 = true;
+    bool watertightHit : 1 = false;  // some fragment is covered by it or its neighbour (Fragment::watertight)
+    bool nearOpenEdge : 1 = false;   // some fragment is uncertain at an edge no neighbour shares
+    [[nodiscard]] bool mayShowBackground() const { return backgroundPossible && (nearOpenEdge || !watertightHit); }
+};
+static_assert(sizeof(PixelState) == 64);
+
+// The pixel state of one band of rows and its extras; candidates of a pixel are `first` followed
+// by its extra's `more`, in the order they were pushed.
+class BandPixels {
+public:
+    void reset(std::size_t n) {
+        pixels_.resize(n);
+        std::fill(pixels_.begin(), pixels_.end(), PixelState{});
+        extras_.clear();
+    }
+    [[nodiscard]] PixelState& operator[](std::size_t i) { return pixels_[i]; }
+    [[nodiscard]] const PixelState& operator[](std::size_t i) const { return pixels_[i]; }
+    [[nodiscard]] PixelExtra& extra(PixelState& px) {
+        if (px.extra < 0) {
+            px.extra = std::int32_t(extras_.size());
+            extras_.emplace_back();
+        }
+        return extras_[std::size_t(px.extra)];
+    }
+    [[nodiscard]] std::size_t candidateCount(const PixelState& px) const {
+        if (!px.hasFirst) return 0;
+        return 1 + (px.extra >= 0 ? extras_[std::size_t(px.extra)].more.size() : 0);
+    }
+    [[nodiscard]] const Candidate& candidate(const PixelState& px, std::size_t i) const {
+        return i == 0 ? px.first : extras_[std::size_t(px.extra)].more[i - 1];
+    }
+    void push(PixelState& px, const Candidate& c) {
+        if (!px.hasFirst) {
+            px.first = c;
+            px.hasFirst = true;
+            return;
+        }
+        extra(px).more.push_back(c);
+    }
+    template <class Pred> void eraseIf(PixelState& px, Pred pred) {
+        const std::size_t total = candidateCount(px);
+        std::vector<Candidate>* more = px.extra >= 0 ? &extras_[std::size_t(px.extra)].more : nullptr;
+        std::size_t w = 0;
+        for (std::size_t r = 0; r < total; ++r) {
+            const Candidate c = candidate(px, r);
+            if (pred(c)) continue;
+            if (w == 0) px.first = c;
+            else (*more)[w - 1] = c;  // compaction only moves left: index w − 1 exists
+            ++w;
+        }
+        px.hasFirst = w > 0;
+        if (more) more->resize(w > 0 ? w - 1 : 0);
+    }
+
+private:
+    std::vector<PixelState> pixels_;
+    std::vector<PixelExtra> extras_;
+};
+
+}  // namespace glint::pipeline

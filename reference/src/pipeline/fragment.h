@@ -1,0 +1,52 @@
+// Rasterization of one band of rows and what happens at each fragment: GL 2.1 §3.3 (points of
+// size 1) and §3.5 (polygons: raster.h decides coverage), §3.5.1 (attribute interpolation,
+// eq. 3.6; the scanline-trapezoid method for n > 3), §2.14.7 (flat shading), Phong shading per
+// fragment, §3.9 (the colour sum), §4.1.6 (the depth test, GL_LESS only) and §2.1.5 (the
+// conversion to a fixed-point framebuffer). Beside the reference's own result each pixel keeps
+// every value GL may leave there (the candidate sets, RefImage).
+//
+// Not implemented: lines, wide and antialiased points, texturing, fog, the alpha, stencil and
+// scissor tests, blending, dithering, logic ops, depth functions other than GL_LESS, masks,
+// multisampling, polygon stipple and offset.
+#pragma once
+
+#include "pipeline/band_pixels.h"
+#include "pipeline/pipeline.h"
+
+#include "glint/reference/raster.h"
+#include "glint/reference/render.h"
+
+#include <glm/glm.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace glint::pipeline {
+
+// The specialized Phong fragment for kernel mask `mask` (effects.h), for scenes without colour
+// material.
+[[nodiscard]] PhongFragmentFn specializedPhongFragment(unsigned mask);
+
+// Draws the primitives `bin` (indices into pipeline.primitives, in submission order) into the
+// band `window`, whose pixels start out in `pixels` reset.
+void rasterizeBand(const Pipeline& pipeline, const std::vector<std::uint32_t>& bin, const raster::Grid& grid,
+                   const raster::Window& window, BandPixels& pixels);
+
+// The band's pixels, from pixel index `first` of the image on, into out.color and out.coverage,
+// with the candidates of its ambiguous pixels appended to `candidates` and their offsets in it in
+// out.candidateBegin.
+void resolveBand(const Pipeline& pipeline, const BandPixels& pixels, std::size_t first, std::size_t count,
+                 glm::vec4 background, RefImage& out, std::vector<glm::vec4>& candidates);
+
+// Float → unorm8 rounds to nearest (§2.1.5). Always inlined: a vec4 returned from a call comes back
+// in two registers and is reassembled through memory, a store-forwarding stall per pixel.
+[[gnu::always_inline]] inline glm::vec4 quantize(glm::vec4 c, FramebufferFormat fb) {
+    if (fb == FramebufferFormat::float32) return c;
+    for (int i = 0; i < 4; ++i) c[i] = std::nearbyint(std::clamp(c[i], 0.0f, 1.0f) * 255.0f) / 255.0f;
+    return c;
+}
+
+}  // namespace glint::pipeline

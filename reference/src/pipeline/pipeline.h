@@ -1,0 +1,125 @@
+// What the stages of one frame share: the frame's state (Pipeline) and the forms a primitive takes
+// on its way from the vertex stage to the pixels.
+//
+// The stages, in order (each file opens with the GL 2.1 sections it implements):
+//   vertex_stage   transform, window-position error bounds, lighting per vertex, vertex dedup
+//   assembly       primitive assembly and the provoking vertex, clipping, face and culling
+//   shared_edges   which triangle edges a neighbour of the same batch shares
+//   fragment       colour per fragment, the depth test and the candidate sets of each pixel
+// render.cpp runs them over the batches and the bands of rows.
+//
+// A primitive is, in turn: an AssembledPrimitive (vertex indices and the provoking vertex, from
+// assembly), a polygon of ClippedVertex (after clipping) and one or more RasterPrimitive (the
+// points and triangles the rasterizer draws); a polygon rasterized whole by the scanline-trapezoid
+// method also keeps its ScanlinePolygon.
+#pragma once
+
+#include "pipeline/attributes.h"
+
+#include "glint/reference/effects.h"
+#include "glint/reference/geometry.h"
+#include "glint/reference/lighting.h"
+#include "glint/reference/policy.h"
+#include "glint/reference/raster.h"
+#include "glint/reference/scene.h"
+
+#include <glm/glm.hpp>
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+namespace glint::runtime {
+class Team;
+}
+
+namespace glint::pipeline {
+
+// Float's unit roundoff: GL computes vertex transforms, lighting and interpolation in float.
+constexpr double kFloatEps = 0x1p-24;
+
+enum class Shading { flat, smooth, phong };
+
+// A vertex's identity for shared edges (shared_edges.h): two vertices with the same id get the
+// same window position from GL, bit for bit. kCreated: made by the clipper, not yet numbered.
+constexpr std::uint32_t kCreated = 0xffffffffu;
+// Vertex ids stay below 2^31, so that an edge's key fits 64 bits (assembleBatch checks).
+constexpr std::uint32_t kMaxVertexId = 0x7fffffffu;
+
+struct ClipVertex {
+    glm::dvec4 clip{0.0};
+    Attrs a{};
+    double err = 0;   // window position error bound (pixels); 0: exact
+    double zErr = 0;  // window depth error bound
+    std::uint32_t id = kCreated;
+};
+
+// A batch's materials as the fragments need them.
+struct BatchMaterials {
+    Material front, back;
+    // The specialized pipeline without colour material: the materials' precomputed quantities.
+    bool prepared = false;
+    PreparedMaterial<float> preparedFront, preparedBack;
+};
+
+// A polygon kept whole for the scanline-trapezoid method (Policy::polygonMode).
+struct ScanlinePolygon {
+    std::vector<glm::dvec2> window;
+    std::vector<Attrs> attrs;
+};
+
+// A point or triangle as the rasterizer draws it.
+struct RasterPrimitive {
+    std::array<raster::WindowVertex, 3> window{};
+    std::array<double, 3> z{}, invW{};
+    std::array<Attrs, 3> a{};
+    double zErr = 0;
+    bool back = false;  // the back face is showing and two-sided lighting is on: use back values
+    glm::vec4 flatColor{0.0f};
+    int polygon = -1;  // index into Pipeline::polygons: colours by the scanline-trapezoid method
+    int batch = 0;
+    bool point = false;
+    std::array<std::uint32_t, 3> vertexId{};  // ClipVertex::id of each vertex
+    std::array<bool, 3> internalEdge{};       // edge k (vertex k+1 → k+2) shared with a neighbour
+    std::array<int, 3> edgeId{-1, -1, -1};    // the shared edge's id, the same in both triangles
+    int yMin = 0, yMax = -1;                  // rows it may touch
+};
+
+struct Pipeline;
+// The colour of a Phong fragment from its interpolated attributes.
+using PhongFragmentFn = glm::vec4 (*)(const Pipeline&, const RasterPrimitive&, const Attrs&);
+
+// The state of one frame, read by every stage.
+struct Pipeline {
+    const SceneDesc& scene;
+    const Policy& policy;
+    const ExpandedScene& expanded;
+    std::vector<RasterPrimitive>& primitives;  // the frame's, in submission order
+    Shading shading = Shading::smooth;
+    std::vector<BatchMaterials> batches{};
+    std::vector<ScanlinePolygon> polygons{};
+    // The specialized pipeline (effects.h): the kernel for the scene's effects and the number of
+    // leading attributes that can be non-zero. The general path keeps lightVertex() and kAttrs.
+    bool specialized = false;
+    EffectSet effects{};
+    PreparedLighting<float> prepared{};
+    SpecializedLightFn<float> lightFn = nullptr;
+    std::size_t attrsUsed = kAttrs;
+    PhongFragmentFn phongFn = nullptr;  // the specialized Phong fragment, or null: phongFragment
+    int nextEdgeId = 0;                 // shared-edge ids, unique across batches
+    int threads = 1;                    // for the vertex stage, assembly and the bands
+    runtime::Team* team = nullptr;      // their threads
+
+    // The lighting equation (§2.14.1) at one vertex or fragment. `pm`: m's precomputed
+    // quantities (BatchMaterials), or null.
+    [[nodiscard]] LitColor<float> light(const Vec3<float>& vEye, const Vec3<float>& n, const Material& m,
+                                        const PreparedMaterial<float>* pm = nullptr) const {
+        if (specialized) return lightFn(prepared, vEye, n, m, pm);
+        return lightVertex<float>(vEye, n, m, scene.lightModel, std::span<const Light>(expanded.lightsEye), policy);
+    }
+    [[nodiscard]] bool fixedPointFramebuffer() const { return scene.framebuffer == FramebufferFormat::rgba8; }
+};
+
+}  // namespace glint::pipeline

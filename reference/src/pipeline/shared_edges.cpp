@@ -1,0 +1,50 @@
+// Shared edges of a batch's triangles (GL 2.1 §3.5.1: watertight rasterization of triangles that
+// share snapped vertices). Not implemented: see shared_edges.h.
+#include "pipeline/shared_edges.h"
+
+#include <algorithm>
+
+namespace glint::pipeline {
+
+int markInternalEdges(std::vector<RasterPrimitive>& primitives, std::size_t first, int nextId, EdgeTable& edges) {
+    auto orientation = [](const RasterPrimitive& p) {
+        const auto& w = p.window;
+        const double a = (w[1].x - w[0].x) * (w[2].y - w[0].y) - (w[1].y - w[0].y) * (w[2].x - w[0].x);
+        return a > 0 ? 1 : a < 0 ? -1 : 0;
+    };
+    const std::size_t count = 3 * (primitives.size() - first);
+    edges.table.reset(count + 1);
+    edges.slotOf.resize(count);
+    edges.directionOf.assign(count, 0);  // 0: no edge (a point, or a triangle without area)
+    for (std::size_t i = first; i < primitives.size(); ++i) {
+        const int o = orientation(primitives[i]);
+        if (primitives[i].point || o == 0) continue;
+        for (std::size_t k = 0; k < 3; ++k) {
+            const std::uint64_t a = primitives[i].vertexId[(k + 1) % 3], b = primitives[i].vertexId[(k + 2) % 3];
+            const std::uint64_t key = (std::min(a, b) << 33) | (std::max(a, b) << 1) | (o > 0 ? 1u : 0u);
+            EdgeTable::Slot& slot =
+                *edges.table.find(runtime::hashKey(key), [&](const EdgeTable::Slot& s) { return s.key == key; }).slot;
+            slot.key = key;
+            const std::uint8_t direction = a < b ? 1 : 2;
+            slot.directions |= direction;
+            const std::size_t e = 3 * (i - first) + k;
+            edges.slotOf[e] = &slot;
+            edges.directionOf[e] = direction;
+        }
+    }
+    for (std::size_t i = first; i < primitives.size(); ++i) {
+        RasterPrimitive& prim = primitives[i];
+        if (edges.directionOf[3 * (i - first)] == 0) continue;
+        for (std::size_t k = 0; k < 3; ++k) {
+            const std::size_t e = 3 * (i - first) + k;
+            EdgeTable::Slot& slot = *edges.slotOf[e];
+            prim.internalEdge[k] = (slot.directions & (3 - edges.directionOf[e])) != 0;  // drawn the other way too
+            if (!prim.internalEdge[k]) continue;
+            if (slot.id < 0) slot.id = nextId++;
+            prim.edgeId[k] = slot.id;
+        }
+    }
+    return nextId;
+}
+
+}  // namespace glint::pipeline

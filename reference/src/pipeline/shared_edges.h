@@ -1,0 +1,51 @@
+// Which edges of a batch's triangles another triangle of the batch shares: GL's rasterization is
+// watertight along them (GL 2.1 §3.5.1, the point-sampling rule applied to both triangles with
+// the very same snapped vertices), so a pixel near one is covered by one of the two triangles
+// for certain, wherever snapping puts the edge (raster::Fragment::watertight).
+//
+// Not implemented: sharing across batches (GL may transform a position differently under another
+// modelview), or with vertices the clipper made for another polygon.
+#pragma once
+
+#include "pipeline/pipeline.h"
+#include "runtime/probe_table.h"
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace glint::pipeline {
+
+// The edges of a batch's triangles, kept between batches and frames (a batch has tens of
+// thousands): keyed by the undirected edge (its two vertex ids, the smaller first) and the
+// triangle's window-space orientation, with a bit for each direction it was drawn in. Across a
+// fold (a silhouette, where a front- and a back-facing triangle meet) the neighbour lies on the
+// same side of the edge, so the pair covers nothing beyond it: hence the orientation in the key.
+struct EdgeTable {
+    struct Slot {
+        std::uint64_t key = 0;  // smaller id · 2^33 + larger id · 2 + (orientation > 0)
+        int id = -1;            // the shared edge's id, once it is known to be shared
+        std::uint8_t directions = 0;  // 1: drawn from the smaller id to the larger; 2: back
+        std::uint16_t generation = 0;
+    };
+    static_assert(sizeof(Slot) == 16);
+    // Larger than the batch's directed edges, so never full; a mesh draws each edge twice, which
+    // keeps it about a third full (a soup of separate triangles fills it more).
+    runtime::ProbeTable<Slot> table;
+    std::vector<Slot*> slotOf;              // per edge of each triangle: the k-th edge at 3·i + k
+    std::vector<std::uint8_t> directionOf;  // 1 or 2 as Slot::directions; 0: the triangle has no edges
+};
+
+// Marks the internal edges (RasterPrimitive::internalEdge, edgeId) of primitives[first …], one
+// batch's. An edge is internal when another drawn triangle of the same batch has the same two
+// vertices in the opposite direction: GL computes a vertex once per glVertex, and equal object
+// positions transform to equal window positions, so both triangles snap the edge's ends
+// identically and their union has no crack along it. Vertices are matched by id
+// (ClipVertex::id): a vertex the clipper made is shared only by the triangles of its polygon.
+//
+// Returns the next unused edge id: ids are unique across the whole scene, so that a pixel never
+// pairs fragments of two batches.
+[[nodiscard]] int markInternalEdges(std::vector<RasterPrimitive>& primitives, std::size_t first, int nextId,
+                                    EdgeTable& edges);
+
+}  // namespace glint::pipeline

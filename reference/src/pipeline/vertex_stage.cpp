@@ -1,0 +1,199 @@
+// The vertex stage: GL 2.1 §2.11 (the modelview and projection transforms, the perspective
+// division and the viewport, §2.11.1), §2.11.3 (the normal transform, rescale and normalize:
+// normalEye, lighting.h), §2.14.1–2.14.3 (lighting with colour material, lighting.h / effects.h)
+// and §2.14.6 (the clamp of the lit colours).
+//
+// GL computes all of it in float; the reference computes window positions in double and bounds
+// how far GL's may lie from them (VertexErrorModel), and lights in float as GL does.
+//
+// Not implemented: see vertex_stage.h.
+#include "pipeline/vertex_stage.h"
+
+#include "runtime/probe_table.h"
+#include "runtime/team.h"
+
+#include "glint/reference/lighting.h"
+
+#include <array>
+#include <cmath>
+#include <cstring>
+
+namespace glint::pipeline {
+namespace {
+
+// GL's window position and depth of a vertex may differ from the double evaluation here by the
+// float rounding of its transform. With P·MV and v rounded to float, each clip coordinate is a
+// dot product of four terms after a matrix product of four-term dot products: its error is below
+// γ·Σ_j |m_ij v_j| with γ = 16·ε (8ε covers both products, doubled for evaluation orders and for
+// the float rounding of the inputs). Dividing by w adds |ndc|·γ·S_w/|w| and ε·|ndc|; the viewport
+// adds ε·(|x_w| + W). Exactness (bound 0) is granted only when a float evaluation in both orders,
+// P·(MV·v) and (P·MV)·v, reproduces the double result exactly and the result is on the grid.
+struct VertexErrors {
+    double position = 0, depth = 0;
+};
+
+// The bound for every vertex of one batch: the matrices it needs are the batch's.
+class VertexErrorModel {
+public:
+    VertexErrorModel(const glm::dmat4& projection, const glm::dmat4& modelview, int width, int height, int subpixelBits)
+        : mvp_(projection * modelview), pf_(projection), mvf_(modelview), pmvf_(pf_ * mvf_), width_(width),
+          height_(height), scale_(std::ldexp(1.0, subpixelBits)), snapError_(raster::snapError(subpixelBits)) {}
+
+    [[nodiscard]] VertexErrors operator()(const glm::dvec3& p, const glm::dvec4& clip) const {
+        const glm::dvec4 v(p, 1.0);
+        std::array<double, 4> sum{};
+        for (int r = 0; r < 4; ++r)
+            for (int c = 0; c < 4; ++c) sum[std::size_t(r)] += std::abs(mvp_[c][r] * v[c]);
+        const double gamma = 16 * kFloatEps;
+        const double w = std::abs(clip.w);
+        const glm::dvec3 ndc = glm::dvec3(clip) / clip.w;
+        auto axis = [&](int i, double size) {
+            const double ndcErr = (gamma * sum[std::size_t(i)] + std::abs(ndc[i]) * gamma * sum[3]) / w +
+                                  kFloatEps * std::abs(ndc[i]);
+            const double win = (ndc[i] + 1) * size / 2;
+            return size / 2 * ndcErr + kFloatEps * (std::abs(win) + size);
+        };
+        VertexErrors e;
+        const double errX = axis(0, width_), errY = axis(1, height_);
+        // Depth: the transform bound, float interpolation across the primitive (4ε) and a 24-bit
+        // depth buffer's rounding (2^−25, doubled for a comparison between two rounded values).
+        e.depth = axis(2, 1.0) + 4 * kFloatEps + 0x1p-24;
+
+        // The exactness test.
+        const glm::vec4 vf(glm::vec3(p), 1.0f);
+        const glm::vec4 c1 = pf_ * (mvf_ * vf), c2 = pmvf_ * vf;
+        const glm::dvec2 winD((ndc.x + 1) * width_ / 2, (ndc.y + 1) * height_ / 2);
+        auto winOf = [&](const glm::vec4& c) {
+            return glm::dvec2((c.x / c.w + 1.0f) * float(width_) / 2.0f, (c.y / c.w + 1.0f) * float(height_) / 2.0f);
+        };
+        const bool onGrid =
+            std::floor(winD.x * scale_) == winD.x * scale_ && std::floor(winD.y * scale_) == winD.y * scale_;
+        const bool exact = glm::dvec3(vf) == p && winOf(c1) == winD && winOf(c2) == winD && onGrid;
+        e.position = exact ? 0.0 : snapError_ + std::hypot(errX, errY);
+        return e;
+    }
+
+private:
+    glm::dmat4 mvp_;
+    glm::mat4 pf_, mvf_, pmvf_;  // float P, MV and P·MV, as GL may compose them
+    int width_, height_;
+    double scale_, snapError_;
+};
+
+// What the vertex stage of one batch computes once.
+struct BatchVertexSetup {
+    Mat3<float> normalMatrix;
+    float rescale;
+    NormalOptions normals;
+    bool clampSum;  // a fixed-point framebuffer clamps the colour sum
+    VertexErrorModel errors;
+};
+
+ShadedVertex shadeVertex(const Pipeline& pipeline, const DrawBatch& batch, const BatchMaterials& materials,
+                         const BatchVertexSetup& setup, const Vertex& input) {
+    const SceneDesc& s = pipeline.scene;
+    ShadedVertex out;
+    const glm::dvec4 eye = batch.modelview * glm::dvec4(input.position, 1.0);
+    out.vertex.clip = pipeline.expanded.projection * eye;
+    const VertexErrors e = setup.errors(input.position, out.vertex.clip);
+    out.vertex.err = e.position;
+    out.vertex.zErr = e.depth;
+    const Vec3<float> vEye(float(eye.x / eye.w), float(eye.y / eye.w), float(eye.z / eye.w));
+    const Vec3<float> n = normalEye<float>(setup.normalMatrix, setup.rescale, vec3Of<float>(input.normal), setup.normals);
+    const Vec4<float> color = vec4Of<float>(input.color);
+    Attrs& a = out.vertex.a;
+    if (pipeline.shading == Shading::phong) {
+        for (int i = 0; i < 3; ++i) {
+            a[phong::position + std::size_t(i)] = vEye[i];
+            a[phong::normal + std::size_t(i)] = n[i];
+        }
+        store(a, phong::color, color);
+        return out;  // flat colours are unused under Phong shading
+    }
+    LitColor<float> front, back;
+    if (s.lighting) {
+        const Material fm = applyColorMaterial(batch.front, s.colorMaterial, Face::front, input.color);
+        front = pipeline.light(vEye, n, fm, materials.prepared ? &materials.preparedFront : nullptr);
+        if (s.lightModel.twoSide) {
+            const Material bm = applyColorMaterial(batch.back, s.colorMaterial, Face::back, input.color);
+            back = pipeline.light(vEye, -n, bm, materials.prepared ? &materials.preparedBack : nullptr);
+        } else {
+            back = front;
+        }
+    } else {
+        front.primary = clampColor(color);
+        back = front;
+    }
+    store(a, gouraud::frontPrimary, front.primary);
+    store(a, gouraud::frontSecondary, front.secondary);
+    store(a, gouraud::backPrimary, back.primary);
+    store(a, gouraud::backSecondary, back.secondary);
+    out.flatFront = toVec4(colorSum(front, setup.clampSum));
+    out.flatBack = toVec4(colorSum(back, setup.clampSum));
+    return out;
+}
+
+void findDistinctVertices(const std::vector<Vertex>& vertices, runtime::Team& team, DistinctVertices& found) {
+    static_assert(sizeof(Vertex) == 10 * sizeof(double), "Vertex is ten doubles, no padding");
+    const std::size_t n = vertices.size();
+    found.hashes.resize(n);
+    // The hashes on all threads; the grouping, which depends on order, on this one.
+    team.run(n, team.size(), 4096, [&](std::size_t, std::size_t begin, std::size_t end) {
+        for (std::size_t i = begin; i < end; ++i) {
+            std::array<std::uint64_t, 10> bits{};
+            std::memcpy(bits.data(), &vertices[i], sizeof(Vertex));
+            found.hashes[i] = runtime::hashWords(bits);
+        }
+    });
+    found.distinctOf.resize(n);
+    found.distinct.clear();
+    runtime::groupByKey(
+        n, found.hashes, found.table,
+        [&](std::size_t i, std::size_t j) { return std::memcmp(&vertices[i], &vertices[j], sizeof(Vertex)) == 0; },
+        [&](std::size_t i) {
+            found.distinctOf[i] = std::uint32_t(found.distinct.size());
+            found.distinct.push_back(std::uint32_t(i));
+        },
+        [&](std::size_t i, std::size_t j) { found.distinctOf[i] = found.distinctOf[j]; });
+
+    // Position ids over the distinct vertices.
+    auto position = [&](std::size_t d) {
+        const glm::dvec3& p = vertices[found.distinct[d]].position;
+        return std::array<double, 3>{p.x + 0.0, p.y + 0.0, p.z + 0.0};  // + 0.0: −0 becomes +0
+    };
+    const std::size_t distinct = found.distinct.size();
+    found.hashes.resize(distinct);
+    for (std::size_t d = 0; d < distinct; ++d) found.hashes[d] = runtime::hashWords(position(d));
+    found.positionId.resize(distinct);
+    runtime::groupByKey(
+        distinct, found.hashes, found.table, [&](std::size_t d, std::size_t e) { return position(d) == position(e); },
+        [&](std::size_t d) { found.positionId[d] = std::uint32_t(d); },
+        [&](std::size_t d, std::size_t e) { found.positionId[d] = found.positionId[e]; });
+}
+
+}  // namespace
+
+void shadeVertices(const Pipeline& pipeline, const DrawBatch& batch, const BatchMaterials& materials,
+                   DistinctVertices& vertices, std::vector<ShadedVertex>& out) {
+    const SceneDesc& s = pipeline.scene;
+    const BatchVertexSetup setup{
+        normalMatrix<float>(batch.modelview), rescaleFactor<float>(batch.modelview),
+        NormalOptions{s.rescaleNormal, s.normalize}, s.framebuffer == FramebufferFormat::rgba8,
+        VertexErrorModel(pipeline.expanded.projection, batch.modelview, s.width, s.height, pipeline.policy.subpixelBits)};
+    findDistinctVertices(batch.vertices, *pipeline.team, vertices);
+    out.resize(vertices.distinct.size());
+    const Viewport viewport{s.width, s.height};
+    // Each vertex on its own: the result does not depend on how they are shared out.
+    pipeline.team->run(vertices.distinct.size(), pipeline.threads, 1024, [&](std::size_t, std::size_t begin, std::size_t end) {
+        for (std::size_t k = begin; k < end; ++k) {
+            ShadedVertex& shaded = out[k];
+            shaded = shadeVertex(pipeline, batch, materials, setup, batch.vertices[vertices.distinct[k]]);
+            shaded.vertex.id = vertices.positionId[k];
+            shaded.window = viewport.window(shaded.vertex);
+            shaded.z = viewport.depth(shaded.vertex);
+            shaded.invW = 1 / shaded.vertex.clip.w;
+        }
+    });
+}
+
+}  // namespace glint::pipeline

@@ -1,0 +1,62 @@
+// The vertex stage (GL 2.1 §2.11 coordinate transformations, §2.11.3 normal transformation,
+// §2.14 colours and colouring): each distinct vertex of a batch transformed to clip and window
+// coordinates with a bound on GL's float error there, and lit per vertex (or its eye position and
+// normal kept for Phong shading).
+//
+// Not implemented: vertex programs and shaders, texture coordinates and their generation, fog
+// coordinates, user clip planes, colour index lighting, the current raster position (§2.13).
+#pragma once
+
+#include "pipeline/pipeline.h"
+#include "runtime/probe_table.h"
+
+#include "glint/reference/geometry.h"
+#include "glint/reference/raster.h"
+
+#include <glm/glm.hpp>
+
+#include <cstdint>
+#include <vector>
+
+namespace glint::pipeline {
+
+// The viewport transformation (§2.11.1) of a clip vertex, with glViewport(0, 0, W, H) and the
+// default glDepthRange(0, 1).
+struct Viewport {
+    int width, height;
+    [[nodiscard]] raster::WindowVertex window(const ClipVertex& v) const {
+        return {(v.clip.x / v.clip.w + 1) * width / 2, (v.clip.y / v.clip.w + 1) * height / 2, v.err};
+    }
+    [[nodiscard]] double depth(const ClipVertex& v) const { return (v.clip.z / v.clip.w + 1) / 2; }
+};
+
+struct ShadedVertex {
+    ClipVertex vertex;
+    glm::vec4 flatFront{0.0f}, flatBack{0.0f};  // the colour sums a flat-shaded primitive takes
+    // Its window position, depth and 1/w, for primitives that need no clipping (the clipper
+    // computes these itself for the vertices it keeps).
+    raster::WindowVertex window;
+    double z = 0, invW = 0;
+};
+
+// A batch's vertex list repeats each vertex of a mesh once per triangle that uses it (six times
+// in a sphere): the vertex stage shades each distinct input once. Inputs count as the same only
+// when bit for bit equal, so sharing a result changes nothing.
+//
+// Vertices with the same object position (−0 and +0 alike), whatever their normal or colour,
+// share an id (ClipVertex::id): GL transforms equal positions by the batch's one modelview-
+// projection to equal window positions, so the edges they span can be shared (shared_edges.h).
+struct DistinctVertices {
+    runtime::ProbeTable<runtime::GroupSlot> table;  // working space
+    std::vector<std::uint64_t> hashes;              // per input vertex
+    std::vector<std::uint32_t> distinctOf;          // per input vertex: its index in `distinct`
+    std::vector<std::uint32_t> distinct;            // the first vertex of each distinct value, in order
+    std::vector<std::uint32_t> positionId;          // per distinct vertex
+};
+
+// Shades the batch's distinct vertices into `out`, indexed as vertices.distinct (input vertex i
+// is out[vertices.distinctOf[i]]).
+void shadeVertices(const Pipeline& pipeline, const DrawBatch& batch, const BatchMaterials& materials,
+                   DistinctVertices& vertices, std::vector<ShadedVertex>& out);
+
+}  // namespace glint::pipeline

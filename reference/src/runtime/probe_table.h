@@ -1,0 +1,100 @@
+// The one hash table of the pipeline: open addressing with linear probing over a power-of-two
+// array of slots, emptied in O(1) by a generation count, so that a table kept between batches and
+// frames costs nothing to clear. Used by the vertex dedup (pipeline/vertex_stage.cpp) and the
+// shared-edge table (pipeline/shared_edges.cpp).
+//
+// What a table holds never depends on where its slots fall: a caller's results are the same for
+// any hash function and capacity, only their speed changes.
+#pragma once
+
+#include <algorithm>
+#include <array>
+#include <bit>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace glint::runtime {
+
+// A hash of 64-bit words (or doubles, by their bits).
+template <class Word, std::size_t N> [[nodiscard]] std::uint64_t hashWords(const std::array<Word, N>& key) {
+    static_assert(sizeof(Word) == sizeof(std::uint64_t));
+    std::uint64_t h = 0x9e3779b97f4a7c15u;
+    for (const Word w : key) h = (h ^ std::bit_cast<std::uint64_t>(w)) * 0x100000001b3u + (h >> 29);
+    return h ^ (h >> 32);
+}
+
+// A hash of one 64-bit key whose bits are already spread (a pair of ids): one multiply.
+[[nodiscard]] inline std::uint64_t hashKey(std::uint64_t key) {
+    const std::uint64_t h = key * 0x9e3779b97f4a7c15u;
+    return h ^ (h >> 29);
+}
+
+// Slot: trivially copyable, with a `std::uint16_t generation` member that is 0 when
+// value-initialized; a slot is in use when its generation is the table's.
+template <class Slot> class ProbeTable {
+public:
+    // Empties the table and gives it at least `minSlots` slots (at least 16, a power of two).
+    // The caller keeps the load below one: every probe sequence then ends at an empty slot.
+    void reset(std::size_t minSlots) {
+        std::size_t capacity = 16;
+        while (capacity < minSlots) capacity *= 2;
+        if (slots_.size() < capacity || ++generation_ == 0) {
+            slots_.assign(std::max(capacity, slots_.size()), Slot{});
+            generation_ = 1;
+        }
+        mask_ = capacity - 1;
+    }
+
+    struct Found {
+        Slot* slot;
+        bool fresh;  // the slot was empty: it is now in use, its other members value-initialized
+    };
+    // The first slot on hash's probe sequence that is in use and `is` accepts, or else the first
+    // empty one, which it claims.
+    template <class Is> [[nodiscard]] Found find(std::uint64_t hash, Is is) {
+        for (std::size_t at = std::size_t(hash) & mask_;; at = (at + 1) & mask_) {
+            Slot& slot = slots_[at];
+            if (slot.generation != generation_) {
+                slot = Slot{};
+                slot.generation = generation_;
+                return {&slot, true};
+            }
+            if (is(slot)) return {&slot, false};
+        }
+    }
+
+private:
+    std::vector<Slot> slots_;
+    std::uint16_t generation_ = 0;
+    std::size_t mask_ = 0;
+};
+
+// Groups items 0 … n − 1 by key, given their keys' hashes: calls `first(i)` for the first item of
+// each key and `same(i, j)` for a later item i equal to the earlier j, in order. `table` is
+// working space.
+struct GroupSlot {
+    std::int32_t index = 0;     // the first item of its key
+    std::uint16_t tag = 0;      // the high bits of its key's hash, compared before the key
+    std::uint16_t generation = 0;
+};
+template <class Equal, class First, class Same>
+void groupByKey(std::size_t n, const std::vector<std::uint64_t>& hashes, ProbeTable<GroupSlot>& table, Equal equal,
+                First first, Same same) {
+    table.reset(2 * n);
+    for (std::size_t i = 0; i < n; ++i) {
+        const std::uint16_t tag = std::uint16_t(hashes[i] >> 48);
+        const auto found = table.find(hashes[i], [&](const GroupSlot& slot) {
+            return slot.tag == tag && equal(i, std::size_t(slot.index));
+        });
+        if (found.fresh) {
+            found.slot->index = std::int32_t(i);
+            found.slot->tag = tag;
+            first(i);
+        } else {
+            same(i, std::size_t(found.slot->index));
+        }
+    }
+}
+
+}  // namespace glint::runtime
