@@ -62,6 +62,9 @@ int main(int argc, char** argv) {
         auto cell = [](const suite::Timing& t, const char* format) {
             return fmt::format(fmt::runtime(format), t.median, t.min, t.max);
         };
+        // The reference keeps its threads and working memory from frame to frame, as a GL context
+        // does: neither side allocates or starts threads per timed frame.
+        Renderer renderer;
         for (const std::string& name : modes) {
             scene.shadeModel = name == "flat" ? ShadeModel::flat : name == "smooth" ? ShadeModel::smooth : ShadeModel::phong;
             // Both sides draw into images kept from frame to frame, as into a window: what is timed
@@ -72,7 +75,7 @@ int main(int argc, char** argv) {
             // Both sides start from the expanded scene (tessellated, transforms composed), as a GL
             // application hands GL its vertices: tessellation is timed by neither.
             const ExpandedScene expanded = expandScene(scene);
-            auto reference = [&] { render(scene, expanded, policy, {threads}, ref); };
+            auto reference = [&] { renderer.render(scene, expanded, policy, {threads}, ref); };
             suite::PairTiming t;
             if (withGl) {
                 auto drawGl = [&] { backend->render(scene, expanded, gl); };
