@@ -1,5 +1,5 @@
 # glint_suite: scene loading, GL backends, comparison and tolerances, goldens, reports.
-file(GLOB glint_suite_sources CONFIGURE_DEPENDS src/*.cpp)
+file(GLOB glint_suite_sources CONFIGURE_DEPENDS src/*.cpp src/scene_loader/*.cpp)
 add_library(glint_suite STATIC ${glint_suite_sources})
 target_include_directories(glint_suite PUBLIC include)
 target_link_libraries(glint_suite

@@ -1,0 +1,70 @@
+// [camera]: the projection (glOrtho, glFrustum, gluPerspective) and gluLookAt.
+#include "parser.h"
+
+namespace glint::suite::loader {
+
+void Parser::camera(const Table& t, Camera& cam) const {
+    checkKeys(t, {"ortho", "frustum", "perspective", "eye", "center", "up"}, "[camera]");
+    const toml::node* projection = nullptr;
+    std::string projectionKey;
+    for (std::string_view k : {"ortho", "frustum", "perspective"}) {
+        const toml::node* n = t[k];
+        if (!n) continue;
+        if (projection) {
+            const toml::node* later = before(n->source().begin, projection->source().begin) ? projection : n;
+            fail(*later, t.at(later == n ? k : projectionKey),
+                 fmt::format("expected one projection (ortho, frustum or perspective), got both `{}` and `{}`",
+                             projectionKey, k));
+        }
+        projection = n;
+        projectionKey = std::string(k);
+    }
+    if (projection) {
+        const std::string key = t.at(projectionKey);
+        if (projectionKey == "perspective") {
+            // gluPerspective(fovy, aspect, n, f): fovy strictly inside (0, 180) or cot(fovy/2) is
+            // infinite or zero; n, f as glFrustum.
+            const auto v = reals(*projection, key, 3, 3, "[fovy, near, far]");
+            const toml::array& a = *projection->as_array();
+            if (!(v[0] > 0 && v[0] < 180))
+                fail(a[0], indexed(key, 0), fmt::format("expected fovy in (0, 180) degrees, got {}", number(v[0])));
+            if (!(v[1] > 0)) fail(a[1], indexed(key, 1), fmt::format("expected near > 0, got {}", number(v[1])));
+            if (!(v[2] > 0)) fail(a[2], indexed(key, 2), fmt::format("expected far > 0, got {}", number(v[2])));
+            if (v[1] == v[2]) fail(a[2], indexed(key, 2), fmt::format("expected far ≠ near, got both {}", number(v[1])));
+            cam.projection = Camera::Projection::perspective;
+            cam.params = {v[0], v[1], v[2], 0, 0, 0};
+        } else {
+            // glOrtho / glFrustum: INVALID_VALUE when l = r, b = t or n = f; glFrustum also when
+            // n ≤ 0 or f ≤ 0 (GL 2.1 §2.11.1).
+            const bool frustum = projectionKey == "frustum";
+            const auto v = reals(*projection, key, 6, 6, "[left, right, bottom, top, near, far]");
+            const toml::array& a = *projection->as_array();
+            if (v[0] == v[1]) fail(a[1], indexed(key, 1), fmt::format("expected right ≠ left, got both {}", number(v[0])));
+            if (v[2] == v[3]) fail(a[3], indexed(key, 3), fmt::format("expected top ≠ bottom, got both {}", number(v[2])));
+            if (frustum && !(v[4] > 0)) fail(a[4], indexed(key, 4), fmt::format("expected near > 0, got {}", number(v[4])));
+            if (frustum && !(v[5] > 0)) fail(a[5], indexed(key, 5), fmt::format("expected far > 0, got {}", number(v[5])));
+            if (v[4] == v[5]) fail(a[5], indexed(key, 5), fmt::format("expected far ≠ near, got both {}", number(v[4])));
+            cam.projection = frustum ? Camera::Projection::frustum : Camera::Projection::ortho;
+            std::copy(v.begin(), v.end(), cam.params.begin());
+        }
+    }
+    const toml::node* eye = t["eye"];
+    const toml::node* center = t["center"];
+    const toml::node* up = t["up"];
+    if (eye) cam.eye = vec3(*eye, t.at("eye"));
+    if (center) cam.center = vec3(*center, t.at("center"));
+    if (up) cam.up = vec3(*up, t.at("up"));
+    if (eye || center || up) {
+        cam.lookAt = true;
+        // gluLookAt normalizes center − eye and up × forward: both must be non-zero.
+        const glm::dvec3 forward = cam.center - cam.eye;
+        if (forward == glm::dvec3(0.0))
+            fail(center ? *center : *eye, t.at(center ? "center" : "eye"), "expected center ≠ eye, got the same point");
+        const double sine = glm::length(glm::cross(forward, cam.up)) / (glm::length(forward) * glm::length(cam.up));
+        if (!(sine > 1e-9))
+            fail(up ? up->source() : t.t.source(), t.at("up"),
+                 "expected `up` not parallel to center − eye (gluLookAt has no frame), got a parallel or zero vector");
+    }
+}
+
+}  // namespace glint::suite::loader

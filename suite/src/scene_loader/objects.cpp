@@ -1,0 +1,162 @@
+// [[object]]: its transform list, colour, material, and explicit geometry (glBegin/glEnd with
+// vertices, normals and colours). A `surface` object's shape is read by surfaces.cpp.
+#include "parser.h"
+
+namespace glint::suite::loader {
+
+std::vector<TransformOp> Parser::transform(const toml::node& n, const std::string& key) const {
+    const toml::array& a = array(n, key, "an array of { translate | rotate | scale = [...] } tables");
+    std::vector<TransformOp> ops;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+        const std::string k = indexed(key, i);
+        const Table op{table(a[i], k, "a table { translate | rotate | scale = [...] }"), k};
+        checkKeys(op, {"translate", "rotate", "scale"}, "a transform");
+        if (op.t.size() != 1)
+            fail(a[i], k, fmt::format("expected exactly one of translate, rotate, scale per entry, got {} keys", op.t.size()));
+        TransformOp t;
+        if (const auto* v = op["translate"]) {
+            t.kind = TransformOp::Kind::translate;
+            t.v = vec3(*v, op.at("translate"));
+        } else if (const auto* r = op["rotate"]) {
+            t.kind = TransformOp::Kind::rotate;
+            const auto p = reals(*r, op.at("rotate"), 4, 4, "[angle_deg, x, y, z]");
+            t.angleDeg = p[0];
+            t.v = {p[1], p[2], p[3]};
+            // glRotate normalizes the axis; a zero axis has no rotation to normalize to.
+            if (t.v == glm::dvec3(0.0)) fail(*r, op.at("rotate"), "expected a non-zero rotation axis, got [0, 0, 0]");
+        } else {
+            const auto* s = op["scale"];
+            t.kind = TransformOp::Kind::scale;
+            t.v = vec3(*s, op.at("scale"));
+            // A zero factor makes the modelview singular: its inverse transpose, which transforms
+            // normals, does not exist.
+            const toml::array& c = *s->as_array();
+            for (int j = 0; j < 3; ++j)
+                if (t.v[j] == 0)
+                    fail(c[std::size_t(j)], indexed(op.at("scale"), std::size_t(j)),
+                         "expected a non-zero scale factor (a singular modelview has no normal matrix), got 0");
+        }
+        ops.push_back(t);
+    }
+    return ops;
+}
+
+ObjectDesc Parser::object(const Table& t, const SceneDesc& scene) const {
+    checkKeys(t,
+              {"primitive", "vertices", "normals", "colors", "color", "transform", "surface", "radius", "radii",
+               "major_radius", "minor_radius", "exponents", "balls", "threshold", "grid", "segments", "normal", "draw",
+               "material"},
+              "[[object]]");
+    ObjectDesc obj;
+    const toml::node* vertices = t["vertices"];
+    const toml::node* surf = t["surface"];
+    if (vertices && surf) {
+        const toml::node* later = before(vertices->source().begin, surf->source().begin) ? surf : vertices;
+        fail(*later, t.at(later == surf ? "surface" : "vertices"),
+             "expected either `vertices` (explicit geometry) or `surface`, got both");
+    }
+    if (!vertices && !surf)
+        fail(t.t.source(), t.path, "expected `vertices` (explicit geometry) or `surface`, got neither");
+
+    if (const auto* n = t["color"]) obj.color = color(*n, t.at("color"));
+    if (const auto* n = t["transform"]) obj.transform = transform(*n, t.at("transform"));
+    if (const auto* n = t["draw"])
+        obj.draw = choice<DrawMode>(*n, t.at("draw"), {{"triangles", DrawMode::triangles}, {"points", DrawMode::points}});
+    if (const auto* n = t["material"]) {
+        Material front = scene.frontMaterial, back = scene.backMaterial;
+        material({table(*n, t.at("material"), fmt::format("a table ([{}.material])", t.path)), t.at("material")}, front,
+                 back);
+        obj.frontMaterial = front;
+        obj.backMaterial = back;
+    }
+    if (vertices)
+        explicitGeometry(t, obj, scene.lighting);
+    else
+        obj.surface = surface(t, obj);
+    return obj;
+}
+
+void Parser::explicitGeometry(const Table& t, ObjectDesc& obj, bool lighting) const {
+    for (std::string_view k : {"radius", "radii", "major_radius", "minor_radius", "exponents", "balls", "threshold",
+                               "grid", "segments"})
+        if (const auto* n = t[k]) fail(*n, t.at(k), fmt::format("expected `{}` only with a `surface`, got it with `vertices`", k));
+
+    if (const auto* n = t["primitive"])
+        obj.primitive = choice<Primitive>(*n, t.at("primitive"),
+                                          {{"points", Primitive::points},
+                                           {"triangles", Primitive::triangles},
+                                           {"triangle_strip", Primitive::triangleStrip},
+                                           {"triangle_fan", Primitive::triangleFan},
+                                           {"quads", Primitive::quads},
+                                           {"quad_strip", Primitive::quadStrip},
+                                           {"polygon", Primitive::polygon}});
+
+    const toml::node& vn = *t["vertices"];
+    const std::string vkey = t.at("vertices");
+    const toml::array& va = array(vn, vkey, "an array of [x, y, z] vertices");
+    for (std::size_t i = 0; i < va.size(); ++i) obj.vertices.push_back(vec3(va[i], indexed(vkey, i)));
+    const std::size_t count = obj.vertices.size();
+    if (count == 0) fail(vn, vkey, "expected at least one vertex, got an empty array");
+
+    // What glBegin(mode) can draw completely (GL 2.1 §2.6.1): a count that leaves vertices over
+    // would have GL silently drop them, so the scene is wrong.
+    const auto requireCount = [&](bool ok, std::string_view rule, std::string_view prim) {
+        if (!ok) fail(vn, vkey, fmt::format("expected {} for primitive \"{}\", got {} vertices", rule, prim, count));
+    };
+    switch (obj.primitive) {
+        case Primitive::points: break;
+        case Primitive::triangles: requireCount(count % 3 == 0, "a multiple of 3 vertices", "triangles"); break;
+        case Primitive::triangleStrip: requireCount(count >= 3, "at least 3 vertices", "triangle_strip"); break;
+        case Primitive::triangleFan: requireCount(count >= 3, "at least 3 vertices", "triangle_fan"); break;
+        case Primitive::quads: requireCount(count % 4 == 0, "a multiple of 4 vertices", "quads"); break;
+        case Primitive::quadStrip: requireCount(count >= 4 && count % 2 == 0, "an even number of vertices, at least 4,", "quad_strip"); break;
+        case Primitive::polygon: requireCount(count >= 3, "at least 3 vertices", "polygon"); break;
+    }
+
+    const toml::node* normals = t["normals"];
+    const toml::node* method = t["normal"];
+    if (normals) {
+        const std::string key = t.at("normals");
+        const toml::array& a = array(*normals, key, "an array of [x, y, z] normals, one per vertex");
+        if (a.size() != count)
+            fail(*normals, key, fmt::format("expected {} normals (one per vertex), got {}", count, a.size()));
+        for (std::size_t i = 0; i < a.size(); ++i) obj.normals.push_back(vec3(a[i], indexed(key, i)));
+        obj.normalSource = NormalSource::given;
+        // `normals` means normal = "given"; naming another method too is a contradiction.
+        if (method && !(method->is_string() && method->as_string()->get() == "given"))
+            fail(*method, t.at("normal"),
+                 fmt::format("expected no `normal` (or \"given\") with a `normals` array, got {}", describe(*method)));
+    } else if (method) {
+        obj.normalSource = choice<NormalSource>(*method, t.at("normal"),
+                                                {{"face", NormalSource::face},
+                                                 {"newell", NormalSource::newell},
+                                                 {"smooth", NormalSource::smooth},
+                                                 {"smooth_angle", NormalSource::smoothAngle},
+                                                 {"given", NormalSource::given}});
+        if (obj.normalSource == NormalSource::given)
+            fail(*method, t.at("normal"), "expected a `normals` array with normal = \"given\", got none");
+        if (obj.primitive == Primitive::points)
+            fail(*method, t.at("normal"),
+                 fmt::format("expected `normals` for primitive \"points\" (points have no faces to compute "
+                             "normals from), got normal = \"{}\"",
+                             method->as_string()->get()));
+    } else if (!lighting) {
+        // Unlit geometry needs no normals: GL's current normal keeps its initial (0, 0, 1).
+        obj.normals.assign(count, glm::dvec3(0.0, 0.0, 1.0));
+        obj.normalSource = NormalSource::given;
+    } else {
+        fail(t.t.source(), t.path,
+             "expected `normals` (one per vertex) or `normal` = \"face\" | \"newell\" | \"smooth\" | "
+             "\"smooth_angle\", got neither (only unlit scenes, lighting = false, may omit them)");
+    }
+
+    if (const auto* n = t["colors"]) {
+        const std::string key = t.at("colors");
+        if (obj.color) fail(*n, key, "expected either `color` (one for the object) or `colors` (per vertex), got both");
+        const toml::array& a = array(*n, key, "an array of colours, one per vertex");
+        if (a.size() != count) fail(*n, key, fmt::format("expected {} colours (one per vertex), got {}", count, a.size()));
+        for (std::size_t i = 0; i < a.size(); ++i) obj.colors.push_back(color(a[i], indexed(key, i)));
+    }
+}
+
+}  // namespace glint::suite::loader
