@@ -40,9 +40,10 @@ SceneCheck checkScene(const SceneDesc& scene, Backend& backend, const Policy& im
     SceneCheck c;
     c.policy = Policy::conformant(implementation);
     c.tolerance = deriveTolerance(scene, c.policy);
-    c.referenceMs = timeMs([&] { c.reference = render(scene, c.policy); });
+    // Tessellation, transforms and light positions, decided once for every render of this check.
+    const ExpandedScene expanded = expandScene(scene);
+    c.referenceMs = timeMs([&] { render(scene, expanded, c.policy, {}, c.reference); });
     try {
-        const ExpandedScene expanded = expandScene(scene);
         c.glMs = timeMs([&] { c.gl = backend.render(scene, expanded); });
     } catch (const BackendError& e) {
         c.outcome = Outcome::backendError;
@@ -67,7 +68,8 @@ SceneCheck checkScene(const SceneDesc& scene, Backend& backend, const Policy& im
         return c;
     }
     const Policy deviationPolicy = *Policy::profile(c.deviation->policy);
-    const RefImage modelled = render(scene, deviationPolicy);
+    RefImage modelled;
+    render(scene, expanded, deviationPolicy, {}, modelled);
     c.deviationResult = compare(modelled, c.gl.color, deriveTolerance(scene, deviationPolicy));
     c.outcome = c.deviationResult->verdict == Verdict::pass ? Outcome::xfailVerified : Outcome::fail;
     return c;

@@ -36,11 +36,12 @@ struct SceneCheck {
     RefImage reference;             // under `policy`
     GlImage gl;
     std::string error;              // backendError: what the backend said
-    double referenceMs = 0, glMs = 0;
+    double referenceMs = 0, glMs = 0;  // each render alone: the scene is expanded once, before both
 };
 
 // `implementation`: the backend's profile (mesa-llvmpipe for osmesa); the scene is checked against
-// Policy::conformant(implementation).
+// Policy::conformant(implementation). The scene is expanded (expandScene) once, and that expansion
+// is what the reference, the backend and the expectation's policy render.
 [[nodiscard]] SceneCheck checkScene(const SceneDesc& scene, Backend& backend,
                                     const Policy& implementation, const Expectations& expectations);
 
