@@ -7,6 +7,7 @@
 #include "commands.h"
 
 #include "glint/reference/render.h"
+#include "glint/suite/format.h"
 #include "glint/suite/golden.h"
 #include "glint/suite/scene_loader.h"
 
@@ -30,14 +31,12 @@ struct BlessArgs {
 
 // The command that (re)creates a golden, with --golden-dir only when it is not the default.
 std::string blessCommand(const std::string& scene, const std::string& goldenDir, bool overwrite) {
-    std::string s = "glint bless " + shellQuote(scene);
+    std::string s = "glint bless " + suite::shellQuote(scene);
     if (overwrite) s += " --overwrite";
     if (fs::weakly_canonical(goldenDir) != fs::weakly_canonical(suite::defaultGoldenDir()))
-        s += " --golden-dir " + shellQuote(goldenDir);
+        s += " --golden-dir " + suite::shellQuote(goldenDir);
     return s;
 }
-
-std::string vec(const glm::vec4& v) { return fmt::format("({:.9g}, {:.9g}, {:.9g}, {:.9g})", v.r, v.g, v.b, v.a); }
 
 // A progress line on stderr, only on a terminal, erased before each scene line is printed.
 class Progress {
@@ -105,7 +104,7 @@ int runBless(const BlessArgs& args) {
             } else {
                 const std::string how = d.sizeMatches
                     ? fmt::format("max {:.3g} mean {:.3g} ({} ulps) worst ({}, {}) now {} was {}", d.maxError, d.meanError,
-                                  d.maxUlps, d.worstX, d.worstY, vec(d.worstRender), vec(d.worstGolden))
+                                  d.maxUlps, d.worstX, d.worstY, suite::formatColor(d.worstRender), suite::formatColor(d.worstGolden))
                     : fmt::format("size {}x{} was {}x{}", image.width, image.height, old.golden->image.width, old.golden->image.height);
                 write = args.overwrite;
                 line = fmt::format("{:<10} {}: {}{}", "changed", key, how,
@@ -168,7 +167,7 @@ int runGolden(const GoldenArgs& args) {
         } else {
             fmt::print("{:<11} {}: {} ulps apart (bound {}), max {:.3g} mean {:.3g}; worst pixel ({}, {}) reference {} golden {}\n",
                        "FAIL", key, d.maxUlps, suite::kGoldenUlps, d.maxError, d.meanError, d.worstX, d.worstY,
-                       vec(d.worstRender), vec(d.worstGolden));
+                       suite::formatColor(d.worstRender), suite::formatColor(d.worstGolden));
         }
         fmt::print("    golden {} ({} under {}); if the change is intended: {}\n",
                    suite::goldenImagePath(args.goldenDir, key).string(), g.golden->meta.version, g.golden->meta.policy,

@@ -4,10 +4,9 @@
 // --json FILE the same data (schema: suite/report/README.md).
 #include "commands.h"
 
-#include "glint/reference/geometry.h"
 #include "glint/suite/check.h"
+#include "glint/suite/format.h"
 #include "glint/suite/golden.h"
-#include "glint/suite/image_io.h"
 #include "glint/suite/report.h"
 #include "glint/suite/scene_loader.h"
 
@@ -17,9 +16,7 @@
 #include <chrono>
 #include <ctime>
 #include <filesystem>
-#include <fstream>
 #include <memory>
-#include <sstream>
 
 namespace glint::cli {
 namespace fs = std::filesystem;
@@ -38,14 +35,6 @@ std::vector<std::string> collectScenes(const std::vector<std::string>& paths) {
         }
     }
     return out;
-}
-
-std::string shellQuote(const std::string& arg) {
-    if (!arg.empty() && arg.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789-_./=+:,") == std::string::npos)
-        return arg;
-    std::string q = "'";
-    for (const char c : arg) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-    return q + "'";
 }
 
 namespace {
@@ -76,47 +65,9 @@ private:
     std::string key_;
 };
 
-std::string vec(const glm::vec4& v) { return fmt::format("({:.6g}, {:.6g}, {:.6g}, {:.6g})", v.r, v.g, v.b, v.a); }
-const char* fbName(FramebufferFormat f) { return f == FramebufferFormat::rgba8 ? "rgba8" : "float"; }
-
-std::string anchorOf(const std::string& key, const std::string& backend, const char* fb) {
-    std::string a = key + "." + backend + "." + fb;
-    std::replace(a.begin(), a.end(), '/', '.');
-    return a;
-}
-
-// On a failure: is the reference still what its golden says? The golden is the scene as written
-// (its own framebuffer) under goldenPolicy(), whatever backend or override this run uses, so the
-// reference is rendered once more that way.
-suite::GoldenJudgement judge(const std::string& path, const fs::path& goldenDir) {
-    suite::GoldenJudgement j;
-    const std::string key = suite::sceneKey(path);
-    const suite::GoldenLookup g = suite::readGolden(goldenDir, key);
-    if (g.state != suite::GoldenState::present) {
-        j.side = suite::MovedSide::noGolden;
-        j.detail = fmt::format("{}; create it with: glint bless {}", g.problem, shellQuote(path));
-        return j;
-    }
-    const SceneDesc asWritten = suite::loadScene(path);
-    j.diff = suite::diffGolden(render(asWritten, suite::goldenPolicy()).color, g.golden->image);
-    if (j.diff.withinBound()) {
-        j.side = suite::MovedSide::gl;
-        j.detail = fmt::format("the reference still equals its golden {} ({} ulps apart at most), so GL's output changed",
-                               suite::goldenImagePath(goldenDir, key).string(), j.diff.maxUlps);
-    } else {
-        j.side = suite::MovedSide::reference;
-        j.detail = !j.diff.sizeMatches
-            ? fmt::format("the reference's size differs from its golden {}", suite::goldenImagePath(goldenDir, key).string())
-            : fmt::format("the reference differs from its golden {} by up to {:.3g} ({} ulps) at ({}, {}): ref {} golden {}",
-                          suite::goldenImagePath(goldenDir, key).string(), j.diff.maxError, j.diff.maxUlps, j.diff.worstX,
-                          j.diff.worstY, vec(j.diff.worstRender), vec(j.diff.worstGolden));
-    }
-    return j;
-}
-
 std::string sceneLine(const std::string& path, const std::string& backend, const SceneDesc& scene,
                       const suite::SceneCheck& c, const std::string& reportRef) {
-    const char* fb = fbName(scene.framebuffer);
+    const char* fb = suite::framebufferName(scene.framebuffer);
     if (c.outcome == suite::Outcome::backendError)
         return fmt::format("{:<15} {} [{} {}]: {}", toString(c.outcome), path, backend, fb, c.error);
     const suite::CompareResult& r = c.result;
@@ -133,21 +84,15 @@ std::string sceneLine(const std::string& path, const std::string& backend, const
         line += fmt::format("\n    size mismatch: reference {}x{}, GL {}x{}", r.refWidth, r.refHeight, r.glWidth, r.glHeight);
     if (c.outcome == suite::Outcome::fail && r.worst)
         line += fmt::format("\n    worst pixel ({}, {}) {}: ref {} gl {} allowed [{} .. {}]; failing interior {} ambiguous {} background {}",
-            r.worst->x, r.worst->y, suite::toString(r.worst->coverage), vec(r.worst->ref), vec(r.worst->gl),
-            vec(r.worst->allowedLow), vec(r.worst->allowedHigh), r.failing.interior, r.failing.ambiguous, r.failing.background);
+            r.worst->x, r.worst->y, suite::toString(r.worst->coverage), suite::formatColor(r.worst->ref),
+            suite::formatColor(r.worst->gl), suite::formatColor(r.worst->allowedLow), suite::formatColor(r.worst->allowedHigh),
+            r.failing.interior, r.failing.ambiguous, r.failing.background);
     if (c.deviation)
         line += fmt::format("\n    expectation ({}): {} [{}]", c.deviation->policy, c.deviation->reason, c.deviation->source);
     if (c.outcome == suite::Outcome::xpass)
         line += "\n    the recorded deviation no longer reproduces: the scene matches the spec policy; remove the expectation";
     line += fmt::format("\n    tolerance: {}", r.reason);
     return line;
-}
-
-std::string readText(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
 }
 
 std::string utcNow() {
@@ -161,12 +106,12 @@ std::string utcNow() {
 
 std::string invocation(const CheckArgs& a) {
     std::string s = "glint check";
-    for (const std::string& p : a.paths) s += " " + shellQuote(p);
+    for (const std::string& p : a.paths) s += " " + suite::shellQuote(p);
     s += " --backend " + a.backend;
     if (!a.framebuffer.empty()) s += " --framebuffer " + a.framebuffer;
-    if (!a.reportDir.empty()) s += " --report " + shellQuote(a.reportDir);
-    if (!a.jsonFile.empty()) s += " --json " + shellQuote(a.jsonFile);
-    if (!a.perturbScene.empty()) s += " --perturb-gl " + shellQuote(a.perturbScene);
+    if (!a.reportDir.empty()) s += " --report " + suite::shellQuote(a.reportDir);
+    if (!a.jsonFile.empty()) s += " --json " + suite::shellQuote(a.jsonFile);
+    if (!a.perturbScene.empty()) s += " --perturb-gl " + suite::shellQuote(a.perturbScene);
     return s;
 }
 
@@ -195,24 +140,23 @@ int runCheck(const CheckArgs& args) {
     const std::string indexFile = args.reportDir.empty() ? std::string() : (fs::path(args.reportDir) / "index.html").string();
     int inputErrors = 0, failures = 0, passes = 0;
     for (const std::string& path : scenes) {
-        SceneDesc scene;
+        SceneDesc asWritten;
         try {
-            scene = suite::loadScene(path);
+            asWritten = suite::loadScene(path);
         } catch (const suite::SceneError& e) {
             fmt::print("{:<15} {}\n", "INPUT-ERROR", e.what());
             ++inputErrors;
             continue;
         }
+        SceneDesc scene = asWritten;
         if (args.framebuffer == "float") scene.framebuffer = FramebufferFormat::float32;
         if (args.framebuffer == "rgba8") scene.framebuffer = FramebufferFormat::rgba8;
         // A backend lost mid-run is this scene's BACKEND-ERROR (checkScene); the run goes on.
         const suite::SceneCheck c = suite::checkScene(scene, *backend, implementation, expectations);
         const bool ok = suite::isSuccess(c.outcome);
-        const std::string key = suite::sceneKey(path);
-        const char* fb = fbName(scene.framebuffer);
-        suite::ReportEntry e;
-        if (!ok && c.outcome != suite::Outcome::backendError) e.golden = judge(path, args.goldenDir);
-        const std::string reportRef = indexFile.empty() ? std::string() : indexFile + "#" + anchorOf(key, args.backend, fb);
+        suite::ReportEntry e = suite::makeReportEntry(scene, args.backend, c);
+        if (!ok && c.outcome != suite::Outcome::backendError) e.golden = suite::judgeGolden(asWritten, args.goldenDir);
+        const std::string reportRef = indexFile.empty() ? std::string() : indexFile + "#" + suite::reportAnchor(e);
         const std::string line = sceneLine(path, args.backend, scene, c, reportRef);
         // Quiet on success: a pass is its one line; anything else keeps its evidence lines.
         fmt::print("{}\n", c.outcome == suite::Outcome::pass ? line.substr(0, line.find('\n')) : line);
@@ -220,29 +164,6 @@ int runCheck(const CheckArgs& args) {
             fmt::print("    which side moved: {}: {}\n", toString(e.golden.side), e.golden.detail);
         ++(ok ? passes : failures);
         if (!reporting) continue;
-        e.scenePath = path;
-        e.sceneKey = key;
-        e.description = scene.description;
-        e.sceneText = readText(path);
-        e.backend = args.backend;
-        e.framebuffer = fb;
-        e.outcome = c.outcome;
-        e.result = c.result;
-        e.tolerance = c.tolerance;
-        e.policy = c.policy.name;
-        e.deviationResult = c.deviationResult;
-        if (c.deviation) {
-            e.deviationPolicy = c.deviation->policy;
-            e.deviationReason = c.deviation->reason;
-            e.deviationSource = c.deviation->source;
-        }
-        e.error = c.error;
-        e.renderer = c.gl.renderer;
-        e.glVersion = c.gl.version;
-        e.subpixelBits = c.gl.subpixelBits;
-        e.referenceMs = c.referenceMs;
-        e.glMs = c.glMs;
-        e.command = fmt::format("glint check {} --backend {} --framebuffer {}", shellQuote(path), args.backend, fb);
         if (!args.reportDir.empty()) suite::writeReportImages(args.reportDir, c, e);
         report.entries.push_back(std::move(e));
     }

@@ -18,8 +18,6 @@ inline constexpr const char* kGlStack = GLINT_GL_STACK;
 
 // Scene files as given; directories searched recursively for *.toml, sorted for a stable order.
 [[nodiscard]] std::vector<std::string> collectScenes(const std::vector<std::string>& paths);
-// An argument quoted for a POSIX shell when it needs to be (for printed commands).
-[[nodiscard]] std::string shellQuote(const std::string& arg);
 
 void addBlessCommand(CLI::App& app, int& exitCode);
 void addCheckCommand(CLI::App& app, int& exitCode);

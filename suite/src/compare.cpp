@@ -1,5 +1,7 @@
 #include "glint/suite/compare.h"
 
+#include "glint/suite/format.h"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -58,8 +60,6 @@ double backgroundError(const glm::vec4& gl, const glm::vec4& bg, FramebufferForm
     }
     return e;
 }
-
-std::string vec(const glm::vec4& v) { return fmt::format("({:.9g}, {:.9g}, {:.9g}, {:.9g})", v.r, v.g, v.b, v.a); }
 
 }  // namespace
 
@@ -192,11 +192,11 @@ std::string describe(const CompareResult& r) {
     if (r.worst) {
         const WorstPixel& w = *r.worst;
         s += fmt::format("; worst pixel ({}, {}) {}: GL {} ref {} allowed [{} .. {}], off by {:.3g}", w.x, w.y,
-                         toString(w.coverage), vec(w.gl), vec(w.ref), vec(w.allowedLow), vec(w.allowedHigh),
-                         w.error);
+                         toString(w.coverage), formatColor(w.gl), formatColor(w.ref), formatColor(w.allowedLow),
+                         formatColor(w.allowedHigh), w.error);
         if (w.coverage == Coverage::ambiguous) {
             s += "; candidates";
-            for (const glm::vec4& c : w.candidates) s += " " + vec(c);
+            for (const glm::vec4& c : w.candidates) s += " " + formatColor(c);
         }
     }
     s += fmt::format("; τ = {:.3g}: {}", r.tolerance, r.reason);

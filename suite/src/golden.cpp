@@ -1,6 +1,7 @@
 #include "glint/suite/golden.h"
 
 #include "glint/suite/check.h"
+#include "glint/suite/format.h"
 #include "glint/suite/image_io.h"
 #include "json.h"
 
@@ -249,6 +250,42 @@ GoldenDiff diffGolden(const Image& render, const Image& golden) {
     const double n = 4.0 * double(render.pixels.size());
     d.meanError = n > 0 ? sum / n : 0.0;
     return d;
+}
+
+const char* toString(MovedSide s) {
+    switch (s) {
+        case MovedSide::notJudged: return "not judged";
+        case MovedSide::reference: return "reference moved";
+        case MovedSide::gl: return "GL moved";
+        case MovedSide::noGolden: return "no golden";
+    }
+    return "?";
+}
+
+GoldenJudgement judgeGolden(const SceneDesc& asWritten, const fs::path& goldenDir) {
+    GoldenJudgement j;
+    const std::string key = sceneKey(asWritten.path);
+    const GoldenLookup g = readGolden(goldenDir, key);
+    if (g.state != GoldenState::present) {
+        j.side = MovedSide::noGolden;
+        j.detail = fmt::format("{}; create it with: glint bless {}", g.problem, shellQuote(asWritten.path));
+        return j;
+    }
+    const std::string golden = goldenImagePath(goldenDir, key).string();
+    j.diff = diffGolden(render(asWritten, goldenPolicy()).color, g.golden->image);
+    if (j.diff.withinBound()) {
+        j.side = MovedSide::gl;
+        j.detail = fmt::format("the reference still equals its golden {} ({} ulps apart at most), so GL's output changed",
+                               golden, j.diff.maxUlps);
+    } else {
+        j.side = MovedSide::reference;
+        j.detail = !j.diff.sizeMatches
+            ? fmt::format("the reference's size differs from its golden {}", golden)
+            : fmt::format("the reference differs from its golden {} by up to {:.3g} ({} ulps) at ({}, {}): ref {} golden {}",
+                          golden, j.diff.maxError, j.diff.maxUlps, j.diff.worstX, j.diff.worstY,
+                          formatColor(j.diff.worstRender), formatColor(j.diff.worstGolden));
+    }
+    return j;
 }
 
 }  // namespace glint::suite

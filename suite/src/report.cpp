@@ -1,5 +1,6 @@
 #include "glint/suite/report.h"
 
+#include "glint/suite/format.h"
 #include "glint/suite/image_diff.h"
 #include "glint/suite/image_io.h"
 #include "json.h"
@@ -8,7 +9,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <map>
+#include <sstream>
 
 namespace glint::suite {
 namespace fs = std::filesystem;
@@ -29,13 +32,12 @@ std::string html(std::string_view s) {
     return out;
 }
 
-std::string anchor(const ReportEntry& e) {
-    std::string a = e.sceneKey + "." + e.backend + "." + e.framebuffer;
-    std::replace(a.begin(), a.end(), '/', '.');
-    return a;
+std::string readText(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
 }
-
-std::string vec(const glm::vec4& v) { return fmt::format("({:.7g}, {:.7g}, {:.7g}, {:.7g})", v.r, v.g, v.b, v.a); }
 
 void jsonVec(JsonWriter& w, const glm::vec4& v) {
     w.beginArray();
@@ -160,7 +162,7 @@ std::string figure(const std::string& src, const std::string& caption) {
 std::string section(const ReportEntry& e) {
     const CompareResult& r = e.result;
     std::string s = fmt::format("<section id=\"{}\" class={} data-verdict={}>\n<h2>{} <small>[{} {}]</small> <span class=\"v\">{}</span></h2>\n",
-                                anchor(e), verdictClass(e.outcome), verdictClass(e.outcome), html(e.sceneKey),
+                                reportAnchor(e), verdictClass(e.outcome), verdictClass(e.outcome), html(e.sceneKey),
                                 html(e.backend), html(e.framebuffer), toString(e.outcome));
     if (!e.description.empty()) s += fmt::format("<p>{}</p>\n", html(e.description));
     if (e.outcome == Outcome::backendError) {
@@ -174,8 +176,8 @@ std::string section(const ReportEntry& e) {
         if (r.worst)
             s += fmt::format("<p>{} pixel ({}, {}) [window coordinates, y up], {}: ref {} gl {} allowed [{} .. {}]</p>\n",
                              r.verdict == Verdict::fail ? "worst" : "largest error at", r.worst->x, r.worst->y,
-                             toString(r.worst->coverage), vec(r.worst->ref), vec(r.worst->gl), vec(r.worst->allowedLow),
-                             vec(r.worst->allowedHigh));
+                             toString(r.worst->coverage), formatColor(r.worst->ref), formatColor(r.worst->gl),
+                             formatColor(r.worst->allowedLow), formatColor(r.worst->allowedHigh));
     }
     if (e.golden.side != MovedSide::notJudged)
         s += fmt::format("<p><b>which side moved:</b> {} — {}</p>\n", toString(e.golden.side), html(e.golden.detail));
@@ -208,14 +210,38 @@ std::string section(const ReportEntry& e) {
 
 }  // namespace
 
-const char* toString(MovedSide s) {
-    switch (s) {
-        case MovedSide::notJudged: return "not judged";
-        case MovedSide::reference: return "reference moved";
-        case MovedSide::gl: return "GL moved";
-        case MovedSide::noGolden: return "no golden";
+std::string reportAnchor(const ReportEntry& e) {
+    std::string a = e.sceneKey + "." + e.backend + "." + e.framebuffer;
+    std::replace(a.begin(), a.end(), '/', '.');
+    return a;
+}
+
+ReportEntry makeReportEntry(const SceneDesc& scene, const std::string& backend, const SceneCheck& c) {
+    ReportEntry e;
+    e.scenePath = scene.path;
+    e.sceneKey = sceneKey(scene.path);
+    e.description = scene.description;
+    e.sceneText = readText(scene.path);
+    e.backend = backend;
+    e.framebuffer = framebufferName(scene.framebuffer);
+    e.outcome = c.outcome;
+    e.result = c.result;
+    e.tolerance = c.tolerance;
+    e.policy = c.policy.name;
+    e.deviationResult = c.deviationResult;
+    if (c.deviation) {
+        e.deviationPolicy = c.deviation->policy;
+        e.deviationReason = c.deviation->reason;
+        e.deviationSource = c.deviation->source;
     }
-    return "?";
+    e.error = c.error;
+    e.renderer = c.gl.renderer;
+    e.glVersion = c.gl.version;
+    e.subpixelBits = c.gl.subpixelBits;
+    e.referenceMs = c.referenceMs;
+    e.glMs = c.glMs;
+    e.command = fmt::format("glint check {} --backend {} --framebuffer {}", shellQuote(scene.path), backend, e.framebuffer);
+    return e;
 }
 
 Image coverageMask(const RefImage& ref) {
@@ -231,7 +257,7 @@ void writeReportImages(const fs::path& dir, const SceneCheck& check, ReportEntry
     if (check.outcome == Outcome::backendError) return;
     const fs::path images = dir / "images";
     fs::create_directories(images);
-    std::string stem = anchor(entry);
+    std::string stem = reportAnchor(entry);
     const auto write = [&](const Image& img, const std::string& suffix) {
         const std::string name = "images/" + stem + suffix;
         writeImage(img, (dir / name).string());
@@ -341,7 +367,7 @@ std::string reportHtml(const Report& report) {
     for (const ReportEntry& e : report.entries) {
         s += fmt::format("<tr class={0} data-verdict={0}><td><a href=\"#{1}\">{2}</a></td><td>{3}</td><td>{4}</td><td class=v>{5}</td>"
                          "<td class=n>{6:.3g}</td><td class=n>{7:.3g}</td><td class=n>{8}</td><td class=n>{9:.1f}</td><td class=n>{10:.1f}</td><td>{11}</td></tr>\n",
-                         verdictClass(e.outcome), anchor(e), html(e.sceneKey), html(e.backend), html(e.framebuffer),
+                         verdictClass(e.outcome), reportAnchor(e), html(e.sceneKey), html(e.backend), html(e.framebuffer),
                          toString(e.outcome), e.result.maxError, e.tolerance.abs, e.result.pixels.ambiguous, e.referenceMs,
                          e.glMs, e.golden.side == MovedSide::notJudged ? "" : toString(e.golden.side));
     }

@@ -1,9 +1,12 @@
 // The golden store: hash, ulp distance, scene keys, the sidecar round trip, the states a golden
-// can be in, and the stale-temporary cleanup that makes a killed bless recoverable. The
+// can be in, the stale-temporary cleanup that makes a killed bless recoverable, and the judgement
+// of which side moved. The
 // bless-under-SIGKILL fault test is bless_test.cpp.
 #include "glint/suite/golden.h"
 
+#include "glint/suite/format.h"
 #include "glint/suite/image_io.h"
+#include "glint/suite/scene_loader.h"
 
 #include <catch2/catch.hpp>
 
@@ -170,4 +173,45 @@ TEST_CASE("suite.golden.diff_bound_is_kGoldenUlps", "[unit][golden]") {
     CHECK(db.worstX == 6);
     CHECK(db.worstY == 2);
     CHECK_FALSE(gs::diffGolden(ramp(8, 7), g).withinBound());  // a size change is never within
+}
+
+// The judgement a failed check prints, on each of its three answers: no golden (with the bless
+// command), the reference equal to its golden (GL moved), the reference away from it.
+TEST_CASE("suite.golden.judgement_tells_which_side_moved", "[unit][golden]") {
+    const fs::path dir = freshDir("judge");
+    const fs::path goldenDir = dir / "golden";
+    const std::string path = (dir / "scenes" / "t" / "quad.toml").string();
+    const glint::SceneDesc scene = gs::parseScene("size = [16, 8]\nlighting = false\n"
+                                                  "[[object]]\ncolor = [0.25, 0.5, 0.75]\n"
+                                                  "vertices = [[-1, -1, 0], [1, -1, 0], [1, 1, 0], [-1, 1, 0]]\n"
+                                                  "primitive = \"quads\"\n",
+                                                  path);
+    const std::string key = gs::sceneKey(path);
+    REQUIRE(key == "t/quad");
+
+    const gs::GoldenJudgement none = gs::judgeGolden(scene, goldenDir);
+    CHECK(none.side == gs::MovedSide::noGolden);
+    CHECK(none.detail.find("create it with: glint bless " + path) != std::string::npos);
+
+    const Image reference = glint::render(scene, gs::goldenPolicy()).color;
+    REQUIRE(reference.width == 16);
+    gs::writeGolden(goldenDir, key, reference, gs::goldenPolicy().name);
+    const gs::GoldenJudgement same = gs::judgeGolden(scene, goldenDir);
+    CHECK(same.side == gs::MovedSide::gl);
+    CHECK(same.diff.identical());
+    CHECK(same.detail.find("still equals its golden") != std::string::npos);
+
+    constexpr int kTintX = 5, kTintY = 3;
+    Image tinted = reference;
+    tinted.at(kTintX, kTintY).r += 0.25f;
+    gs::writeGolden(goldenDir, key, tinted, gs::goldenPolicy().name);
+    const gs::GoldenJudgement moved = gs::judgeGolden(scene, goldenDir);
+    INFO(moved.detail);
+    CHECK(moved.side == gs::MovedSide::reference);
+    CHECK(moved.diff.worstX == kTintX);
+    CHECK(moved.diff.worstY == kTintY);
+    CHECK(moved.detail.find(fmt::format("at ({}, {}): ref {} golden {}", kTintX, kTintY,
+                                        gs::formatColor(reference.at(kTintX, kTintY)),
+                                        gs::formatColor(tinted.at(kTintX, kTintY)))) != std::string::npos);
+    fs::remove_all(dir);
 }

@@ -99,6 +99,62 @@ TEST_CASE("suite.report.json_escapes_and_carries_the_verdict", "[unit]") {
     CHECK(j.find("\"ambiguous\": 3") != std::string::npos);
 }
 
+// The entry carries the check's verdict and evidence, the scene's identity and text, and a command
+// that reruns this one check as it ran (the framebuffer as checked, not as written).
+TEST_CASE("suite.report.entry_is_built_from_the_check", "[unit]") {
+    const fs::path dir = fs::temp_directory_path() / fmt::format("glint-report-entry-{}", getpid());
+    fs::remove_all(dir);
+    fs::create_directories(dir / "scenes" / "x");
+    const fs::path file = dir / "scenes" / "x" / "y z.toml";
+    const std::string text = "description = \"two words\"\n";
+    std::ofstream(file, std::ios::binary) << text;
+
+    glint::SceneDesc scene;
+    scene.path = file.string();
+    scene.description = "two words";
+    scene.framebuffer = glint::FramebufferFormat::rgba8;
+    const gs::Deviation deviation{"x/y z.toml", "mesa-llvmpipe", "a recorded reason", "llvmpipe.toml:3"};
+    gs::SceneCheck c;
+    c.outcome = gs::Outcome::xfailVerified;
+    c.policy.name = "conformant-llvmpipe";
+    c.tolerance.abs = 0.25f;
+    c.tolerance.reason = "the reason";
+    c.result.verdict = gs::Verdict::fail;
+    c.result.maxError = 0.5f;
+    c.deviationResult = gs::CompareResult{};
+    c.deviation = &deviation;
+    c.gl.renderer = "llvmpipe (LLVM 15.0.6, 256 bits)";
+    c.gl.version = "2.1 Mesa";
+    c.gl.subpixelBits = 8;
+    c.referenceMs = 1.5;
+    c.glMs = 2.5;
+
+    const gs::ReportEntry e = gs::makeReportEntry(scene, "osmesa", c);
+    CHECK(e.scenePath == file.string());
+    CHECK(e.sceneKey == "x/y z");
+    CHECK(e.description == "two words");
+    CHECK(e.sceneText == text);
+    CHECK(e.backend == "osmesa");
+    CHECK(e.framebuffer == "rgba8");
+    CHECK(e.outcome == gs::Outcome::xfailVerified);
+    CHECK(e.result.maxError == 0.5f);
+    CHECK(e.tolerance.reason == "the reason");
+    CHECK(e.policy == "conformant-llvmpipe");
+    CHECK(e.deviationResult.has_value());
+    CHECK(e.deviationPolicy == "mesa-llvmpipe");
+    CHECK(e.deviationReason == "a recorded reason");
+    CHECK(e.deviationSource == "llvmpipe.toml:3");
+    CHECK(e.renderer == c.gl.renderer);
+    CHECK(e.glVersion == "2.1 Mesa");
+    CHECK(e.subpixelBits == 8);
+    CHECK(e.referenceMs == 1.5);
+    CHECK(e.glMs == 2.5);
+    CHECK(e.command == "glint check '" + file.string() + "' --backend osmesa --framebuffer rgba8");
+    CHECK(e.golden.side == gs::MovedSide::notJudged);
+    CHECK(gs::reportAnchor(e) == "x.y z.osmesa.rgba8");
+    fs::remove_all(dir);
+}
+
 TEST_CASE("suite.report.coverage_mask_uses_three_colours", "[unit]") {
     glint::RefImage ref;
     ref.color = glint::Image{3, 1, std::vector<glm::vec4>(3, glm::vec4(0.5f))};

@@ -8,7 +8,8 @@
 // second, so an interrupted bless leaves every file whole: at worst a new image beside its old
 // sidecar, which readGolden reports as inconsistent and the next bless repairs.
 //
-// Not done here: rendering (the caller renders; this file only stores and compares images).
+// Not done here: rendering for bless and the golden test (their callers render); judgeGolden
+// renders the one image it judges.
 #pragma once
 
 #include "glint/reference/policy.h"
@@ -114,5 +115,25 @@ struct GoldenDiff {
     [[nodiscard]] bool withinBound() const { return sizeMatches && maxUlps <= kGoldenUlps; }
 };
 [[nodiscard]] GoldenDiff diffGolden(const Image& render, const Image& golden);
+
+// Which side of a failed conformance check moved, judged by the reference's golden.
+enum class MovedSide {
+    notJudged,       // the scene passed, or there was nothing to judge (backend error)
+    reference,       // the reference render differs from its golden beyond kGoldenUlps
+    gl,              // the reference still equals its golden: GL's output changed
+    noGolden,        // no usable golden (missing or inconsistent): cannot say
+};
+[[nodiscard]] const char* toString(MovedSide s);
+
+struct GoldenJudgement {
+    MovedSide side = MovedSide::notJudged;
+    GoldenDiff diff;          // reference against golden (reference, gl)
+    std::string detail;       // one sentence for the report
+};
+
+// On a failure: is the reference still what its golden says? `asWritten` is the scene as its file
+// says (its own framebuffer, whatever a run overrides), which is what its golden holds under
+// goldenPolicy(); the reference renders it once more that way.
+[[nodiscard]] GoldenJudgement judgeGolden(const SceneDesc& asWritten, const std::filesystem::path& goldenDir);
 
 }  // namespace glint::suite

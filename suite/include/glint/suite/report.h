@@ -1,8 +1,8 @@
 // Reports of a conformance run, built from SceneCheck (check.h) and nothing else: a static HTML
 // page (DIR/index.html plus PNG files beside it; no network, no framework, a few lines of plain
 // JS for the verdict filter, the flicker view and the data-loaded flag) and a JSON document with
-// the same data (schema: suite/report/README.md). The CLI fills ReportEntry; this file only
-// formats and writes.
+// the same data (schema: suite/report/README.md). makeReportEntry builds an entry from a
+// SceneCheck; the rest of this file only formats and writes.
 //
 // Not done here: running checks, or deciding verdicts (compare.h and check.h do).
 #pragma once
@@ -17,21 +17,6 @@
 #include <vector>
 
 namespace glint::suite {
-
-// Which side of a failed conformance check moved, judged by the reference's golden.
-enum class MovedSide {
-    notJudged,       // the scene passed, or there was nothing to judge (backend error)
-    reference,       // the reference render differs from its golden beyond kGoldenUlps
-    gl,              // the reference still equals its golden: GL's output changed
-    noGolden,        // no usable golden (missing or inconsistent): cannot say
-};
-[[nodiscard]] const char* toString(MovedSide s);
-
-struct GoldenJudgement {
-    MovedSide side = MovedSide::notJudged;
-    GoldenDiff diff;          // reference against golden (reference, gl)
-    std::string detail;       // one sentence for the report
-};
 
 // The coverage-class mask's colours (RefImage::coverage), also the HTML legend's.
 inline constexpr glm::vec4 kMaskBackground{0.0f, 0.0f, 0.0f, 1.0f};
@@ -69,6 +54,13 @@ struct Report {
     double totalMs = 0;
     std::vector<ReportEntry> entries;
 };
+
+// The entry for one check of `scene` as checked (its framebuffer may be a run's override) on
+// `backend`, the CLI's name for it; reads the scene file for the entry's text. The golden
+// judgement (judgeGolden) and the images (writeReportImages) are the caller's to add.
+[[nodiscard]] ReportEntry makeReportEntry(const SceneDesc& scene, const std::string& backend, const SceneCheck& check);
+// The entry's anchor in index.html, also its images' stem: "<key, '/' → '.'>.<backend>.<framebuffer>".
+[[nodiscard]] std::string reportAnchor(const ReportEntry& entry);
 
 // Fills entry.images: writes <dir>/images/<key with '/' → '.'>.{ref,gl,diff,mask}.png (diff only
 // when the sizes agree; nothing for a backend error). The heat map is heatmap() at τ.

@@ -1,0 +1,23 @@
+// How the suite prints values into its messages and reports, so that every tool prints them the
+// same way.
+#pragma once
+
+#include "glint/reference/scene.h"
+
+#include <glm/vec4.hpp>
+
+#include <string>
+
+namespace glint::suite {
+
+// A pixel value as "(r, g, b, a)", each channel with 9 significant digits: enough to round-trip
+// every float, so two printed values differ whenever the pixels do.
+[[nodiscard]] std::string formatColor(const glm::vec4& color);
+
+// The scene format's name of a framebuffer format: "float" or "rgba8".
+[[nodiscard]] const char* framebufferName(FramebufferFormat format);
+
+// An argument quoted for a POSIX shell when it needs to be (for printed commands).
+[[nodiscard]] std::string shellQuote(const std::string& arg);
+
+}  // namespace glint::suite
