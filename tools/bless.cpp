@@ -102,10 +102,12 @@ int runBless(const BlessArgs& args) {
                 line = fmt::format("{:<10} {}", "unchanged", key);
                 ++same;
             } else {
-                const std::string how = d.sizeMatches
-                    ? fmt::format("max {:.3g} mean {:.3g} ({} ulps) worst ({}, {}) now {} was {}", d.maxError, d.meanError,
-                                  d.maxUlps, d.worstX, d.worstY, suite::formatColor(d.worstRender), suite::formatColor(d.worstGolden))
-                    : fmt::format("size {}x{} was {}x{}", image.width, image.height, old.golden->image.width, old.golden->image.height);
+                const std::string how =
+                    d.sizeMatches ? fmt::format("max {:.3g} mean {:.3g} ({} ulps) worst ({}, {}) now {} was {}",
+                                                d.maxError, d.meanError, d.maxUlps, d.worstX, d.worstY,
+                                                suite::formatColor(d.worstRender), suite::formatColor(d.worstGolden))
+                                  : fmt::format("size {}x{} was {}x{}", image.width, image.height,
+                                                old.golden->image.width, old.golden->image.height);
                 write = args.overwrite;
                 line = fmt::format("{:<10} {}: {}{}", "changed", key, how,
                                    args.overwrite ? would : " (kept: pass --overwrite to replace it)");
@@ -165,9 +167,10 @@ int runGolden(const GoldenArgs& args) {
             fmt::print("{:<11} {}: the reference renders {}x{}, the golden is {}x{}\n", "FAIL", key, image.width, image.height,
                        g.golden->image.width, g.golden->image.height);
         } else {
-            fmt::print("{:<11} {}: {} ulps apart (bound {}), max {:.3g} mean {:.3g}; worst pixel ({}, {}) reference {} golden {}\n",
-                       "FAIL", key, d.maxUlps, suite::kGoldenUlps, d.maxError, d.meanError, d.worstX, d.worstY,
-                       suite::formatColor(d.worstRender), suite::formatColor(d.worstGolden));
+            fmt::print(
+                "{:<11} {}: {} ulps apart (bound {}), max {:.3g} mean {:.3g}; worst pixel ({}, {}) reference {} golden {}\n",
+                "FAIL", key, d.maxUlps, suite::kGoldenUlps, d.maxError, d.meanError, d.worstX, d.worstY,
+                suite::formatColor(d.worstRender), suite::formatColor(d.worstGolden));
         }
         fmt::print("    golden {} ({} under {}); if the change is intended: {}\n",
                    suite::goldenImagePath(args.goldenDir, key).string(), g.golden->meta.version, g.golden->meta.policy,

@@ -83,10 +83,11 @@ std::string sceneLine(const std::string& path, const std::string& backend, const
     if (c.outcome == suite::Outcome::fail && r.verdict == suite::Verdict::sizeMismatch)
         line += fmt::format("\n    size mismatch: reference {}x{}, GL {}x{}", r.refWidth, r.refHeight, r.glWidth, r.glHeight);
     if (c.outcome == suite::Outcome::fail && r.worst)
-        line += fmt::format("\n    worst pixel ({}, {}) {}: ref {} gl {} allowed [{} .. {}]; failing interior {} ambiguous {} background {}",
+        line += fmt::format(
+            "\n    worst pixel ({}, {}) {}: ref {} gl {} allowed [{} .. {}]; failing interior {} ambiguous {} background {}",
             r.worst->x, r.worst->y, suite::toString(r.worst->coverage), suite::formatColor(r.worst->ref),
-            suite::formatColor(r.worst->gl), suite::formatColor(r.worst->allowedLow), suite::formatColor(r.worst->allowedHigh),
-            r.failing.interior, r.failing.ambiguous, r.failing.background);
+            suite::formatColor(r.worst->gl), suite::formatColor(r.worst->allowedLow),
+            suite::formatColor(r.worst->allowedHigh), r.failing.interior, r.failing.ambiguous, r.failing.background);
     if (c.deviation)
         line += fmt::format("\n    expectation ({}): {} [{}]", c.deviation->policy, c.deviation->reason, c.deviation->source);
     if (c.outcome == suite::Outcome::xpass)

@@ -275,16 +275,20 @@ GoldenJudgement judgeGolden(const SceneDesc& asWritten, const fs::path& goldenDi
     j.diff = diffGolden(render(asWritten, goldenPolicy()).color, g.golden->image);
     if (j.diff.withinBound()) {
         j.side = MovedSide::gl;
-        j.detail = fmt::format("the reference still equals its golden {} ({} ulps apart at most), so GL's output changed",
-                               golden, j.diff.maxUlps);
-    } else {
-        j.side = MovedSide::reference;
-        j.detail = !j.diff.sizeMatches
-            ? fmt::format("the reference's size differs from its golden {}", golden)
-            : fmt::format("the reference differs from its golden {} by up to {:.3g} ({} ulps) at ({}, {}): ref {} golden {}",
-                          golden, j.diff.maxError, j.diff.maxUlps, j.diff.worstX, j.diff.worstY,
-                          formatColor(j.diff.worstRender), formatColor(j.diff.worstGolden));
+        j.detail =
+            fmt::format("the reference still equals its golden {} ({} ulps apart at most), so GL's output changed",
+                        golden, j.diff.maxUlps);
+        return j;
     }
+    j.side = MovedSide::reference;
+    if (!j.diff.sizeMatches) {
+        j.detail = fmt::format("the reference's size differs from its golden {}", golden);
+        return j;
+    }
+    j.detail =
+        fmt::format("the reference differs from its golden {} by up to {:.3g} ({} ulps) at ({}, {}): ref {} golden {}",
+                    golden, j.diff.maxError, j.diff.maxUlps, j.diff.worstX, j.diff.worstY,
+                    formatColor(j.diff.worstRender), formatColor(j.diff.worstGolden));
     return j;
 }
 

@@ -161,9 +161,10 @@ std::string figure(const std::string& src, const std::string& caption) {
 
 std::string section(const ReportEntry& e) {
     const CompareResult& r = e.result;
-    std::string s = fmt::format("<section id=\"{}\" class={} data-verdict={}>\n<h2>{} <small>[{} {}]</small> <span class=\"v\">{}</span></h2>\n",
-                                reportAnchor(e), verdictClass(e.outcome), verdictClass(e.outcome), html(e.sceneKey),
-                                html(e.backend), html(e.framebuffer), toString(e.outcome));
+    std::string s = fmt::format(
+        "<section id=\"{}\" class={} data-verdict={}>\n<h2>{} <small>[{} {}]</small> <span class=\"v\">{}</span></h2>\n",
+        reportAnchor(e), verdictClass(e.outcome), verdictClass(e.outcome), html(e.sceneKey), html(e.backend),
+        html(e.framebuffer), toString(e.outcome));
     if (!e.description.empty()) s += fmt::format("<p>{}</p>\n", html(e.description));
     if (e.outcome == Outcome::backendError) {
         s += fmt::format("<p>backend error: <code>{}</code></p>\n", html(e.error));
@@ -174,10 +175,11 @@ std::string section(const ReportEntry& e) {
         if (r.verdict == Verdict::sizeMismatch)
             s += fmt::format("<p>size mismatch: reference {}×{}, GL {}×{}</p>\n", r.refWidth, r.refHeight, r.glWidth, r.glHeight);
         if (r.worst)
-            s += fmt::format("<p>{} pixel ({}, {}) [window coordinates, y up], {}: ref {} gl {} allowed [{} .. {}]</p>\n",
-                             r.verdict == Verdict::fail ? "worst" : "largest error at", r.worst->x, r.worst->y,
-                             toString(r.worst->coverage), formatColor(r.worst->ref), formatColor(r.worst->gl),
-                             formatColor(r.worst->allowedLow), formatColor(r.worst->allowedHigh));
+            s += fmt::format(
+                "<p>{} pixel ({}, {}) [window coordinates, y up], {}: ref {} gl {} allowed [{} .. {}]</p>\n",
+                r.verdict == Verdict::fail ? "worst" : "largest error at", r.worst->x, r.worst->y,
+                toString(r.worst->coverage), formatColor(r.worst->ref), formatColor(r.worst->gl),
+                formatColor(r.worst->allowedLow), formatColor(r.worst->allowedHigh));
     }
     if (e.golden.side != MovedSide::notJudged)
         s += fmt::format("<p><b>which side moved:</b> {} — {}</p>\n", toString(e.golden.side), html(e.golden.detail));
@@ -240,7 +242,8 @@ ReportEntry makeReportEntry(const SceneDesc& scene, const std::string& backend, 
     e.subpixelBits = c.gl.subpixelBits;
     e.referenceMs = c.referenceMs;
     e.glMs = c.glMs;
-    e.command = fmt::format("glint check {} --backend {} --framebuffer {}", shellQuote(scene.path), backend, e.framebuffer);
+    e.command =
+        fmt::format("glint check {} --backend {} --framebuffer {}", shellQuote(scene.path), backend, e.framebuffer);
     return e;
 }
 
@@ -365,11 +368,12 @@ std::string reportHtml(const Report& report) {
     s += "<table><thead><tr><th>scene</th><th>backend</th><th>framebuffer</th><th>verdict</th><th>max error</th><th>τ</th>"
          "<th>ambiguous</th><th>ref ms</th><th>GL ms</th><th>golden</th></tr></thead><tbody>\n";
     for (const ReportEntry& e : report.entries) {
-        s += fmt::format("<tr class={0} data-verdict={0}><td><a href=\"#{1}\">{2}</a></td><td>{3}</td><td>{4}</td><td class=v>{5}</td>"
-                         "<td class=n>{6:.3g}</td><td class=n>{7:.3g}</td><td class=n>{8}</td><td class=n>{9:.1f}</td><td class=n>{10:.1f}</td><td>{11}</td></tr>\n",
-                         verdictClass(e.outcome), reportAnchor(e), html(e.sceneKey), html(e.backend), html(e.framebuffer),
-                         toString(e.outcome), e.result.maxError, e.tolerance.abs, e.result.pixels.ambiguous, e.referenceMs,
-                         e.glMs, e.golden.side == MovedSide::notJudged ? "" : toString(e.golden.side));
+        s += fmt::format(
+            "<tr class={0} data-verdict={0}><td><a href=\"#{1}\">{2}</a></td><td>{3}</td><td>{4}</td><td class=v>{5}</td>"
+            "<td class=n>{6:.3g}</td><td class=n>{7:.3g}</td><td class=n>{8}</td><td class=n>{9:.1f}</td><td class=n>{10:.1f}</td><td>{11}</td></tr>\n",
+            verdictClass(e.outcome), reportAnchor(e), html(e.sceneKey), html(e.backend), html(e.framebuffer),
+            toString(e.outcome), e.result.maxError, e.tolerance.abs, e.result.pixels.ambiguous, e.referenceMs, e.glMs,
+            e.golden.side == MovedSide::notJudged ? "" : toString(e.golden.side));
     }
     s += "</tbody></table>\n";
     for (const ReportEntry& e : report.entries) s += section(e);

@@ -181,11 +181,12 @@ TEST_CASE("suite.golden.judgement_tells_which_side_moved", "[unit][golden]") {
     const fs::path dir = freshDir("judge");
     const fs::path goldenDir = dir / "golden";
     const std::string path = (dir / "scenes" / "t" / "quad.toml").string();
-    const glint::SceneDesc scene = gs::parseScene("size = [16, 8]\nlighting = false\n"
-                                                  "[[object]]\ncolor = [0.25, 0.5, 0.75]\n"
-                                                  "vertices = [[-1, -1, 0], [1, -1, 0], [1, 1, 0], [-1, 1, 0]]\n"
-                                                  "primitive = \"quads\"\n",
-                                                  path);
+    const glint::SceneDesc scene = gs::parseScene(
+        "size = [16, 8]\nlighting = false\n"
+        "[[object]]\ncolor = [0.25, 0.5, 0.75]\n"
+        "vertices = [[-1, -1, 0], [1, -1, 0], [1, 1, 0], [-1, 1, 0]]\n"
+        "primitive = \"quads\"\n",
+        path);
     const std::string key = gs::sceneKey(path);
     REQUIRE(key == "t/quad");
 

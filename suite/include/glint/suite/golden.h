@@ -118,17 +118,17 @@ struct GoldenDiff {
 
 // Which side of a failed conformance check moved, judged by the reference's golden.
 enum class MovedSide {
-    notJudged,       // the scene passed, or there was nothing to judge (backend error)
-    reference,       // the reference render differs from its golden beyond kGoldenUlps
-    gl,              // the reference still equals its golden: GL's output changed
-    noGolden,        // no usable golden (missing or inconsistent): cannot say
+    notJudged,  // the scene passed, or there was nothing to judge (backend error)
+    reference,  // the reference render differs from its golden beyond kGoldenUlps
+    gl,         // the reference still equals its golden: GL's output changed
+    noGolden,   // no usable golden (missing or inconsistent): cannot say
 };
 [[nodiscard]] const char* toString(MovedSide s);
 
 struct GoldenJudgement {
     MovedSide side = MovedSide::notJudged;
-    GoldenDiff diff;          // reference against golden (reference, gl)
-    std::string detail;       // one sentence for the report
+    GoldenDiff diff;     // reference against golden (reference, gl)
+    std::string detail;  // one sentence for the report
 };
 
 // On a failure: is the reference still what its golden says? `asWritten` is the scene as its file
