@@ -1,5 +1,5 @@
 // The accuracy study renderer (accuracy.h): one knob at a time replaces one ingredient of the
-// reference's lighting and shading; the rest is lighting.h's evaluateLighting<T>.
+// reference's lighting and shading; the lighting itself is lighting.h's sumOverLights().
 #include "glint/reference/accuracy.h"
 
 #include "glint/reference/geometry.h"
@@ -71,56 +71,45 @@ struct ShineTable {
     }
 };
 
-template <class T> struct Ctx {
-    const AccuracyConfig* cfg;
-    Material material;
-    LightModel model;
-    std::vector<Light> lights;
-    Policy policy;
-    ShineTable table;
-    bool baselineTerms;  // exact normalization and std::pow: lighting.h as it is
+// The study's arithmetic for lighting.h's sumOverLights(): its normalization of VP, VP_e and ĥ
+// and its pow, each the reference's own unless the configuration replaces it.
+struct StudyArithmetic {
+    Normalization normalization = Normalization::exact;  // `none` is exact here: only n stays unnormalized
+    PowMethod method = PowMethod::stdPow;
+    const ShineTable* table = nullptr;
+
+    template <class T> Vec3<T> normalize(const Vec3<T>& v) const { return normalizeBy(v, normalization); }
+    template <class T> T pow(T x, T s, const Policy& policy) const {
+        if (s == T(0)) return lightingPow(x, s, policy);
+        switch (method) {
+            case PowMethod::stdPow: return lightingPow(x, s, policy);
+            case PowMethod::exp2Log2: return x > T(0) ? T(polyExp2(float(s) * polyLog2(float(x)))) : T(0);
+            case PowMethod::table256: return (*table)(x);
+            case PowMethod::schlick: return x / (s - s * x + x);
+        }
+        return T(0);
+    }
 };
 
-template <class T> T powBy(const Ctx<T>& c, T x, T s) {
-    if (s == T(0)) return lightingPow(x, s, c.policy);
-    switch (c.cfg->pow) {
-        case PowMethod::stdPow: return lightingPow(x, s, c.policy);
-        case PowMethod::exp2Log2: return x > T(0) ? T(polyExp2(float(s) * polyLog2(float(x)))) : T(0);
-        case PowMethod::table256: return c.table(x);
-        case PowMethod::schlick: return x / (s - s * x + x);
-    }
-    return T(0);
-}
+template <class T> struct Ctx {
+    LightModel model;
+    std::vector<Light> lights;
+    std::vector<LightInputs<T>> lightInputs;
+    MaterialInputs<T> material;  // the batch's front material
+    Policy policy;
+    StudyArithmetic arithmetic;
+    bool baselineTerms = true;  // exact normalization and std::pow: lighting.h as it is
+};
 
-// The lit colour at eye position `pos` with normal `n`. `vpIn`/`vpeIn`: VP_i and VP_e as
-// interpolated from the vertices (renormalized here), or null to compute them at `pos`.
+// The lit colour at eye position `pos` with normal `n`. `given`: VP_i and VP_e as interpolated
+// from the vertices (normalized by the loop), or null to compute them at `pos`.
 template <class T>
-LitColor<T> shade(const Ctx<T>& c, const Vec3<T>& pos, const Vec3<T>& n, const Vec3<T>* vpIn, const Vec3<T>* vpeIn) {
-    if (c.baselineTerms && !vpIn)
-        return lightVertex<T>(pos, n, c.material, c.model, c.lights, c.policy);
-    const Normalization m = c.cfg->normalization == Normalization::none ? Normalization::exact : c.cfg->normalization;
-    const Vec3<T> acm = vec3Of<T>(glm::dvec3(c.material.ambient)), dcm = vec3Of<T>(glm::dvec3(c.material.diffuse));
-    const Vec3<T> scm = vec3Of<T>(glm::dvec3(c.material.specular));
-    const T s = T(c.material.shininess.value());
-    const Vec3<T> vpe = vpeIn ? normalizeBy(*vpeIn, m)
-                              : (c.model.localViewer ? normalizeBy(-pos, m) : Vec3<T>(T(0), T(0), T(1)));
-    Vec3<T> sum = vec3Of<T>(glm::dvec3(c.material.emission)) + acm * vec3Of<T>(glm::dvec3(c.model.ambient));
-    for (std::size_t i = 0; i < c.lights.size(); ++i) {
-        const Light& l = c.lights[i];
-        const Vec4<T> p = vec4Of<T>(l.positionEye);
-        const Vec3<T> vp = vpIn ? normalizeBy(vpIn[i], m)
-                                : normalizeBy(l.isPositional() ? Vec3<T>(p) / p.w - pos : Vec3<T>(p), m);
-        const T scale = attenuation(l, pos) * spotFactor(l, vp, c.policy);
-        if (scale == T(0)) continue;
-        const T ndotl = glm::dot(n, vp);
-        T spec = T(0);
-        if (ndotl > T(0)) spec = powBy(c, clampedDot(n, normalizeBy(vp + vpe, m)), s);
-        sum += scale * (acm * vec3Of<T>(glm::dvec3(l.ambient)) + std::max(ndotl, T(0)) * dcm * vec3Of<T>(glm::dvec3(l.diffuse)) +
-                        spec * scm * vec3Of<T>(glm::dvec3(l.specular)));
-    }
-    LitColor<T> out;
-    out.primary = clampColor(Vec4<T>(sum, T(c.material.diffuse.a)));
-    return out;
+LitColor<T> shade(const Ctx<T>& c, const Vec3<T>& pos, const Vec3<T>& n, const GivenVectors<T>* given) {
+    const LitColor<T> lit =
+        c.baselineTerms
+            ? sumOverLights<T>(c.lightInputs, c.material, pos, n, c.model, c.policy, ExactArithmetic{}, given)
+            : sumOverLights<T>(c.lightInputs, c.material, pos, n, c.model, c.policy, c.arithmetic, given);
+    return {clampColor(lit.primary), clampColor(lit.secondary)};
 }
 
 template <class T> struct SV {
@@ -136,10 +125,16 @@ template <class T> LitImage renderT(const SceneDesc& sceneIn, const AccuracyConf
         throw std::invalid_argument("study: the scene must have exactly one surface object");
     scene.objects[0].surface->segments = {cfg.segments, std::max(3, cfg.segments / 2)};
     const ExpandedScene ex = expandScene(scene);
-    Ctx<T> c{&cfg, scene.frontMaterial, scene.lightModel, ex.lightsEye, Policy{}, ShineTable(scene.frontMaterial.shininess.value()),
-             cfg.normalization != Normalization::fastRsqrt && cfg.normalization != Normalization::fastRsqrtNewton &&
-                 cfg.pow == PowMethod::stdPow};
+    const ShineTable table(scene.frontMaterial.shininess.value());
+    Ctx<T> c;
+    c.model = scene.lightModel;
     c.model.localViewer = cfg.localViewer;
+    c.lights = ex.lightsEye;
+    c.arithmetic.normalization = cfg.normalization == Normalization::none ? Normalization::exact : cfg.normalization;
+    c.arithmetic.method = cfg.pow;
+    c.arithmetic.table = &table;
+    c.baselineTerms = c.arithmetic.normalization == Normalization::exact && cfg.pow == PowMethod::stdPow;
+    for (const Light& l : c.lights) c.lightInputs.push_back(lightInputs<T>(l, c.model, c.arithmetic));
     const int W = scene.width, H = scene.height;
     LitImage out;
     out.width = W;
@@ -151,7 +146,7 @@ template <class T> LitImage renderT(const SceneDesc& sceneIn, const AccuracyConf
     const Normalization nm = cfg.normalization;
 
     for (const DrawBatch& b : ex.batches) {
-        c.material = b.front;
+        c.material = materialInputs<T>(b.front, c.model, c.lightInputs);
         const Mat3<T> normalMat = normalMatrix<T>(b.modelview);
         std::vector<SV<T>> vs(b.vertices.size());
         for (std::size_t i = 0; i < vs.size(); ++i) {
@@ -166,13 +161,10 @@ template <class T> LitImage renderT(const SceneDesc& sceneIn, const AccuracyConf
             v.pos = Vec3<T>(T(eye.x / eye.w), T(eye.y / eye.w), T(eye.z / eye.w));
             v.n = normalMat * vec3Of<T>(b.vertices[i].normal);
             if (phong) {
-                for (std::size_t l = 0; l < c.lights.size(); ++l) {
-                    const Vec4<T> p = vec4Of<T>(c.lights[l].positionEye);
-                    v.vp[l] = normalizeBy(c.lights[l].isPositional() ? Vec3<T>(p) / p.w - v.pos : Vec3<T>(p), nm);
-                }
-                v.vpe = cfg.localViewer ? normalizeBy(-v.pos, nm) : Vec3<T>(T(0), T(0), T(1));
+                for (std::size_t l = 0; l < c.lights.size(); ++l) v.vp[l] = vpUnit(c.lights[l], v.pos, c.arithmetic);
+                v.vpe = vpEye(v.pos, cfg.localViewer, c.arithmetic);
             } else {
-                v.color = shade<T>(c, v.pos, v.n, nullptr, nullptr).primary;
+                v.color = shade<T>(c, v.pos, v.n, nullptr).primary;
             }
         }
         if (b.primitive != Primitive::triangles) throw std::invalid_argument("study: expected triangles");
@@ -221,9 +213,10 @@ template <class T> LitImage renderT(const SceneDesc& sceneIn, const AccuracyConf
                             for (std::size_t li = 0; li < c.lights.size(); ++li)
                                 vp[li] = mu[0] * tri[0]->vp[li] + mu[1] * tri[1]->vp[li] + mu[2] * tri[2]->vp[li];
                             const Vec3<T> vpe = mu[0] * tri[0]->vpe + mu[1] * tri[1]->vpe + mu[2] * tri[2]->vpe;
-                            color = shade<T>(c, pos, n, vp.data(), &vpe).primary;
+                            const GivenVectors<T> given{vp.data(), &vpe};
+                            color = shade<T>(c, pos, n, &given).primary;
                         } else {
-                            color = colorSum(shade<T>(c, pos, n, nullptr, nullptr), true);
+                            color = colorSum(shade<T>(c, pos, n, nullptr), true);
                         }
                     }
                     color = clampColor(color);
@@ -280,8 +273,8 @@ std::vector<AccuracyConfig> studyConfigs() {
         c.normalization = Normalization::fastRsqrt; c.pow = PowMethod::schlick; c.interpolatedVectors = true; });
     vary("llvmpipe-like gouraud (exp2/log2)", [](AccuracyConfig& c) {
         c.frequency = Frequency::gouraud; c.pow = PowMethod::exp2Log2; });
-    // Precision once tessellation error is small: double at 256 segments. (Long double there gave the
-    // same error, 0.0126 LSB, at 2.8 times float's frame time: it was a third of the whole study.)
+    // Precision once tessellation error is small: double at 256 segments. (Long double gives the
+    // same error there, 0.0126 LSB, at 2.8 times float's frame time, so the study leaves it out.)
     vary("double phong 256 seg", [](AccuracyConfig& c) { c.precision = Precision::float64; c.segments = 256; });
     vary("double phong 128 seg rsqrt+newton", [](AccuracyConfig& c) {
         c.precision = Precision::float64; c.segments = 128; c.normalization = Normalization::fastRsqrtNewton; });

@@ -1,9 +1,10 @@
 // The accuracy study renderer: the lit sphere or torus of a study scene drawn with each accuracy
 // knob set independently, to be timed and compared with the ground truth (truth.h).
 //
-// Where every knob is at its baseline the lighting is lighting.h's own evaluateLighting<T>; the
-// other knobs replace one ingredient each (the normalization, the pow, where the vectors come
-// from) as parameters of the study, never as changes to the conformance renderer (render.cpp).
+// The lighting is lighting.h's own sumOverLights(), the loop the conformance renderer runs; the
+// knobs replace one ingredient each (the normalization and the pow, passed in as its Arithmetic;
+// where the vectors come from) as parameters of the study, never as changes to the conformance
+// renderer.
 // The rasterizer here samples pixel centres with double edge functions and a plain depth test:
 // the study measures shading, and GL's fill rule and snapping (raster.h) change no interior pixel.
 //

@@ -6,14 +6,14 @@
 // lightVertexSpecialized<T, Mask>, instantiated for the mask of the kernel effects, through a
 // table filled once per scene: a disabled effect is not branched over per vertex, it is absent.
 //
-// The specialized kernel gives results bit-identical to lightVertex() (lighting.h): it performs
-// the same floating-point operations in the same order on every term it keeps, and the terms it
+// The specialized kernel is lighting.h's sumOverLights() itself, instantiated with the bits of
+// the kernel effects the scene does not use cleared, so it gives results bit-identical to
+// lightVertex(): the terms it keeps are the same operations in the same order, and the terms it
 // drops are those whose value is exactly zero or one for every input: a zero colour product
 // contributes +0, a directional light's attenuation is 1, an omni light's spot factor is 1, a
 // positional light with k = (1, 0, 0) has 1/(1 + 0·d + 0·d²) = 1. Quantities constant over the
-// scene (a directional light's VP, its half vector under the infinite viewer, light colours in T,
-// and without colour material the material's colours and products: PreparedMaterial) are
-// computed once with the very expressions lighting.h uses per vertex.
+// scene (LightInputs and, without colour material, MaterialInputs) are computed once per scene
+// instead of once per call, by the same functions.
 // The one input where the two differ is outside every scene the loader accepts: a non-unit normal
 // so long that (n ⊙ ĥ)^s overflows to ∞ while s_cm·s_cl = 0 (the general path then gives ∞·0 = NaN,
 // the specialized one 0).
@@ -67,6 +67,10 @@ struct EffectSet {
     std::array<bool, kEffectCount> flags{};
     // Lights (indices into SceneDesc::lights) that can contribute: some colour is non-zero.
     std::vector<int> activeLights;
+    // The active lights whose specular term can be non-zero on some face, and the largest
+    // shininess of a face it can be non-zero on (0 without specular).
+    std::vector<int> specularLights;
+    double shininess = 0;
 
     [[nodiscard]] bool has(Effect e) const { return flags[static_cast<unsigned>(e)]; }
     void set(Effect e, bool on = true) { flags[static_cast<unsigned>(e)] = on; }
@@ -78,26 +82,13 @@ struct EffectSet {
 
 // --- The specialized kernel ------------------------------------------------------------------
 
-// The effects that change the lighting kernel's code; the others (two-side, separate specular,
-// colour material, normalize, shading) change which data the pipeline carries.
-namespace kernel {
-inline constexpr unsigned kSpecular = 1u << 0;
-inline constexpr unsigned kPositional = 1u << 1;
-inline constexpr unsigned kAttenuation = 1u << 2;
-inline constexpr unsigned kSpot = 1u << 3;
-inline constexpr unsigned kLocalViewer = 1u << 4;
-inline constexpr unsigned kMaskCount = 1u << 5;
-}  // namespace kernel
-
+// The bits of lighting.h's kernel:: mask that `effects` needs: specular, positional light,
+// attenuation, spot and local viewer change the kernel's code; the other effects (two-side,
+// separate specular, colour material, normalize, shading) change which data the pipeline carries.
 [[nodiscard]] unsigned kernelMask(const EffectSet& effects);
 
-// One contributing light with its scene-constant quantities precomputed.
-template <class T> struct PreparedLight {
-    const Light* light = nullptr;
-    Vec3<T> ambient{T(0)}, diffuse{T(0)}, specular{T(0)};
-    Vec3<T> vpDirectional{T(0)};  // vpUnit() of a w = 0 light
-    Vec3<T> halfInfinite{T(0)};   // halfVector(vpDirectional, (0,0,1))
-};
+// The contributing lights with their scene-constant quantities (lighting.h's LightInputs).
+template <class T> using PreparedLight = LightInputs<T>;
 
 template <class T> struct PreparedLighting {
     std::vector<PreparedLight<T>> lights;
@@ -111,45 +102,17 @@ template <class T>
     PreparedLighting<T> out;
     out.model = &model;
     out.policy = &policy;
-    for (int i : effects.activeLights) {
-        const Light& l = lightsEye[std::size_t(i)];
-        PreparedLight<T> p;
-        p.light = &l;
-        p.ambient = vec3Of<T>(glm::dvec3(l.ambient));
-        p.diffuse = vec3Of<T>(glm::dvec3(l.diffuse));
-        p.specular = vec3Of<T>(glm::dvec3(l.specular));
-        if (!l.isPositional()) {
-            p.vpDirectional = vpUnit(l, Vec3<T>(T(0)));
-            p.halfInfinite = halfVector(p.vpDirectional, Vec3<T>(T(0), T(0), T(1)));
-        }
-        out.lights.push_back(p);
-    }
+    for (int i : effects.activeLights) out.lights.push_back(lightInputs<T>(lightsEye[std::size_t(i)], model));
     return out;
 }
 
 // A material's scene-constant quantities, for a face whose material colour material does not
-// change: the very expressions lightVertexSpecialized() would evaluate per call, so that using
-// them changes no bit. `ambient[i]` is a_cm·a_cl of PreparedLighting::lights[i]. A fixed array,
-// not a vector: with colour material the kernel prepares one per vertex or pixel.
-template <class T> struct PreparedMaterial {
-    Vec3<T> acm{T(0)}, dcm{T(0)}, scm{T(0)};
-    Vec3<T> base{T(0)};  // e_cm + a_cm·a_cs
-    T shininess = T(0), alpha = T(0);
-    std::array<Vec3<T>, kMaxLights> ambient{};
-};
+// change; `ambient[i]` pairs it with PreparedLighting::lights[i].
+template <class T> using PreparedMaterial = MaterialInputs<T>;
 
 template <class T>
 [[nodiscard]] PreparedMaterial<T> prepareMaterial(const PreparedLighting<T>& pre, const Material& material) {
-    PreparedMaterial<T> m;
-    m.acm = vec3Of<T>(glm::dvec3(material.ambient));
-    m.dcm = vec3Of<T>(glm::dvec3(material.diffuse));
-    m.scm = vec3Of<T>(glm::dvec3(material.specular));
-    m.base = vec3Of<T>(glm::dvec3(material.emission)) + m.acm * vec3Of<T>(glm::dvec3(pre.model->ambient));
-    m.shininess = T(material.shininess.value());
-    m.alpha = T(material.diffuse.a);
-    if (pre.lights.size() > m.ambient.size()) throw std::invalid_argument("prepareMaterial: more than 8 lights");
-    for (std::size_t i = 0; i < pre.lights.size(); ++i) m.ambient[i] = m.acm * pre.lights[i].ambient;
-    return m;
+    return materialInputs<T>(material, *pre.model, pre.lights);
 }
 
 // lightVertex() (lighting.h) with the terms of the effects outside Mask left out. `prepared`:
@@ -162,62 +125,16 @@ template <class T, unsigned Mask>
     return lightVertexSpecialized<T, Mask>(pre, vertexEye, n, prepareMaterial(pre, material));
 }
 
+// The one loop, sumOverLights(), instantiated for Mask and clamped as lightVertex() clamps.
 // Always inlined into its callers (the table's entry points below and the specialized Phong
 // pixel), which is the point of instantiating it per mask.
 template <class T, unsigned Mask>
 [[nodiscard, gnu::always_inline]] inline LitColor<T> lightVertexSpecialized(const PreparedLighting<T>& pre,
                                                                           const Vec3<T>& vertexEye, const Vec3<T>& n,
                                                                           const PreparedMaterial<T>& m) {
-    constexpr bool specularOn = (Mask & kernel::kSpecular) != 0;
-    constexpr bool positionalOn = (Mask & kernel::kPositional) != 0;
-    constexpr bool attenuationOn = (Mask & kernel::kAttenuation) != 0;
-    constexpr bool spotOn = (Mask & kernel::kSpot) != 0;
-    constexpr bool localViewerOn = (Mask & kernel::kLocalViewer) != 0;
-    const Policy& policy = *pre.policy;
-    const LightModel& model = *pre.model;
-    const Vec3<T>& dcm = m.dcm;
-    Vec3<T> sum = m.base;
-    Vec3<T> specularSum(T(0));
-    [[maybe_unused]] Vec3<T> vpe(T(0), T(0), T(1));
-    if constexpr (specularOn && localViewerOn) vpe = vpEye(vertexEye, true);
-    for (std::size_t i = 0; i < pre.lights.size(); ++i) {
-        const PreparedLight<T>& pl = pre.lights[i];
-        const Light& light = *pl.light;
-        const bool positional = positionalOn && light.isPositional();
-        const Vec3<T> vp = positional ? vpUnit(light, vertexEye) : pl.vpDirectional;
-        // Without attenuation and spot, att·spot = 1·1: `scale` is exactly 1 and multiplying by it
-        // is the identity, so both the product and the `scale == 0` test drop out.
-        [[maybe_unused]] T scale = T(1);
-        if constexpr (attenuationOn || spotOn) {
-            const T att = attenuationOn && positional ? attenuation(light, vertexEye) : T(1);
-            const T sf = spotOn ? spotFactor(light, vp, policy) : T(1);
-            scale = att * sf;
-            if (scale == T(0)) continue;
-        }
-        const Vec3<T>& ambient = m.ambient[i];
-        const Vec3<T> diffuse = diffuseTerm(n, vp) * dcm * pl.diffuse;
-        if constexpr (attenuationOn || spotOn) sum += scale * (ambient + diffuse);
-        else sum += ambient + diffuse;
-        if constexpr (specularOn) {
-            T spec = T(0);
-            if (glm::dot(n, vp) > T(0)) {
-                T base;
-                if (policy.specularModel == SpecularModel::blinnHalfway) {
-                    const Vec3<T> h = (localViewerOn || positional) ? halfVector(vp, vpe) : pl.halfInfinite;
-                    base = clampedDot(n, h);
-                } else {
-                    base = clampedDot(reflectionVector(n, vp), vpe);
-                }
-                spec = lightingPow(base, m.shininess, policy);
-            }
-            const Vec3<T> specular = spec * m.scm * pl.specular;
-            if constexpr (attenuationOn || spotOn) specularSum += scale * specular;
-            else specularSum += specular;
-        }
-    }
-    const LitColor<T> out = litColor(sum, specularSum, m.alpha, model.colorControl);
+    const LitColor<T> out = sumOverLights<T, Mask>(pre.lights, m, vertexEye, n, *pre.model, *pre.policy);
     // Without specular the secondary colour is +0 in every channel, which clamping keeps.
-    if constexpr (!specularOn) return {clampColor(out.primary), out.secondary};
+    if constexpr ((Mask & kernel::kSpecular) == 0) return {clampColor(out.primary), out.secondary};
     else return {clampColor(out.primary), clampColor(out.secondary)};
 }
 

@@ -9,7 +9,7 @@
 // triangles are not consistently wound.
 #pragma once
 
-#include "glint/reference/lighting.h"  // Vec3, safeNormalize
+#include "glint/reference/vecmath.h"
 
 #include <glm/glm.hpp>
 

@@ -133,6 +133,4 @@ struct SceneDesc {
     std::vector<std::string> effects;    // what the author says the scene tests (checked)
 };
 
-inline constexpr int kMaxLights = 8;
-
 }  // namespace glint

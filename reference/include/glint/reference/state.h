@@ -90,6 +90,9 @@ struct Material {
     Exponent shininess{};
 };
 
+// GL_MAX_LIGHTS: GL 2.1 requires at least 8; the reference and the scene format have exactly 8.
+inline constexpr int kMaxLights = 8;
+
 enum class ColorControl { single, separateSpecular };
 
 struct LightModel {

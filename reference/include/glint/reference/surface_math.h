@@ -16,7 +16,7 @@
 // coordinate planes.
 #pragma once
 
-#include "glint/reference/lighting.h"  // Vec3
+#include "glint/reference/vecmath.h"
 
 #include <glm/glm.hpp>
 
