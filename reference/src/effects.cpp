@@ -1,6 +1,8 @@
 // deriveEffects(): which terms of the lighting equation can be non-zero in a scene.
 #include "glint/reference/effects.h"
 
+#include "glint/reference/geometry.h"
+
 #include <algorithm>
 
 namespace glint {
@@ -22,13 +24,13 @@ bool productNonZero(const Color& u, const Color& v) {
 
 // The material properties a face may take once colour material has replaced the tracked ones by
 // the current colour, which can be any colour: a tracked property counts as non-zero.
-struct FaceMaterial {
+struct LitFace {
     Material m;
     bool emission = false, ambient = false, diffuse = false, specular = false;  // tracked
 };
 
-FaceMaterial faceMaterial(const Material& m, const ColorMaterial& cm, Face face) {
-    FaceMaterial f{m};
+LitFace litFace(const Material& m, const ColorMaterial& cm, Face face) {
+    LitFace f{m};
     if (!cm.enabled || !(cm.face == face || cm.face == Face::frontAndBack)) return f;
     switch (cm.mode) {
         case ColorMaterialMode::emission: f.emission = true; break;
@@ -75,32 +77,36 @@ EffectSet deriveEffects(const SceneDesc& s) {
     // Every face material some vertex may be lit with: each object's (or the scene's) front, and
     // its back when two-sided lighting can select it.
     const bool twoSide = s.lightModel.twoSide;
-    std::vector<FaceMaterial> faces;
-    auto addObject = [&](const std::optional<Material>& front, const std::optional<Material>& back) {
-        // As geometry.cpp resolves them: [material.back] overrides, else the object's front.
-        const Material f = front.value_or(s.frontMaterial);
-        faces.push_back(faceMaterial(f, s.colorMaterial, Face::front));
-        if (twoSide) {
-            const Material b = back ? *back : (front ? *front : s.backMaterial);
-            faces.push_back(faceMaterial(b, s.colorMaterial, Face::back));
-        }
+    std::vector<LitFace> faces;
+    auto addObject = [&](const ObjectDesc& o) {
+        const FaceMaterials m = faceMaterials(s, o);
+        faces.push_back(litFace(m.front, s.colorMaterial, Face::front));
+        if (twoSide) faces.push_back(litFace(m.back, s.colorMaterial, Face::back));
     };
-    for (const ObjectDesc& o : s.objects) addObject(o.frontMaterial, o.backMaterial);
-    if (s.objects.empty()) addObject(std::nullopt, std::nullopt);
+    for (const ObjectDesc& o : s.objects) addObject(o);
+    if (s.objects.empty()) addObject(ObjectDesc{});
 
     bool ambient = false, diffuse = false, specular = false;
-    for (const FaceMaterial& f : faces)
+    for (const LitFace& f : faces)
         ambient = ambient || f.emission || nonZeroRgb(f.m.emission) || term(f.ambient, f.m.ambient, s.lightModel.ambient);
     for (std::size_t i = 0; i < s.lights.size(); ++i) {
         const Light& l = s.lights[i].light;
         bool a = false, d = false, sp = false;
-        for (const FaceMaterial& f : faces) {
+        double shininess = 0;
+        for (const LitFace& f : faces) {
             a = a || term(f.ambient, f.m.ambient, l.ambient);
             d = d || term(f.diffuse, f.m.diffuse, l.diffuse);
-            sp = sp || term(f.specular, f.m.specular, l.specular);
+            if (term(f.specular, f.m.specular, l.specular)) {
+                sp = true;
+                shininess = std::max(shininess, f.m.shininess.value());
+            }
         }
         if (!(a || d || sp)) continue;  // every term of this light is an exact zero
         e.activeLights.push_back(int(i));
+        if (sp) {
+            e.specularLights.push_back(int(i));
+            e.shininess = std::max(e.shininess, shininess);
+        }
         ambient = ambient || a;
         diffuse = diffuse || d;
         specular = specular || sp;

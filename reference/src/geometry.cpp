@@ -301,6 +301,12 @@ Light lightToEye(const LightDesc& desc, const glm::dmat4& view) {
     return light;
 }
 
+FaceMaterials faceMaterials(const SceneDesc& scene, const ObjectDesc& object) {
+    return {object.frontMaterial.value_or(scene.frontMaterial),
+            object.backMaterial ? *object.backMaterial
+                                : (object.frontMaterial ? *object.frontMaterial : scene.backMaterial)};
+}
+
 ExpandedScene expandScene(const SceneDesc& scene) {
     if (scene.width <= 0 || scene.height <= 0) throw std::invalid_argument("scene: size must be positive");
     if (scene.lights.size() > std::size_t(kMaxLights))
@@ -314,11 +320,9 @@ ExpandedScene expandScene(const SceneDesc& scene) {
         DrawBatch batch;
         batch.objectTransform = obj.transform;
         batch.modelview = out.view * transformMatrix(obj.transform);
-        // An object's [material] sets both faces, like glMaterial(GL_FRONT_AND_BACK); its
-        // [material.back] then overrides the back.
-        batch.front = obj.frontMaterial.value_or(scene.frontMaterial);
-        batch.back = obj.backMaterial ? *obj.backMaterial
-                                      : (obj.frontMaterial ? *obj.frontMaterial : scene.backMaterial);
+        const FaceMaterials materials = faceMaterials(scene, obj);
+        batch.front = materials.front;
+        batch.back = materials.back;
         batch.draw = obj.draw;
         batch.perVertexColor = !obj.colors.empty();
         if (obj.surface) {

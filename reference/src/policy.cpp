@@ -18,6 +18,8 @@ std::optional<Policy> Policy::profile(std::string_view name) {
     p.polygonMode = PolygonMode::fanFromV0;
     p.subpixelBits = 8;
     p.quadsFollowProvokingVertex = false;
+    // llvmpipe's pow; softpipe is budgeted the same (GL-FACTS.md measured llvmpipe's error).
+    p.powEvaluation = PowEvaluation::exp2Log2;
     // Fill conventions and subpixel bits as measured by detectFillConvention() and
     // GL_SUBPIXEL_BITS on Mesa 22.3.6 (suite/tests/osmesa_backend_test.cpp asserts them).
     if (name == "mesa-llvmpipe") {
@@ -57,6 +59,7 @@ Policy Policy::conformant(const Policy& implementation) {
     p.fillConvention = implementation.fillConvention;
     p.subpixelBits = implementation.subpixelBits;
     p.interpolationRoundingScale = implementation.interpolationRoundingScale;
+    p.powEvaluation = implementation.powEvaluation;
     return p;
 }
 

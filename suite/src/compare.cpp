@@ -214,22 +214,30 @@ std::string describe(const CompareResult& r) {
 // relative to a double-precision evaluation:
 //  - lighting rounding: single-precision evaluation carries ~1e-6 relative error per term of the
 //    equation (a few ulps from each product, normalization and rsqrt approximation); the terms are
-//    e_cm and a_cm·a_cs, then per light ambient, diffuse and specular, plus the attenuation and spot
-//    factors where they are not 1. Every term is ≤ 1 after clamping, so 1e-6 × terms is absolute.
-//  - pow near the highlight (mesa-* policies): llvmpipe evaluates x^s as exp2(s·log2 x) from
-//    polynomial approximations (lp_bld_arit.c), whose absolute error in the exponent is multiplied
-//    by s. GL-FACTS observed 3e-7 at s = 1 and 1.3e-5 at s = 128 over 65 536 random points, ≈ 1e-7·s;
-//    that is a sampled maximum, not a bound, so the budget doubles it: 2e-7·s per light, for the
-//    shininess (when specular is lit) and for the spot exponent (spot lights). The spec policy uses
-//    C pow (≤ 1 ulp), which the lighting term already covers.
+//    e_cm and a_cm·a_cs, then per contributing light (EffectSet::activeLights) ambient, diffuse and
+//    specular, plus the attenuation and spot factors where they are not 1. Every term is ≤ 1 after
+//    clamping, so 1e-6 × terms is absolute.
+//  - pow near the highlight (Policy::powEvaluation = exp2Log2, the Mesa profiles): llvmpipe
+//    evaluates x^s as exp2(s·log2 x) from polynomial approximations (lp_bld_arit.c), whose
+//    absolute error in the exponent is multiplied by s. GL-FACTS observed 3e-7 at s = 1 and
+//    1.3e-5 at s = 128 over 65 536 random points, ≈ 1e-7·s; that is a sampled maximum, not a
+//    bound, so the budget doubles it: 2e-7·s per light, for the shininess (each light whose
+//    specular term can be non-zero, EffectSet::specularLights, at the largest shininess it
+//    lights) and for the spot exponent (spot lights). The spec policy uses C pow (≤ 1 ulp),
+//    which the lighting term already covers.
 //  - interpolation rounding (smooth and Phong, not points): llvmpipe evaluates each attribute's
 //    plane a0 + x·∂a/∂x + y·∂a/∂y in float; with gradients up to one colour unit per pixel the
 //    terms reach max(width, height), each rounded once: 3 × max(w, h) × 2⁻²⁴. Phong interpolates
 //    the normal instead, and the specular term's slope in n·ĥ is up to s, so the term is scaled by
-//    (1 + s). An implementation whose interpolation is measured to be coarser carries a factor
+//    (1 + s), s the largest shininess a specular term is raised to (0 without specular). An
+//    implementation whose interpolation is measured to be coarser carries a factor
 //    (Policy::interpolationRoundingScale: softpipe 4).
 //  - float storage: the double → float conversions of the inputs, 2 ulp of 1 (2⁻²²).
 PixelTolerance deriveTolerance(const SceneDesc& scene, const Policy& policy) {
+    return deriveTolerance(scene, deriveEffects(scene), policy);
+}
+
+PixelTolerance deriveTolerance(const SceneDesc& scene, const EffectSet& effects, const Policy& policy) {
     if (scene.tolerance) {
         PixelTolerance t;
         t.abs = float(scene.tolerance->abs);
@@ -241,38 +249,27 @@ PixelTolerance deriveTolerance(const SceneDesc& scene, const Policy& policy) {
         return {1.0f / 255.0f, "rgba8 framebuffer: 1 LSB = 1/255 (GL and the reference may round to adjacent levels)",
                 FramebufferFormat::rgba8};
 
-    // The largest shininess any face may be lit with, and whether any specular term is non-zero.
-    double shininess = std::max(scene.frontMaterial.shininess.value(), scene.backMaterial.shininess.value());
-    const auto hasSpecular = [](const Material& m) {
-        return m.specular.r != 0 || m.specular.g != 0 || m.specular.b != 0;
-    };
-    bool materialSpecular = hasSpecular(scene.frontMaterial) || hasSpecular(scene.backMaterial) ||
-                            (scene.colorMaterial.enabled && scene.colorMaterial.mode == ColorMaterialMode::specular);
+    // The largest shininess a lit specular term is raised to.
+    const double shininess = effects.shininess;
     bool anyRasterized = false;
-    for (const ObjectDesc& o : scene.objects) {
-        for (const auto& m : {o.frontMaterial, o.backMaterial})
-            if (m) {
-                shininess = std::max(shininess, m->shininess.value());
-                materialSpecular = materialSpecular || hasSpecular(*m);
-            }
+    for (const ObjectDesc& o : scene.objects)
         anyRasterized = anyRasterized || (o.draw != DrawMode::points && o.primitive != Primitive::points);
-    }
 
     int terms = 0;
     double powTerm = 0;
     double maxSpotExponent = 0;
-    const bool approximatePow = policy.name.rfind("mesa-", 0) == 0;
-    if (scene.lighting) {
+    const bool approximatePow = policy.powEvaluation == PowEvaluation::exp2Log2;
+    if (effects.has(Effect::lighting)) {
         terms = 2;
-        for (const LightDesc& d : scene.lights) {
-            const Light& l = d.light;
+        for (int i : effects.activeLights) {
+            const Light& l = scene.lights[std::size_t(i)].light;
             terms += 3;
             const bool spot = !l.spotCutoff.isOmni();
-            if (l.positionEye.w != 0 && !l.attenuation.isDefault()) ++terms;
+            if (l.isPositional() && !l.attenuation.isDefault()) ++terms;
             if (spot) ++terms;
             if (!approximatePow) continue;
-            const bool lightSpecular = l.specular.r != 0 || l.specular.g != 0 || l.specular.b != 0;
-            if (lightSpecular && materialSpecular) powTerm += 2e-7 * shininess;
+            if (std::find(effects.specularLights.begin(), effects.specularLights.end(), i) != effects.specularLights.end())
+                powTerm += 2e-7 * shininess;
             if (spot) {
                 powTerm += 2e-7 * l.spotExponent.value();
                 maxSpotExponent = std::max(maxSpotExponent, l.spotExponent.value());
@@ -281,10 +278,11 @@ PixelTolerance deriveTolerance(const SceneDesc& scene, const Policy& policy) {
     }
     const double lightingTerm = 1e-6 * terms;
     double interpolationTerm = 0;
-    if (anyRasterized && scene.shadeModel != ShadeModel::flat) {
+    const bool phong = effects.has(Effect::phongShading);
+    if (anyRasterized && !effects.has(Effect::flatShading)) {
         interpolationTerm = 3.0 * policy.interpolationRoundingScale * std::max(scene.width, scene.height) *
                             std::ldexp(1.0, -24);
-        if (scene.shadeModel == ShadeModel::phong && scene.lighting) interpolationTerm *= 1.0 + shininess;
+        if (phong) interpolationTerm *= 1.0 + shininess;
     }
     const double storageTerm = std::ldexp(1.0, -22);
     const double tau = lightingTerm + powTerm + interpolationTerm + storageTerm;
@@ -300,7 +298,7 @@ PixelTolerance deriveTolerance(const SceneDesc& scene, const Policy& policy) {
                                   ? fmt::format(" × {:g} ({})", policy.interpolationRoundingScale, policy.name)
                                   : std::string(),
                               std::max(scene.width, scene.height),
-                              scene.shadeModel == ShadeModel::phong && scene.lighting ? " × (1 + shininess)" : "",
+                              phong ? " × (1 + shininess)" : "",
                               interpolationTerm);
     reason += fmt::format(" + float storage 2^-22 ({:.3g})", storageTerm);
     return {float(tau), reason, FramebufferFormat::float32};

@@ -48,6 +48,15 @@ struct ExpandedScene {
 // What glLightfv stores: position and spot direction transformed by the modelview in force.
 [[nodiscard]] Light lightToEye(const LightDesc& desc, const glm::dmat4& view);
 
+// The materials an object's faces are lit with, before colour material: an object's [material]
+// sets both faces, like glMaterial(GL_FRONT_AND_BACK), and its [material.back] then overrides
+// the back; an object with neither has the scene's [material] and [material.back]. The one
+// resolution: expansion, the effect set (effects.h) and the tolerance all take it from here.
+struct FaceMaterials {
+    Material front, back;
+};
+[[nodiscard]] FaceMaterials faceMaterials(const SceneDesc& scene, const ObjectDesc& object);
+
 // Throws std::invalid_argument for a combination the scene loader should have rejected.
 [[nodiscard]] ExpandedScene expandScene(const SceneDesc& scene);
 

@@ -47,6 +47,13 @@ enum class Interpolation {
 
 enum class ProvokingVertex { last, first };
 
+// How the implementation evaluates the lighting powers x^s (shininess and spot exponent). The
+// reference always takes C pow; the tolerance model (suite/compare.cpp) budgets the difference.
+enum class PowEvaluation {
+    libm,      // C pow, within an ulp: covered by the lighting rounding term
+    exp2Log2,  // exp2(s·log2 x) from polynomial approximations, as llvmpipe builds it (lp_bld_arit.c)
+};
+
 // Which edges own the pixel centres that lie exactly on them, in window coordinates (y up).
 enum class FillConvention {
     topLeft,     // D3D/most GL implementations in a y-down frame
@@ -74,6 +81,7 @@ struct Policy {
     // How much more attribute-interpolation rounding the implementation shows than llvmpipe's
     // float plane evaluation; used by the tolerance model only (suite/compare.cpp).
     double interpolationRoundingScale = 1.0;
+    PowEvaluation powEvaluation = PowEvaluation::libm;  // the tolerance model only, like the scale above
     // GL_QUADS_FOLLOW_PROVOKING_VERTEX_CONVENTION (ARB_provoking_vertex): false makes quads and
     // quad strips use their last vertex under both conventions (Mesa's gallium drivers report
     // false: "GL quads don't follow provoking vertex convention", draw/draw_pipe_vbuf.c).
@@ -86,7 +94,8 @@ struct Policy {
     // The spec's answer wherever the spec has one (lighting: spot boundary and clamping, spot on
     // directional lights, 0^0, the specular model) combined with `implementation`'s choices where
     // the spec leaves them open (quad split, polygon decomposition, colour interpolation, provoking
-    // vertex, fill convention, subpixel bits). A conformance run compares against this; a
+    // vertex, fill convention, subpixel bits) and its arithmetic, which the tolerance budgets
+    // (interpolation rounding, pow evaluation). A conformance run compares against this; a
     // deviation from it is recorded as an expectation and checked under the full profile.
     [[nodiscard]] static Policy conformant(const Policy& implementation);
 };

@@ -12,6 +12,7 @@
 // sizes are a verdict of their own, not a failure count.
 #pragma once
 
+#include "glint/reference/effects.h"
 #include "glint/reference/policy.h"
 #include "glint/reference/render.h"
 #include "glint/reference/scene.h"
@@ -78,8 +79,10 @@ struct CompareResult {
 // One line: verdict, counts, worst pixel with both values and the allowed interval, tolerance.
 [[nodiscard]] std::string describe(const CompareResult& result);
 
-// τ for a scene, from an error budget of the features it uses (see compare.cpp for the
-// derivation), or the scene's own override with its reason.
+// τ for a scene, from an error budget of the effects it uses (`effects`: deriveEffects(scene);
+// see compare.cpp for the derivation), or the scene's own override with its reason.
+[[nodiscard]] PixelTolerance deriveTolerance(const SceneDesc& scene, const EffectSet& effects, const Policy& policy);
+// The same, deriving the effect set.
 [[nodiscard]] PixelTolerance deriveTolerance(const SceneDesc& scene, const Policy& policy);
 
 }  // namespace glint::suite
