@@ -108,6 +108,27 @@ TEST_CASE("reference.effects.each_flag_from_its_state", "[unit]") {
         s.lights[1].light.diffuse = Color(0.2, 0.2, 0.2, 1);
         CHECK(deriveEffects(s).has(Effect::multipleLights));
     }
+    SECTION("specular lights and the largest shininess a specular term is raised to") {
+        constexpr double kLit = 20, kUnlit = 90;  // an object without specular colour has kUnlit
+        s.lights[0].light.specular = Color(1, 1, 1, 1);
+        s.frontMaterial.specular = Color(0.5, 0.5, 0.5, 1);
+        s.frontMaterial.shininess = Exponent(kLit);
+        LightDesc diffuseLight;
+        diffuseLight.light = Light::defaults(1);
+        diffuseLight.light.diffuse = Color(0.3, 0.3, 0.3, 1);
+        s.lights.push_back(diffuseLight);  // specular (0, 0, 0): contributes, but no highlight
+        ObjectDesc dull = s.objects[0];
+        dull.frontMaterial = Material{};
+        dull.frontMaterial->shininess = Exponent(kUnlit);
+        s.objects.push_back(dull);
+        const EffectSet e = deriveEffects(s);
+        CHECK(e.activeLights == std::vector<int>{0, 1});
+        CHECK(e.specularLights == std::vector<int>{0});
+        CHECK(e.shininess == kLit);
+        s.frontMaterial.specular = Color(0, 0, 0, 1);
+        CHECK(deriveEffects(s).specularLights.empty());
+        CHECK(deriveEffects(s).shininess == 0);
+    }
     SECTION("the back material counts only with two-sided lighting") {
         s.backMaterial.emission = Color(0.5, 0, 0, 1);
         CHECK_FALSE(deriveEffects(s).has(Effect::ambient));

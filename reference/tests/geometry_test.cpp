@@ -121,3 +121,48 @@ TEST_CASE("reference.geometry.smooth_normals_weld_and_weight_by_area", "[unit]")
     requireNear(glm::dvec4(b.vertices[3].normal, 0), glm::dvec4(expected, 0));  // welded
     requireNear(glm::dvec4(b.vertices[2].normal, 0), {0, 0, 1, 0});            // only in one face
 }
+
+// [material] on an object sets both faces (glMaterial(GL_FRONT_AND_BACK)); [material.back]
+// overrides the back; an object with neither takes the scene's two. Distinct shininess values
+// name each source, so a wrong pick shows which rule failed.
+TEST_CASE("reference.geometry.face_materials_resolve_object_then_scene", "[unit]") {
+    constexpr double kSceneFront = 1, kSceneBack = 2, kObjectFront = 3, kObjectBack = 4;
+    SceneDesc scene;
+    scene.frontMaterial.shininess = Exponent(kSceneFront);
+    scene.backMaterial.shininess = Exponent(kSceneBack);
+    Material objectFront, objectBack;
+    objectFront.shininess = Exponent(kObjectFront);
+    objectBack.shininess = Exponent(kObjectBack);
+
+    ObjectDesc none;
+    FaceMaterials m = faceMaterials(scene, none);
+    CHECK(m.front.shininess.value() == kSceneFront);
+    CHECK(m.back.shininess.value() == kSceneBack);
+
+    ObjectDesc frontOnly;
+    frontOnly.frontMaterial = objectFront;
+    m = faceMaterials(scene, frontOnly);
+    CHECK(m.front.shininess.value() == kObjectFront);
+    CHECK(m.back.shininess.value() == kObjectFront);
+
+    ObjectDesc both = frontOnly;
+    both.backMaterial = objectBack;
+    m = faceMaterials(scene, both);
+    CHECK(m.front.shininess.value() == kObjectFront);
+    CHECK(m.back.shininess.value() == kObjectBack);
+
+    ObjectDesc backOnly;
+    backOnly.backMaterial = objectBack;
+    m = faceMaterials(scene, backOnly);
+    CHECK(m.front.shininess.value() == kSceneFront);
+    CHECK(m.back.shininess.value() == kObjectBack);
+
+    // expandScene() draws with the same pair.
+    scene.objects = {both};
+    scene.objects[0].surface = SurfaceDesc{};
+    scene.objects[0].normalSource = NormalSource::parametric;
+    const ExpandedScene ex = expandScene(scene);
+    REQUIRE(ex.batches.size() == 1);
+    CHECK(ex.batches[0].front.shininess.value() == kObjectFront);
+    CHECK(ex.batches[0].back.shininess.value() == kObjectBack);
+}

@@ -315,3 +315,72 @@ TEST_CASE("suite.compare.tolerance_budget_follows_the_features", "[unit]") {
     CHECK(over.abs == 3e-3f);
     CHECK_THAT(over.reason, Catch::Contains("grazing light"));
 }
+
+// The exp2/log2 pow budget is the Policy's powEvaluation, whatever the policy is called.
+TEST_CASE("suite.compare.pow_budget_follows_policy_pow_evaluation_not_its_name", "[unit]") {
+    SceneDesc scene;
+    scene.lights.push_back({Light::defaults(0), LightSpace::eye});
+    scene.frontMaterial.specular = Color(1, 1, 1, 1);
+    scene.frontMaterial.shininess = Exponent(64);
+    scene.objects.emplace_back();
+
+    Policy exactPow = *Policy::profile("mesa-llvmpipe");
+    exactPow.powEvaluation = PowEvaluation::libm;
+    Policy approximatePow = *Policy::profile("spec");
+    approximatePow.name = "approximate";
+    approximatePow.powEvaluation = PowEvaluation::exp2Log2;
+    const PixelTolerance without = deriveTolerance(scene, exactPow);
+    const PixelTolerance with = deriveTolerance(scene, approximatePow);
+    INFO(without.reason);
+    INFO(with.reason);
+    CHECK_THAT(without.reason, !Catch::Contains("pow"));
+    CHECK_THAT(with.reason, Catch::Contains("exp2/log2 pow"));
+    // 2e-7 × shininess 64 for the one specular light.
+    CHECK(double(with.abs) - double(without.abs) == Approx(2e-7 * 64).epsilon(1e-3));
+    // The Mesa profiles and the conformant policies built from them carry it.
+    CHECK(Policy::profile("mesa-softpipe")->powEvaluation == PowEvaluation::exp2Log2);
+    CHECK(Policy::conformant(*Policy::profile("mesa-llvmpipe")).powEvaluation == PowEvaluation::exp2Log2);
+    CHECK(Policy::profile("spec")->powEvaluation == PowEvaluation::libm);
+}
+
+// τ budgets the terms that can be non-zero (deriveEffects): a light whose colours are all zero
+// adds no rounding, and a shininess no specular term is raised to adds no pow or Phong slope.
+TEST_CASE("suite.compare.tolerance_counts_only_terms_that_can_be_non_zero", "[unit]") {
+    const Policy llvmpipe = *Policy::profile("mesa-llvmpipe");
+    SceneDesc scene;
+    scene.shadeModel = ShadeModel::phong;
+    scene.lights.push_back({Light::defaults(0), LightSpace::eye});
+    scene.frontMaterial.specular = Color(1, 1, 1, 1);
+    scene.frontMaterial.shininess = Exponent(16);
+    scene.objects.emplace_back();
+    const PixelTolerance base = deriveTolerance(scene, llvmpipe);
+    INFO(base.reason);
+
+    SECTION("a dark light") {
+        LightDesc dark{Light::defaults(1), LightSpace::eye};
+        dark.light.ambient = dark.light.diffuse = dark.light.specular = Color(0, 0, 0, 1);
+        scene.lights.push_back(dark);
+        const PixelTolerance t = deriveTolerance(scene, llvmpipe);
+        INFO(t.reason);
+        CHECK(t.abs == base.abs);
+    }
+    SECTION("the unused back material's shininess (no two-sided lighting)") {
+        scene.backMaterial.specular = Color(1, 1, 1, 1);
+        scene.backMaterial.shininess = Exponent(128);
+        const PixelTolerance t = deriveTolerance(scene, llvmpipe);
+        INFO(t.reason);
+        CHECK(t.abs == base.abs);
+        scene.lightModel.twoSide = true;  // now the back face is lit at shininess 128
+        CHECK(deriveTolerance(scene, llvmpipe).abs > base.abs);
+    }
+    SECTION("a shininess without a specular term") {
+        scene.frontMaterial.specular = Color(0, 0, 0, 1);
+        const PixelTolerance s16 = deriveTolerance(scene, llvmpipe);
+        scene.frontMaterial.shininess = Exponent(128);
+        const PixelTolerance s128 = deriveTolerance(scene, llvmpipe);
+        INFO(s16.reason);
+        INFO(s128.reason);
+        CHECK(s128.abs == s16.abs);
+        CHECK(s16.abs < base.abs);
+    }
+}
