@@ -180,8 +180,11 @@ struct BatchAssembly {
         prim.a = {v.a, v.a, v.a};
         prim.zErr = v.zErr;
         prim.flatColor = shadedVertex.flatFront;  // points always take the front colour
-        prim.yMin = int(std::floor(prim.window[0].y)) - 1;
-        prim.yMax = int(std::floor(prim.window[0].y)) + 1;
+        // Its rows: ⌊y⌋ ± 1, clamped before the int conversion (a point off-screen may lie 1e300
+        // pixels away); one clamped to −2 or height + 1 touches no row.
+        const int row = raster::floorBound(prim.window[0].y, -2, pipeline.scene.height + 1);
+        prim.yMin = row - 1;
+        prim.yMax = row + 1;
     }
 
     // Primitives [begin, end) into `out`, in order. `poly`, `scratch` and `clipped` are working space.

@@ -124,6 +124,12 @@ enum class Traversal { spans, boundingBox };
 template <class Emit>
 void triangle(const std::array<WindowVertex, 3>& v, const Grid& grid, const Window& window,
               const std::array<bool, 3>& internal, Emit&& emit, Traversal traversal = Traversal::spans) {
+    // The renderer's guard band keeps finite window coordinates within 2^21, where the int64
+    // snapping and edge functions below cannot overflow; a vertex whose clip coordinates overflowed
+    // double (a projection scaling by 1e300) comes out of the clipper as ±∞ or NaN, and converting
+    // that to int64 is undefined: such a triangle draws nothing.
+    for (const WindowVertex& w : v)
+        if (!std::isfinite(w.x) || !std::isfinite(w.y)) return;
     const int b = grid.subpixelBits;
     const double scale = std::ldexp(1.0, b);  // 2^b
     std::array<std::int64_t, 3> X{}, Y{};
@@ -274,14 +280,19 @@ void triangle(const std::array<WindowVertex, 3>& v, const Grid& grid, const Wind
     }
 }
 
-// A point of size 1: GL covers the pixel whose centre lies in the unit square around the vertex,
-// i.e. pixel (⌊x⌋, ⌊y⌋). Where x or y is within `err` of an integer the neighbour may be it instead.
+// triangle() without shared edges.
 template <class Emit>
 void triangle(const std::array<WindowVertex, 3>& v, const Grid& grid, const Window& window, Emit&& emit) {
     triangle(v, grid, window, std::array<bool, 3>{false, false, false}, std::forward<Emit>(emit));
 }
 
+// A point of size 1: GL covers the pixel whose centre lies in the unit square around the vertex,
+// i.e. pixel (⌊x⌋, ⌊y⌋). Where x or y is within `err` of an integer the neighbour may be it instead.
 template <class Emit> void point(const WindowVertex& v, const Window& window, Emit&& emit) {
+    // The pixels below lie within one of (⌊x⌋, ⌊y⌋): a point farther than two pixels outside the
+    // window touches none of it. Tested first, so that the int conversions stay in range (a point
+    // far off-screen can be 1e300 pixels away); a NaN position draws nothing either.
+    if (!(v.x >= -2.0 && v.x < window.width + 2.0 && v.y >= window.yBegin - 2.0 && v.y < window.yEnd + 2.0)) return;
     const int rx = int(std::floor(v.x)), ry = int(std::floor(v.y));
     auto nearBoundary = [&](double c) {
         const double d = std::abs(c - std::round(c));
