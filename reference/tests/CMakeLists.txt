@@ -6,6 +6,8 @@ target_link_libraries(glint_test_main PUBLIC Catch2::Catch2)
 file(GLOB glint_reference_tests_sources CONFIGURE_DEPENDS *_test.cpp)
 add_executable(glint_reference_tests ${glint_reference_tests_sources})
 target_link_libraries(glint_reference_tests PRIVATE glint_reference glint_test_main glint_warnings)
+# The renderer's internals (src/pipeline, src/runtime) are tested where no image can show them.
+target_include_directories(glint_reference_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../src)
 catch_discover_tests(glint_reference_tests PROPERTIES LABELS unit)
 
 # The stability catalogue (issue 7): one test case per hard input, each printing its measured error

@@ -306,7 +306,10 @@ void assembleBatch(Pipeline& pipeline, const DrawBatch& batch, int batchIndex, c
     const bool wholePolygons = std::any_of(primitives.begin(), primitives.end(),
                                            [](const AssembledPrimitive& p) { return p.wholePolygon; });
     std::vector<RasterPrimitive>& out = pipeline.primitives;
-    out.reserve(out.size() + primitives.size());  // one triangle each unless clipped
+    // One triangle each unless clipped. Grown geometrically: reserving exactly what each batch
+    // adds made a scene of many one-triangle batches copy the whole list per batch (quadratic).
+    if (out.capacity() < out.size() + primitives.size())
+        out.reserve(std::max(out.size() + primitives.size(), 2 * out.capacity()));
     const std::size_t chunks =
         wholePolygons ? 1 : std::clamp<std::size_t>(primitives.size() / 1024, 1, std::size_t(pipeline.threads));
     if (chunks == 1) {

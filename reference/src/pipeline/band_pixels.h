@@ -74,13 +74,27 @@ public:
     [[nodiscard]] const Candidate& candidate(const PixelState& px, std::size_t i) const {
         return i == 0 ? px.first : extras_[std::size_t(px.extra)].more[i - 1];
     }
+    // Candidates of one colour are one value: they merge into the first of them, at the nearest
+    // depth any of them may have, which eraseIf removes only when it would have removed them all.
+    // A pixel's list is then as long as its distinct colours, not its fragments (N coplanar copies
+    // of a triangle made it N long, each fragment scanning it: quadratic).
     void push(PixelState& px, const Candidate& c) {
         if (!px.hasFirst) {
             px.first = c;
             px.hasFirst = true;
             return;
         }
-        extra(px).more.push_back(c);
+        if (px.first.color == c.color) {
+            px.first.zNear = std::min(px.first.zNear, c.zNear);
+            return;
+        }
+        std::vector<Candidate>& more = extra(px).more;
+        for (Candidate& m : more) {
+            if (m.color != c.color) continue;
+            m.zNear = std::min(m.zNear, c.zNear);
+            return;
+        }
+        more.push_back(c);
     }
     template <class Pred> void eraseIf(PixelState& px, Pred pred) {
         const std::size_t total = candidateCount(px);
