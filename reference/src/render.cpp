@@ -162,7 +162,8 @@ void Renderer::render(const SceneDesc& scene, const ExpandedScene& expanded, con
     Pipeline p{.scene = scene, .policy = policy, .expanded = expanded, .primitives = memory.primitives};
     p.shading = shadingOf(scene);
     if (!options.generalPipeline && scene.lighting) specialize(p);
-    p.threads = options.threads > 0 ? options.threads : int(std::max(1u, std::thread::hardware_concurrency()));
+    p.threads = std::min(options.threads > 0 ? options.threads : int(std::max(1u, std::thread::hardware_concurrency())),
+                         kMaxRenderThreads);
     if (!state_->team || state_->team->size() != p.threads) {
         state_->team.reset();
         state_->team = std::make_unique<runtime::Team>(p.threads);

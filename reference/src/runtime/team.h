@@ -11,8 +11,12 @@
 #include <cstddef>
 #include <cstdint>
 #include <exception>
+#include <functional>
+#include <stdexcept>
+#include <string>
 #include <thread>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 namespace glint::runtime {
@@ -26,18 +30,28 @@ namespace glint::runtime {
 // shared a CPU with the caller: it held the CPU for whole time slices.)
 class Team {
 public:
-    explicit Team(int threads) : size_(std::max(threads, 1)) {
-        for (int t = 1; t < size_; ++t) workers_.emplace_back([this, t] { serve(std::size_t(t)); });
+    // How a worker is started: std::thread's constructor, or a stand-in that fails (tests).
+    using StartThread = std::thread (*)(std::function<void()>);
+    static std::thread startThread(std::function<void()> f) { return std::thread(std::move(f)); }
+
+    // Throws std::runtime_error when a worker cannot be started (the system's thread limit), after
+    // joining those that were: a std::thread destroyed while joinable would call std::terminate.
+    explicit Team(int threads, StartThread startWorker = &startThread) : size_(std::max(threads, 1)) {
+        workers_.reserve(std::size_t(size_ - 1));
+        for (int t = 1; t < size_; ++t) {
+            try {
+                workers_.push_back(startWorker([this, t] { serve(std::size_t(t)); }));
+            } catch (const std::exception& e) {
+                stopWorkers();
+                throw std::runtime_error("render: could not start thread " + std::to_string(t + 1) + " of " +
+                                         std::to_string(size_) + ": " + e.what());
+            }
+        }
     }
     Team(const Team&) = delete;
     Team& operator=(const Team&) = delete;
     [[nodiscard]] int size() const { return size_; }
-    ~Team() {
-        stop_.store(true, std::memory_order_relaxed);
-        phase_.fetch_add(1, std::memory_order_release);
-        phase_.notify_all();
-        for (std::thread& w : workers_) w.join();
-    }
+    ~Team() { stopWorkers(); }
 
     // Runs body(chunk, begin, end) over [0, n) split into contiguous chunks of at least minChunk,
     // at most maxChunks and size() of them, one thread each; chunk 0 runs on the calling thread.
@@ -82,6 +96,14 @@ public:
     }
 
 private:
+    void stopWorkers() {
+        stop_.store(true, std::memory_order_relaxed);
+        phase_.fetch_add(1, std::memory_order_release);
+        phase_.notify_all();
+        for (std::thread& w : workers_) w.join();
+        workers_.clear();
+    }
+
     struct Job {
         std::size_t n = 0, chunks = 0;
         void (*call)(void*, std::size_t, std::size_t, std::size_t) = nullptr;

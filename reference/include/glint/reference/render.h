@@ -33,8 +33,13 @@ struct RefImage {
     std::vector<glm::vec4> candidates;
 };
 
+inline constexpr int kMaxRenderThreads = 64;
+
 struct RenderOptions {
-    int threads = 0;  // 0: hardware concurrency. The result is identical for every count.
+    // 0: hardware concurrency. The result is identical for every count. At most kMaxRenderThreads
+    // (64) are used: a 1024-row frame has 64 bands of 16 rows, one thread each, and thousands of
+    // threads would only run into the system's thread limit.
+    int threads = 0;
     // Run the general pipeline instead of the one specialized to the scene's effects (effects.h);
     // both give bit-identical images, this exists to show it and to time the difference.
     bool generalPipeline = false;
