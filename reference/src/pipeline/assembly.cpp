@@ -180,8 +180,11 @@ struct BatchAssembly {
         prim.a = {v.a, v.a, v.a};
         prim.zErr = v.zErr;
         prim.flatColor = shadedVertex.flatFront;  // points always take the front colour
-        prim.yMin = int(std::floor(prim.window[0].y)) - 1;
-        prim.yMax = int(std::floor(prim.window[0].y)) + 1;
+        // Its rows: ⌊y⌋ ± 1, clamped before the int conversion (a point off-screen may lie 1e300
+        // pixels away); one clamped to −2 or height + 1 touches no row.
+        const int row = raster::floorBound(prim.window[0].y, -2, pipeline.scene.height + 1);
+        prim.yMin = row - 1;
+        prim.yMax = row + 1;
     }
 
     // Primitives [begin, end) into `out`, in order. `poly`, `scratch` and `clipped` are working space.
@@ -303,7 +306,10 @@ void assembleBatch(Pipeline& pipeline, const DrawBatch& batch, int batchIndex, c
     const bool wholePolygons = std::any_of(primitives.begin(), primitives.end(),
                                            [](const AssembledPrimitive& p) { return p.wholePolygon; });
     std::vector<RasterPrimitive>& out = pipeline.primitives;
-    out.reserve(out.size() + primitives.size());  // one triangle each unless clipped
+    // One triangle each unless clipped. Grown geometrically: reserving exactly what each batch
+    // adds made a scene of many one-triangle batches copy the whole list per batch (quadratic).
+    if (out.capacity() < out.size() + primitives.size())
+        out.reserve(std::max(out.size() + primitives.size(), 2 * out.capacity()));
     const std::size_t chunks =
         wholePolygons ? 1 : std::clamp<std::size_t>(primitives.size() / 1024, 1, std::size_t(pipeline.threads));
     if (chunks == 1) {
