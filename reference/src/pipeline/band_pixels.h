@@ -84,17 +84,7 @@ public:
             px.hasFirst = true;
             return;
         }
-        if (px.first.color == c.color) {
-            px.first.zNear = std::min(px.first.zNear, c.zNear);
-            return;
-        }
-        std::vector<Candidate>& more = extra(px).more;
-        for (Candidate& m : more) {
-            if (m.color != c.color) continue;
-            m.zNear = std::min(m.zNear, c.zNear);
-            return;
-        }
-        more.push_back(c);
+        pushAnother(px, c);
     }
     template <class Pred> void eraseIf(PixelState& px, Pred pred) {
         const std::size_t total = candidateCount(px);
@@ -112,6 +102,21 @@ public:
     }
 
 private:
+    // Out of line: most pixels get one candidate, and push() inlined whole made each fragment a call.
+    [[gnu::noinline]] void pushAnother(PixelState& px, const Candidate& c) {
+        if (px.first.color == c.color) {
+            px.first.zNear = std::min(px.first.zNear, c.zNear);
+            return;
+        }
+        std::vector<Candidate>& more = extra(px).more;
+        for (Candidate& m : more) {
+            if (m.color != c.color) continue;
+            m.zNear = std::min(m.zNear, c.zNear);
+            return;
+        }
+        more.push_back(c);
+    }
+
     std::vector<PixelState> pixels_;
     std::vector<PixelExtra> extras_;
 };
