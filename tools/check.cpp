@@ -42,7 +42,8 @@ namespace {
 struct CheckArgs {
     std::vector<std::string> paths{"scenes"};
     std::string backend = "osmesa", framebuffer, reportDir, jsonFile, goldenDir = suite::defaultGoldenDir().string();
-    std::string perturbScene;  // test hook, hidden: see PerturbedBackend
+    std::vector<std::string> expectationFiles;  // --expectations, beside the backend's own file
+    std::string perturbScene;                   // test hook, hidden: see PerturbedBackend
 };
 
 // Test hook for the report test (--perturb-gl KEY, hidden from --help): adds 2/255 to the red
@@ -70,6 +71,9 @@ std::string sceneLine(const std::string& path, const std::string& backend, const
     const char* fb = suite::framebufferName(scene.framebuffer);
     if (c.outcome == suite::Outcome::backendError)
         return fmt::format("{:<15} {} [{} {}]: {}", toString(c.outcome), path, backend, fb, c.error);
+    if (c.outcome == suite::Outcome::skip)
+        return fmt::format("{:<15} {} [{} {}]: {} [{}]", toString(c.outcome), path, backend, fb, c.expectation->reason,
+                           c.expectation->where);
     const suite::CompareResult& r = c.result;
     const std::size_t covered = r.pixels.interior + r.pixels.ambiguous;
     std::string line = fmt::format("{:<15} {} [{} {}] max {:.3g} (tau {:.3g})  interior {}  ambiguous {} ({:.2f}%)  ref {:.1f} ms  gl {:.1f} ms",
@@ -88,10 +92,16 @@ std::string sceneLine(const std::string& path, const std::string& backend, const
             r.worst->x, r.worst->y, suite::toString(r.worst->coverage), suite::formatColor(r.worst->ref),
             suite::formatColor(r.worst->gl), suite::formatColor(r.worst->allowedLow),
             suite::formatColor(r.worst->allowedHigh), r.failing.interior, r.failing.ambiguous, r.failing.background);
-    if (c.deviation)
-        line += fmt::format("\n    expectation ({}): {} [{}]", c.deviation->policy, c.deviation->reason, c.deviation->source);
+    if (!c.error.empty()) line += fmt::format("\n    backend error: {}", c.error);
+    const suite::Expectation* x = c.expectation;
+    if (x && x->kind == suite::ExpectationKind::deviation)
+        line += fmt::format("\n    expectation ({}): {} [{}]", x->policy, x->reason, x->source);
+    else if (x) line += fmt::format("\n    expectation ([[{}]] at {}): {}", toString(x->kind), x->where, x->reason);
     if (c.outcome == suite::Outcome::xpass)
-        line += "\n    the recorded deviation no longer reproduces: the scene matches the spec policy; remove the expectation";
+        line +=
+            x->kind == suite::ExpectationKind::deviation
+                ? "\n    the recorded deviation no longer reproduces: the scene matches the spec policy; remove the expectation"
+                : "\n    the known failure no longer reproduces: the scene passes; remove the expectation";
     line += fmt::format("\n    tolerance: {}", r.reason);
     return line;
 }
@@ -112,6 +122,7 @@ std::string invocation(const CheckArgs& a) {
     if (!a.framebuffer.empty()) s += " --framebuffer " + a.framebuffer;
     if (!a.reportDir.empty()) s += " --report " + suite::shellQuote(a.reportDir);
     if (!a.jsonFile.empty()) s += " --json " + suite::shellQuote(a.jsonFile);
+    for (const std::string& f : a.expectationFiles) s += " --expectations " + suite::shellQuote(f);
     if (!a.perturbScene.empty()) s += " --perturb-gl " + suite::shellQuote(a.perturbScene);
     return s;
 }
@@ -123,6 +134,21 @@ int runCheck(const CheckArgs& args) {
         fmt::print(stderr, "glint check: no scenes found in {}\n", fmt::join(args.paths, ", "));
         return kInputError;
     }
+    // The backend's own file, then each --expectations file (which must exist).
+    suite::Expectations expectations;
+    try {
+        expectations = suite::loadExpectations(suite::expectationsPath(args.backend));
+        for (const std::string& file : args.expectationFiles) {
+            if (!fs::is_regular_file(file)) {
+                fmt::print(stderr, "glint check: {}: expected an expectations file, got no such file\n", file);
+                return kInputError;
+            }
+            expectations.add(suite::loadExpectations(file));
+        }
+    } catch (const suite::ExpectationsError& e) {
+        fmt::print(stderr, "glint check: {}\n", e.what());
+        return kInputError;
+    }
     std::unique_ptr<suite::Backend> backend;
     try {
         backend = suite::makeBackend(args.backend);
@@ -131,7 +157,6 @@ int runCheck(const CheckArgs& args) {
         return kBackendUnavailable;
     }
     if (!args.perturbScene.empty()) backend = std::make_unique<PerturbedBackend>(std::move(backend), args.perturbScene);
-    const suite::Expectations expectations = suite::loadExpectations(suite::expectationsPath(args.backend));
     const Policy implementation = suite::implementationPolicy(args.backend);
     const bool reporting = !args.reportDir.empty() || !args.jsonFile.empty();
     suite::Report report;
@@ -191,6 +216,10 @@ void addCheckCommand(CLI::App& app, int& exitCode) {
     cmd->add_option("--report", args->reportDir, "write an HTML report of every scene to DIR/index.html");
     cmd->add_option("--json", args->jsonFile, "write the report's data as JSON to FILE (schema: suite/report/README.md)");
     cmd->add_option("--golden-dir", args->goldenDir, "goldens, to tell which side moved on a failure (default: the source tree's golden/)");
+    cmd->add_option("--expectations", args->expectationFiles,
+                    "add the entries of FILE (repeatable) to the backend's suite/expectations/<backend>.toml: "
+                    "[[deviation]], [[fail]] (XFAIL; XPASS-stale fails the run), [[flake]] (FLAKE), [[skip]] (SKIP)")
+        ->allow_extra_args(false);
     cmd->add_option("--perturb-gl", args->perturbScene, "test hook: tint one scene's GL image")->group("");
     cmd->callback([args, &exitCode] { exitCode = runCheck(*args); });
 }

@@ -113,6 +113,9 @@ std::string verdictClass(Outcome o) {
         case Outcome::xfailVerified: return "xfail";
         case Outcome::xpass: return "xpass";
         case Outcome::backendError: return "error";
+        case Outcome::xfail: return "xfail";
+        case Outcome::flake: return "flake";
+        case Outcome::skip: return "skip";
         case Outcome::fail: break;
     }
     return "fail";
@@ -123,7 +126,7 @@ body{font:14px/1.4 system-ui,sans-serif;margin:1.5em;color:#222;background:#fafa
 table{border-collapse:collapse}td,th{padding:2px 8px;border-bottom:1px solid #ddd;text-align:left}
 td.n{text-align:right;font-variant-numeric:tabular-nums}
 .v{font-weight:bold}.pass .v,.v.pass{color:#1a7f37}.fail .v,.v.fail{color:#c62828}
-.xfail .v,.v.xfail{color:#8a6d00}.xpass .v,.v.xpass{color:#b35c00}.error .v,.v.error{color:#6a1b9a}
+.xfail .v,.v.xfail,.flake .v,.v.flake{color:#8a6d00}.skip .v,.v.skip{color:#777}.xpass .v,.v.xpass{color:#b35c00}.error .v,.v.error{color:#6a1b9a}
 section{background:#fff;border:1px solid #ddd;border-radius:6px;padding:0.8em 1em;margin:1em 0}
 section.fail{border-color:#c62828}
 figure{display:inline-block;margin:0 12px 6px 0;vertical-align:top}
@@ -166,7 +169,9 @@ std::string section(const ReportEntry& e) {
         reportAnchor(e), verdictClass(e.outcome), verdictClass(e.outcome), html(e.sceneKey), html(e.backend),
         html(e.framebuffer), toString(e.outcome));
     if (!e.description.empty()) s += fmt::format("<p>{}</p>\n", html(e.description));
-    if (e.outcome == Outcome::backendError) {
+    if (e.outcome == Outcome::skip) {
+        s += "<p>not run: skipped by its expectation</p>\n";
+    } else if (!e.error.empty()) {
         s += fmt::format("<p>backend error: <code>{}</code></p>\n", html(e.error));
     } else {
         s += fmt::format("<p>max error {:.4g} (τ {:.4g}); pixels: interior {}, ambiguous {}, background {}; failing: interior {}, ambiguous {}, background {}</p>\n",
@@ -185,6 +190,9 @@ std::string section(const ReportEntry& e) {
         s += fmt::format("<p><b>which side moved:</b> {} — {}</p>\n", toString(e.golden.side), html(e.golden.detail));
     if (!e.deviationPolicy.empty())
         s += fmt::format("<p>expectation (policy {}): {} [{}]</p>\n", html(e.deviationPolicy), html(e.deviationReason), html(e.deviationSource));
+    else if (!e.expectationKind.empty())
+        s += fmt::format("<p>expectation ([[{}]] at {}): {}</p>\n", html(e.expectationKind), html(e.expectationWhere),
+                         html(e.deviationReason));
     s += "<div>";
     const ReportImages& im = e.images;
     if (!im.reference.empty()) s += figure(im.reference, "reference");
@@ -231,10 +239,12 @@ ReportEntry makeReportEntry(const SceneDesc& scene, const std::string& backend, 
     e.tolerance = c.tolerance;
     e.policy = c.policy.name;
     e.deviationResult = c.deviationResult;
-    if (c.deviation) {
-        e.deviationPolicy = c.deviation->policy;
-        e.deviationReason = c.deviation->reason;
-        e.deviationSource = c.deviation->source;
+    if (c.expectation) {
+        e.expectationKind = toString(c.expectation->kind);
+        e.expectationWhere = c.expectation->where;
+        e.deviationPolicy = c.expectation->policy;
+        e.deviationReason = c.expectation->reason;
+        e.deviationSource = c.expectation->source;
     }
     e.error = c.error;
     e.renderer = c.gl.renderer;
@@ -257,7 +267,7 @@ Image coverageMask(const RefImage& ref) {
 }
 
 void writeReportImages(const fs::path& dir, const SceneCheck& check, ReportEntry& entry) {
-    if (check.outcome == Outcome::backendError) return;
+    if (check.outcome == Outcome::skip || !check.error.empty()) return;  // nothing rendered on both sides
     const fs::path images = dir / "images";
     fs::create_directories(images);
     std::string stem = reportAnchor(entry);
@@ -303,13 +313,15 @@ std::string reportJson(const Report& report) {
         w.key("reason").value(e.tolerance.reason);
         w.endObject();
         w.key("result");
-        if (e.outcome == Outcome::backendError) w.null();
+        if (e.outcome == Outcome::skip || !e.error.empty()) w.null();
         else jsonResult(w, e.result);
         w.key("deviation");
-        if (e.deviationPolicy.empty()) {
+        if (e.expectationKind.empty()) {
             w.null();
         } else {
             w.beginObject();
+            w.key("kind").value(e.expectationKind);
+            w.key("where").value(e.expectationWhere);
             w.key("policy").value(e.deviationPolicy);
             w.key("reason").value(e.deviationReason);
             w.key("source").value(e.deviationSource);
@@ -359,10 +371,10 @@ std::string reportHtml(const Report& report) {
                      html(report.glStack), html(report.started), report.entries.size(), report.totalMs / 1000.0,
                      html(report.invocation));
     s += "<p>";
-    for (const char* v : {"pass", "fail", "xfail", "xpass", "error"})
+    for (const char* v : {"pass", "fail", "xfail", "flake", "xpass", "error", "skip"})
         if (counts.count(v)) s += fmt::format("<span class=\"v {}\">{} {}</span> &nbsp; ", v, counts[v], v);
     s += "</p>\n<p><label>show <select id=filter><option value=all>all</option>";
-    for (const char* v : {"pass", "fail", "xfail", "xpass", "error"})
+    for (const char* v : {"pass", "fail", "xfail", "flake", "xpass", "error", "skip"})
         s += fmt::format("<option value={0}>{0}</option>", v);
     s += "</select></label> &nbsp; <label><input type=checkbox id=flicker checked> flicker reference/GL</label></p>\n";
     s += "<table><thead><tr><th>scene</th><th>backend</th><th>framebuffer</th><th>verdict</th><th>max error</th><th>τ</th>"

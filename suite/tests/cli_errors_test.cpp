@@ -221,3 +221,40 @@ TEST_CASE("cli.diff.bad_images_are_distinct_errors_with_exit_2", "[unit]") {
     std::sort(sorted.begin(), sorted.end());
     CHECK(std::adjacent_find(sorted.begin(), sorted.end()) == sorted.end());
 }
+
+// --expectations FILE: a malformed file or an entry for a scene that does not exist stops the run
+// before anything is checked (exit 2, file:line:col on stderr); a good one adds its entries to
+// the backend's own, in any position on the command line.
+TEST_CASE("cli.check.expectations_file_errors_exit_2_and_entries_apply", "[unit]") {
+    const fs::path dir = scratchDir("expectations");
+    const std::string scene = (kSourceDir / "scenes" / "lighting" / "diffuse.toml").string();
+    const fs::path missingScene = dir / "missing_scene.toml";
+    std::ofstream(missingScene) << "[[skip]]\nscene = \"lighting/difuse.toml\"\nreason = \"typo\"\n";
+    glint::test::ProcessResult r = runGlint({"check", scene, "--expectations", missingScene.string()});
+    CAPTURE(r.exitCode, r.out, r.err);
+    CHECK(r.exitCode == 2);
+    CHECK_THAT(r.err,
+               Catch::StartsWith("glint check: " + missingScene.string() + ":2:") && Catch::Contains("skip[0].scene"));
+    CHECK(r.out.empty());
+
+    const fs::path unknownKey = dir / "unknown_key.toml";
+    std::ofstream(unknownKey)
+        << "[[fail]]\nscene = \"lighting/diffuse.toml\"\nreason = \"r\"\nframebufer = \"float\"\n";
+    r = runGlint({"check", "--expectations", unknownKey.string(), scene});
+    CAPTURE(r.exitCode, r.out, r.err);
+    CHECK(r.exitCode == 2);
+    CHECK_THAT(r.err,
+               Catch::Contains(unknownKey.string() + ":4:") && Catch::Contains("fail[0].framebufer: unknown key"));
+
+    r = runGlint({"check", scene, "--expectations", (dir / "absent.toml").string()});
+    CHECK(r.exitCode == 2);
+    CHECK_THAT(r.err, Catch::Contains("absent.toml: expected an expectations file, got no such file"));
+
+    const fs::path skip = dir / "skip.toml";
+    std::ofstream(skip) << "[[skip]]\nscene = \"lighting/diffuse.toml\"\nreason = \"not today\"\n";
+    r = runGlint({"check", "--expectations", skip.string(), scene});
+    CAPTURE(r.exitCode, r.out, r.err);
+    CHECK(r.exitCode == 0);
+    CHECK_THAT(r.out, Catch::StartsWith("SKIP") && Catch::Contains("not today [" + skip.string() + ":1]"));
+    fs::remove_all(dir);
+}

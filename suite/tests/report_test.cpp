@@ -113,7 +113,12 @@ TEST_CASE("suite.report.entry_is_built_from_the_check", "[unit]") {
     scene.path = file.string();
     scene.description = "two words";
     scene.framebuffer = glint::FramebufferFormat::rgba8;
-    const gs::Deviation deviation{"x/y z.toml", "mesa-llvmpipe", "a recorded reason", "llvmpipe.toml:3"};
+    gs::Expectation deviation;
+    deviation.scene = "x/y z.toml";
+    deviation.policy = "mesa-llvmpipe";
+    deviation.reason = "a recorded reason";
+    deviation.source = "mesa: a/b.c";
+    deviation.where = "llvmpipe.toml:3";
     gs::SceneCheck c;
     c.outcome = gs::Outcome::xfailVerified;
     c.policy.name = "conformant-llvmpipe";
@@ -122,7 +127,7 @@ TEST_CASE("suite.report.entry_is_built_from_the_check", "[unit]") {
     c.result.verdict = gs::Verdict::fail;
     c.result.maxError = 0.5f;
     c.deviationResult = gs::CompareResult{};
-    c.deviation = &deviation;
+    c.expectation = &deviation;
     c.gl.renderer = "llvmpipe (LLVM 15.0.6, 256 bits)";
     c.gl.version = "2.1 Mesa";
     c.gl.subpixelBits = 8;
@@ -143,7 +148,9 @@ TEST_CASE("suite.report.entry_is_built_from_the_check", "[unit]") {
     CHECK(e.deviationResult.has_value());
     CHECK(e.deviationPolicy == "mesa-llvmpipe");
     CHECK(e.deviationReason == "a recorded reason");
-    CHECK(e.deviationSource == "llvmpipe.toml:3");
+    CHECK(e.deviationSource == "mesa: a/b.c");
+    CHECK(e.expectationKind == "deviation");
+    CHECK(e.expectationWhere == "llvmpipe.toml:3");
     CHECK(e.renderer == c.gl.renderer);
     CHECK(e.glVersion == "2.1 Mesa");
     CHECK(e.subpixelBits == 8);

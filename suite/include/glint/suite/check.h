@@ -19,11 +19,14 @@ enum class Outcome {
     pass,           // matches the conformant policy, and no deviation is expected
     fail,           // does not match, and no expectation explains it
     xfailVerified,  // a recorded deviation: fails under the spec, matches under its policy
-    xpass,          // a recorded deviation that no longer reproduces (matches the spec): stale
+    xpass,          // a recorded deviation or known failure that no longer reproduces: stale
     backendError,   // the backend failed on this scene (GL error, lost context)
+    xfail,          // a known failure ([[fail]]) that fails, or whose backend failed
+    flake,          // a known flake ([[flake]]) that fails, or whose backend failed
+    skip,           // not run ([[skip]])
 };
 [[nodiscard]] const char* toString(Outcome o);
-// Exit status contribution: pass and xfailVerified are success.
+// Exit status contribution: pass, xfailVerified, xfail, flake and skip are success.
 [[nodiscard]] bool isSuccess(Outcome o);
 
 struct SceneCheck {
@@ -31,8 +34,8 @@ struct SceneCheck {
     Policy policy;                  // the conformant policy the scene was checked against
     PixelTolerance tolerance;
     CompareResult result;           // against `policy`
-    std::optional<CompareResult> deviationResult;  // against the expectation's policy
-    const Deviation* deviation = nullptr;
+    std::optional<CompareResult> deviationResult;  // a deviation: against the expectation's policy
+    const Expectation* expectation = nullptr;      // the entry that applies to this check, if any
     RefImage reference;             // under `policy`
     GlImage gl;
     std::string error;              // backendError: what the backend said
@@ -41,7 +44,8 @@ struct SceneCheck {
 
 // `implementation`: the backend's profile (mesa-llvmpipe for osmesa); the scene is checked against
 // Policy::conformant(implementation). The scene is expanded (expandScene) once, and that expansion
-// is what the reference, the backend and the expectation's policy render.
+// is what the reference, the backend and the expectation's policy render. A scene with a [[skip]]
+// entry is not rendered at all.
 [[nodiscard]] SceneCheck checkScene(const SceneDesc& scene, Backend& backend,
                                     const Policy& implementation, const Expectations& expectations);
 

@@ -1,32 +1,72 @@
-// Known deviations of a GL implementation from the specification, one file per backend
-// (suite/expectations/<backend>.toml). Each names the scene, the reason, the source that explains
-// it, and the Policy profile that models the deviation; the harness *checks* every entry: the scene
-// must fail under the spec policy and match under the deviation's policy.
+// What a backend is expected to do where it does not simply pass, one file per backend
+// (suite/expectations/<backend>.toml) plus any given with `glint check --expectations FILE`.
+// Four kinds of entry, in the same TOML:
+//   [[deviation]]  a known deviation from the specification that a reference Policy profile
+//                  models: the scene must fail under the spec policy and match under `policy`
+//                  (XFAIL-verified), the strongest claim an entry can make;
+//   [[fail]]       a known failure: XFAIL; a pass is XPASS-stale, which fails the run so that the
+//                  stale entry gets removed;
+//   [[flake]]      either outcome accepted: a failure is FLAKE, a pass PASS;
+//   [[skip]]       not run: SKIP, with the reason.
+// Every entry names its `scene` (relative to scenes/, which must exist) and a `reason`; a
+// deviation also its `policy` and `source`. Optional `framebuffer` ("float" | "rgba8", as
+// checked), `draw` ("triangles" | "points": a scene with an object drawn that way) and `backend`
+// narrow the checks it applies to. An unknown key, kind or scene is an ExpectationsError with
+// `file:line:col`.
 #pragma once
 
+#include "glint/reference/scene.h"
+
+#include <filesystem>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 namespace glint::suite {
 
-struct Deviation {
+class ExpectationsError : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
+
+enum class ExpectationKind { deviation, fail, flake, skip };
+// The entry's table name: "deviation", "fail", "flake", "skip".
+[[nodiscard]] const char* toString(ExpectationKind kind);
+
+struct Expectation {
     std::string scene;   // path relative to scenes/, e.g. "spot/cutoff_90.toml"
-    std::string policy;  // a Policy profile name
+    std::string policy;  // deviation: a Policy profile name
     std::string reason;
-    std::string source;  // "repository: path" of the code or spec clause
+    std::string source;  // deviation: "repository: path" of the code or spec clause
+    ExpectationKind kind = ExpectationKind::deviation;
+    std::optional<FramebufferFormat> framebuffer;  // only checks with this framebuffer
+    std::optional<DrawMode> draw;                  // only scenes with an object drawn this way
+    std::string backend;                           // only this backend; empty: any
+    std::string where;                             // "file:line" of the entry
+
+    // Whether the entry applies to `scene` (as checked) on `backend`.
+    [[nodiscard]] bool covers(const SceneDesc& scene, const std::string& backend) const;
 };
 
 struct Expectations {
-    std::string path;
-    std::vector<Deviation> deviations;
-    // The entry whose scene is `scenePath` or a path ending in "/" + scene; nullptr if none.
-    [[nodiscard]] const Deviation* find(const std::string& scenePath) const;
+    std::vector<std::string> files;  // the files read, in order
+    std::vector<Expectation> entries;
+    // The entry that applies to this check: a skip first, then a deviation, a fail, a flake (the
+    // first of a kind in file order); nullptr if none.
+    [[nodiscard]] const Expectation* find(const SceneDesc& scene, const std::string& backend) const;
+    // Appends another file's entries.
+    void add(const Expectations& more);
 };
 
-// Throws std::runtime_error with file:line:col on a malformed file; an absent file is no
-// expectations. Policy names are validated against Policy::profileNames().
-[[nodiscard]] Expectations loadExpectations(const std::string& path);
+// The source tree's scenes/, which entries' scenes are relative to.
+[[nodiscard]] std::filesystem::path defaultScenesDir();
+
+// Throws ExpectationsError with file:line:col on a malformed file or an entry whose scene is not
+// below `scenesDir`; an absent file is no expectations. Policy names are validated against
+// Policy::profileNames(), backends against backendNames().
+[[nodiscard]] Expectations loadExpectations(const std::string& path,
+                                            const std::filesystem::path& scenesDir = defaultScenesDir());
 
 // suite/expectations/<backend>.toml in the source tree.
 [[nodiscard]] std::string expectationsPath(const std::string& backend);

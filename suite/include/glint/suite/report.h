@@ -36,8 +36,10 @@ struct ReportEntry {
     PixelTolerance tolerance;
     std::string policy;                // the conformant policy's name
     std::optional<CompareResult> deviationResult;
-    std::string deviationPolicy, deviationReason, deviationSource;  // empty without an expectation
-    std::string error;                 // backendError only
+    std::string expectationKind, expectationWhere;  // "deviation" | "fail" | "flake" | "skip", "file:line"
+    std::string deviationPolicy, deviationReason, deviationSource;  // the expectation's; policy and
+                                                                    // source only for a deviation
+    std::string error;  // the backend's words when it failed (BACKEND-ERROR, or XFAIL/FLAKE)
     std::string renderer, glVersion;
     int subpixelBits = 0;
     double referenceMs = 0, glMs = 0;
