@@ -1,7 +1,7 @@
 // glint check [SCENES|DIRS...]: the conformance run. One line per scene, quiet on success; a
 // failure names its worst pixel, which side moved (reference against its golden, or GL) and, with
 // --report, the report page that shows it. --report DIR writes DIR/index.html with every scene;
-// --json FILE the same data (schema: suite/report/README.md).
+// --json FILE the same data (schema: suite/report/README.md); --junit FILE JUnit XML for CI.
 #include "commands.h"
 
 #include "glint/suite/check.h"
@@ -41,7 +41,8 @@ namespace {
 
 struct CheckArgs {
     std::vector<std::string> paths{"scenes"};
-    std::string backend = "osmesa", framebuffer, reportDir, jsonFile, goldenDir = suite::defaultGoldenDir().string();
+    std::string backend = "osmesa", framebuffer, reportDir, jsonFile, junitFile,
+                goldenDir = suite::defaultGoldenDir().string();
     std::vector<std::string> expectationFiles;  // --expectations, beside the backend's own file
     std::string perturbScene;                   // test hook, hidden: see PerturbedBackend
 };
@@ -122,6 +123,7 @@ std::string invocation(const CheckArgs& a) {
     if (!a.framebuffer.empty()) s += " --framebuffer " + a.framebuffer;
     if (!a.reportDir.empty()) s += " --report " + suite::shellQuote(a.reportDir);
     if (!a.jsonFile.empty()) s += " --json " + suite::shellQuote(a.jsonFile);
+    if (!a.junitFile.empty()) s += " --junit " + suite::shellQuote(a.junitFile);
     for (const std::string& f : a.expectationFiles) s += " --expectations " + suite::shellQuote(f);
     if (!a.perturbScene.empty()) s += " --perturb-gl " + suite::shellQuote(a.perturbScene);
     return s;
@@ -158,7 +160,7 @@ int runCheck(const CheckArgs& args) {
     }
     if (!args.perturbScene.empty()) backend = std::make_unique<PerturbedBackend>(std::move(backend), args.perturbScene);
     const Policy implementation = suite::implementationPolicy(args.backend);
-    const bool reporting = !args.reportDir.empty() || !args.jsonFile.empty();
+    const bool reporting = !args.reportDir.empty() || !args.jsonFile.empty() || !args.junitFile.empty();
     suite::Report report;
     report.glStack = kGlStack;
     report.invocation = invocation(args);
@@ -196,6 +198,7 @@ int runCheck(const CheckArgs& args) {
     report.totalMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     if (!args.reportDir.empty()) suite::writeHtmlReport(args.reportDir, report);
     if (!args.jsonFile.empty()) suite::writeJsonReport(args.jsonFile, report);
+    if (!args.junitFile.empty()) suite::writeJunitReport(args.junitFile, report);
     if (failures || inputErrors || scenes.size() > 1)
         fmt::print("{} passed, {} failed, {} input errors ({} scenes, backend {}){}\n", passes, failures, inputErrors,
                    scenes.size(), args.backend, indexFile.empty() ? "" : "; report " + indexFile);
@@ -215,6 +218,10 @@ void addCheckCommand(CLI::App& app, int& exitCode) {
         ->check(CLI::IsMember({"float", "rgba8"}));
     cmd->add_option("--report", args->reportDir, "write an HTML report of every scene to DIR/index.html");
     cmd->add_option("--json", args->jsonFile, "write the report's data as JSON to FILE (schema: suite/report/README.md)");
+    cmd->add_option(
+        "--junit", args->junitFile,
+        "write JUnit XML to FILE: a testsuite per category, testcase classname "
+        "glint.<backend>.<framebuffer>.<category>, FAIL as <failure> with the worst pixel, SKIP as <skipped>");
     cmd->add_option("--golden-dir", args->goldenDir, "goldens, to tell which side moved on a failure (default: the source tree's golden/)");
     cmd->add_option("--expectations", args->expectationFiles,
                     "add the entries of FILE (repeatable) to the backend's suite/expectations/<backend>.toml: "

@@ -162,6 +162,55 @@ TEST_CASE("suite.report.entry_is_built_from_the_check", "[unit]") {
     fs::remove_all(dir);
 }
 
+// JUnit: each outcome as CI reads it, grouped by category, with the FAIL line as the message.
+TEST_CASE("suite.report.junit_has_a_suite_per_category_and_an_element_per_outcome", "[unit]") {
+    gs::Report r;
+    gs::ReportEntry fail = handMadeEntry();  // x/y, FAIL, golden "GL moved"
+    fail.result.worst = gs::WorstPixel{};
+    fail.result.worst->x = 7;
+    fail.result.worst->y = 9;
+    gs::ReportEntry pass = handMadeEntry();
+    pass.sceneKey = "x/z";
+    pass.outcome = gs::Outcome::pass;
+    gs::ReportEntry skip = handMadeEntry();
+    skip.sceneKey = "spot/s";
+    skip.outcome = gs::Outcome::skip;
+    skip.expectationKind = "skip";
+    skip.expectationWhere = "e.toml:4";
+    skip.deviationReason = "too slow";
+    gs::ReportEntry xfail = skip;
+    xfail.sceneKey = "spot/k";
+    xfail.outcome = gs::Outcome::xfail;
+    xfail.expectationKind = "fail";
+    xfail.deviationReason = "known <bug>";
+    gs::ReportEntry error = handMadeEntry();
+    error.sceneKey = "spot/e";
+    error.outcome = gs::Outcome::backendError;
+    error.error = "GL error GL_INVALID_ENUM";
+    r.entries = {fail, pass, skip, xfail, error};
+    const std::string j = gs::reportJunit(r);
+    INFO(j);
+    CHECK(
+        j.rfind(
+            "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites name=\"glint check\" tests=\"5\" failures=\"1\" errors=\"1\" skipped=\"1\"",
+            0) == 0);
+    CHECK(j.find("<testsuite name=\"x\" tests=\"2\" failures=\"1\" errors=\"0\" skipped=\"0\"") != std::string::npos);
+    CHECK(j.find("<testsuite name=\"spot\" tests=\"3\" failures=\"0\" errors=\"1\" skipped=\"1\"") !=
+          std::string::npos);
+    CHECK(j.find("<testcase classname=\"glint.osmesa.float.x\" name=\"y\" file=\"scenes/x/y.toml\"") !=
+          std::string::npos);
+    CHECK(
+        j.find(
+            "<failure type=\"FAIL\" message=\"FAIL: 0 interior (0 failing), 3 ambiguous (0 failing), 0 background (0 failing); worst pixel (7, 9)") !=
+        std::string::npos);
+    CHECK(j.find("τ = 0.0001: ; which side moved: GL moved") != std::string::npos);
+    CHECK(j.find("name=\"z\" file=\"scenes/x/y.toml\" time=\"0.000\"/>") != std::string::npos);  // a pass is empty
+    CHECK(j.find("<skipped message=\"expectation ([[skip]] at e.toml:4): too slow\"/>") != std::string::npos);
+    CHECK(j.find("<system-out>XFAIL: expectation ([[fail]] at e.toml:4): known &lt;bug&gt;") != std::string::npos);
+    CHECK(j.find("<error type=\"BACKEND-ERROR\" message=\"GL error GL_INVALID_ENUM\"/>") != std::string::npos);
+    CHECK(j.find("<script>") == std::string::npos);
+}
+
 TEST_CASE("suite.report.coverage_mask_uses_three_colours", "[unit]") {
     glint::RefImage ref;
     ref.color = glint::Image{3, 1, std::vector<glm::vec4>(3, glm::vec4(0.5f))};
@@ -227,4 +276,31 @@ TEST_CASE("report.html.chromium_loads_every_image_of_a_failing_run", "[.][report
     // Kept for a person to look at; removed at the next run of this test.
     fs::remove_all(dir / "profile");
     UNSCOPED_INFO("screenshot: " << shot.string());
+}
+
+// glint check --junit on a real run: one failure (the +2/255 tint of --perturb-gl) and one pass.
+TEST_CASE("cli.check.junit_file_carries_the_failure_line", "[unit]") {
+    const char* cli = GLINT_CLI;
+    const fs::path dir = fs::temp_directory_path() / fmt::format("glint-junit-test-{}", getpid());
+    fs::remove_all(dir);
+    const std::string scenes = std::string(GLINT_SOURCE_DIR) + "/scenes";
+    const fs::path junit = dir / "junit.xml";
+    const Run check =
+        run(fmt::format("{1} check {0}/lighting/diffuse.toml {0}/lighting/emission.toml --junit {2} "
+                        "--perturb-gl lighting/diffuse",
+                        scenes, cli, junit.string()));
+    INFO(check.output);
+    CHECK(check.status == 1);
+    const std::string j = slurp(junit);
+    INFO(j);
+    CHECK(j.find("<testsuite name=\"lighting\" tests=\"2\" failures=\"1\" errors=\"0\" skipped=\"0\"") !=
+          std::string::npos);
+    CHECK(std::regex_search(
+        j,
+        std::regex(
+            "<testcase classname=\"glint\\.osmesa\\.float\\.lighting\" name=\"diffuse\"[^>]*>"
+            "<failure type=\"FAIL\" message=\"FAIL: [^\"]*worst pixel \\([0-9]+, [0-9]+\\) (interior|ambiguous|background): "
+            "GL \\([^)]*\\) ref \\([^)]*\\) allowed \\[")));
+    CHECK(std::regex_search(j, std::regex("name=\"emission\"[^>]*/>")));
+    fs::remove_all(dir);
 }

@@ -1,8 +1,8 @@
 // Reports of a conformance run, built from SceneCheck (check.h) and nothing else: a static HTML
 // page (DIR/index.html plus PNG files beside it; no network, no framework, a few lines of plain
-// JS for the verdict filter, the flicker view and the data-loaded flag) and a JSON document with
-// the same data (schema: suite/report/README.md). makeReportEntry builds an entry from a
-// SceneCheck; the rest of this file only formats and writes.
+// JS for the verdict filter, the flicker view and the data-loaded flag), a JSON document with the
+// same data (schema: suite/report/README.md) and a JUnit XML file for CI. makeReportEntry builds
+// an entry from a SceneCheck; the rest of this file only formats and writes.
 //
 // Not done here: running checks, or deciding verdicts (compare.h and check.h do).
 #pragma once
@@ -73,6 +73,13 @@ void writeReportImages(const std::filesystem::path& dir, const SceneCheck& check
 // DIR/index.html, written atomically; the images must already be there (writeReportImages).
 void writeHtmlReport(const std::filesystem::path& dir, const Report& report);
 void writeJsonReport(const std::filesystem::path& file, const Report& report);
+// JUnit XML (report_junit.cpp): a <testsuite> per scene category, a <testcase> per check with
+// classname "glint.<backend>.<framebuffer>.<category>" and the scene's name below its category;
+// FAIL and XPASS-stale are <failure> (the message is compare.h's describe() of the worst pixel,
+// its interval and τ), BACKEND-ERROR <error>, SKIP <skipped>, and XFAIL, XFAIL-verified and FLAKE
+// pass with their expectation in <system-out>.
+[[nodiscard]] std::string reportJunit(const Report& report);
+void writeJunitReport(const std::filesystem::path& file, const Report& report);
 
 // The JSON document's schema version ("schema" key); bump on incompatible changes.
 inline constexpr int kReportSchemaVersion = 1;
