@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
     int exitCode = glint::cli::kPass;
     glint::cli::addBlessCommand(app, exitCode);
     glint::cli::addCheckCommand(app, exitCode);
+    glint::cli::addCompareCommand(app, exitCode);
     glint::cli::addDiffCommand(app, exitCode);
     glint::cli::addGoldenCommand(app, exitCode);
     glint::cli::addRenderCommand(app, exitCode);

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <stdexcept>
 #include <unistd.h>
 
@@ -186,6 +187,71 @@ std::map<std::string, JsonScalar> parseFlatJsonObject(std::string_view text) {
     c.ws();
     if (c.i != text.size()) c.fail("the end of the document");
     return out;
+}
+
+namespace {
+
+JsonValue parseValue(Cursor& c, int depth) {
+    if (depth > 64) c.fail("a document nested at most 64 deep");
+    c.ws();
+    JsonValue v;
+    if (c.i >= c.s.size()) c.fail("a value");
+    const char first = c.s[c.i];
+    if (first == '"') {
+        v.type = JsonValue::Type::string;
+        v.string = c.string();
+    } else if (c.eat('{')) {
+        v.type = JsonValue::Type::object;
+        if (!c.eat('}')) {
+            do {
+                std::string k = c.string();
+                if (!c.eat(':')) c.fail("':'");
+                v.object.emplace_back(std::move(k), parseValue(c, depth + 1));
+            } while (c.eat(','));
+            if (!c.eat('}')) c.fail("',' or '}'");
+        }
+    } else if (c.eat('[')) {
+        v.type = JsonValue::Type::array;
+        if (!c.eat(']')) {
+            do v.array.push_back(parseValue(c, depth + 1));
+            while (c.eat(','));
+            if (!c.eat(']')) c.fail("',' or ']'");
+        }
+    } else {
+        const std::size_t begin = c.i;
+        while (c.i < c.s.size() &&
+               std::string_view("+-.0123456789eEtruefalsn").find(c.s[c.i]) != std::string_view::npos)
+            ++c.i;
+        const std::string word(c.s.substr(begin, c.i - begin));
+        if (word == "null") return v;
+        if (word == "true" || word == "false") {
+            v.type = JsonValue::Type::boolean;
+            v.boolean = word == "true";
+            return v;
+        }
+        char* end = nullptr;
+        v.number = std::strtod(word.c_str(), &end);
+        if (word.empty() || end != word.c_str() + word.size())
+            c.fail("a string, number, object, array, true, false or null");
+        v.type = JsonValue::Type::number;
+    }
+    return v;
+}
+
+}  // namespace
+
+const JsonValue* JsonValue::get(std::string_view key) const {
+    for (const auto& [k, v] : object)
+        if (k == key) return &v;
+    return nullptr;
+}
+
+JsonValue parseJson(std::string_view text) {
+    Cursor c{text};
+    JsonValue v = parseValue(c, 0);
+    c.ws();
+    if (c.i != text.size()) c.fail("the end of the document");
+    return v;
 }
 
 void writeFileAtomically(const fs::path& file, std::string_view text) {

@@ -1,12 +1,15 @@
 // Private to glint_suite: the little JSON the goldens' sidecars and the reports need (writing any
-// document; reading back only the flat objects the sidecars are), and atomic text files. There is
-// no JSON library among the project's dependencies, and these two shapes do not justify one.
+// document; reading back the flat objects the sidecars are, and whole reports for glint compare),
+// and atomic text files. There is no JSON library among the project's dependencies, and these
+// shapes do not justify one.
 #pragma once
 
 #include <filesystem>
 #include <map>
 #include <string>
 #include <string_view>
+#include <utility>
+#include <vector>
 
 namespace glint::suite {
 
@@ -44,6 +47,20 @@ struct JsonScalar {
 };
 // Parses `{ "k": scalar, ... }`; throws std::runtime_error with the offset on anything else.
 [[nodiscard]] std::map<std::string, JsonScalar> parseFlatJsonObject(std::string_view text);
+
+// Any JSON document, for reading a report back (glint compare).
+struct JsonValue {
+    enum class Type { null, boolean, number, string, array, object } type = Type::null;
+    bool boolean = false;
+    double number = 0;
+    std::string string;
+    std::vector<JsonValue> array;
+    std::vector<std::pair<std::string, JsonValue>> object;  // in document order
+    // The member `key` of an object; nullptr when absent or not an object.
+    [[nodiscard]] const JsonValue* get(std::string_view key) const;
+};
+// Throws std::runtime_error with the offset on malformed input.
+[[nodiscard]] JsonValue parseJson(std::string_view text);
 
 // Writes `text` to ".<stem>.tmp<pid><ext>" beside `file`, then renames it onto `file`: a reader,
 // or a process killed at any instant, sees the old file or the new one, never a part.
