@@ -36,7 +36,7 @@ int main(int argc, char** argv) {
     app.add_option("SCENE", scenePath, "scene file (default: bench/sphere.toml)");
     app.add_option("--runs", runs, "timed runs per measurement, after one warm-up")->check(CLI::Range(1, 1000));
     app.add_option("--threads", threads, "reference threads (0: all cores)")->check(CLI::NonNegativeNumber);
-    app.add_option("--backend", backendName, "osmesa | osmesa-softpipe | none (reference only)");
+    app.add_option("--backend", backendName, "osmesa | osmesa-softpipe | egl | … | none (reference only)")->check(CLI::IsMember([] { auto n = suite::backendNames(); n.push_back("none"); return n; }()));
     app.add_option("--modes", modes, "shading modes to time")->check(CLI::IsMember({"flat", "smooth", "phong"}));
     bool sequential = false;
     app.add_flag("--sequential", sequential,

@@ -1,11 +1,17 @@
 # The conformance catalogue under ctest: one entry per scene × backend × framebuffer format, each
-# its own process (the Gallium driver is chosen per process, before the first context, by the
-# ENVIRONMENT property). A backend whose context cannot be created reports "backend unavailable",
-# which ctest counts as a skip, never as a pass.
+# its own process (gallium chooses its driver once per process, at the first context; glint sets
+# the backend's driver environment itself before that). Labels: `conformance` and the backend's
+# name for the Mesa backends (osmesa, osmesa-softpipe, egl-llvmpipe), `swiftshader` alone for
+# zink-swiftshader, so `ctest -L conformance` leaves it out and `ctest -L swiftshader` runs it.
+# A backend whose driver is missing makes `glint check` exit 3 with the reason ("backend
+# unavailable: …"): ctest counts that as a skip and shows the output, never as a pass. A context
+# lost in the middle of a run is that scene's BACKEND-ERROR, exit 1, a failure.
 file(GLOB_RECURSE glint_scenes CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} *.toml)
-set(glint_backends osmesa osmesa-softpipe)
-set(glint_driver_osmesa llvmpipe)
-set(glint_driver_osmesa-softpipe softpipe)
+set(glint_backends osmesa osmesa-softpipe egl-llvmpipe zink-swiftshader)
+set(glint_labels_osmesa conformance osmesa)
+set(glint_labels_osmesa-softpipe conformance osmesa-softpipe)
+set(glint_labels_egl-llvmpipe conformance egl-llvmpipe)
+set(glint_labels_zink-swiftshader swiftshader)
 
 foreach(scene IN LISTS glint_scenes)
   string(REGEX REPLACE "\\.toml$" "" name "${scene}")
@@ -16,10 +22,11 @@ foreach(scene IN LISTS glint_scenes)
       add_test(NAME ${test}
                COMMAND glint check ${CMAKE_CURRENT_SOURCE_DIR}/${scene} --backend ${backend}
                        --framebuffer ${fb})
+      # One llvmpipe thread per entry: ctest runs entries in parallel already.
       set_tests_properties(${test} PROPERTIES
-        LABELS conformance
-        ENVIRONMENT "GALLIUM_DRIVER=${glint_driver_${backend}};LP_NUM_THREADS=1"
-        SKIP_REGULAR_EXPRESSION "backend unavailable")
+        LABELS "${glint_labels_${backend}}"
+        ENVIRONMENT "LP_NUM_THREADS=1"
+        SKIP_RETURN_CODE 3)
     endforeach()
   endforeach()
 endforeach()

@@ -70,6 +70,8 @@ public:
             for (int x = c.width / 4; x < 3 * c.width / 4; ++x) c.at(x, y).r += 2.0f / 255.0f;
     }
     std::string name() const override { return inner_->name(); }
+    std::string renderer() const override { return inner_->renderer(); }
+    std::string glVersion() const override { return inner_->glVersion(); }
 
 private:
     std::unique_ptr<suite::Backend> inner_;
@@ -252,6 +254,8 @@ int runCheck(const CheckArgs& args) {
     if (failures || inputErrors || scenes.size() > 1)
         fmt::print("{} passed, {} failed, {} input errors ({} scenes, backend {}){}\n", passes, failures, inputErrors,
                    scenes.size(), args.backend, indexFile.empty() ? "" : "; report " + indexFile);
+    if (failures || inputErrors || scenes.size() > 1)
+        fmt::print("GL_RENDERER {} | GL_VERSION {}\n", backend->renderer(), backend->glVersion());
     if (inputErrors) return kInputError;
     return failures ? kFail : kPass;
 }
@@ -262,8 +266,8 @@ void addCheckCommand(CLI::App& app, int& exitCode) {
     auto args = std::make_shared<CheckArgs>();
     CLI::App* cmd = app.add_subcommand("check", "Render scenes on the reference and on GL and compare them");
     cmd->add_option("SCENES", args->paths, "scene files or directories (default: scenes)");
-    cmd->add_option("--backend", args->backend, "osmesa (llvmpipe) | osmesa-softpipe")
-        ->check(CLI::IsMember({"osmesa", "osmesa-softpipe"}));
+    cmd->add_option("--backend", args->backend, "osmesa (llvmpipe, the default) | osmesa-softpipe | egl (your driver) | …")
+        ->check(CLI::IsMember(suite::backendNames()));
     cmd->add_option("--framebuffer", args->framebuffer, "override every scene's framebuffer: float | rgba8")
         ->check(CLI::IsMember({"float", "rgba8"}));
     cmd->add_option("--report", args->reportDir, "write an HTML report of every scene to DIR/index.html");

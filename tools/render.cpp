@@ -56,8 +56,8 @@ void addRenderCommand(CLI::App& app, int& exitCode) {
     CLI::App* cmd = app.add_subcommand("render", "Render one scene to an image");
     cmd->add_option("SCENE", args->scene, "scene file (.toml)")->required();
     cmd->add_option("-o,--output", args->output, "output image: .exr (float) or .png (8-bit)")->required();
-    cmd->add_option("--backend", args->backend, "reference | osmesa | osmesa-softpipe")
-        ->check(CLI::IsMember({"reference", "osmesa", "osmesa-softpipe"}));
+    cmd->add_option("--backend", args->backend, "reference | osmesa | osmesa-softpipe | egl | …")
+        ->check(CLI::IsMember([] { auto n = suite::backendNames(); n.insert(n.begin(), "reference"); return n; }()));
     cmd->add_option("--policy", args->policy, "reference policy profile: spec | mesa-llvmpipe | mesa-softpipe");
     cmd->add_option("--threads", args->threads, "reference render threads (0: all cores)")->check(CLI::NonNegativeNumber);
     cmd->callback([args, &exitCode] { exitCode = runRender(*args); });

@@ -27,19 +27,32 @@ std::optional<Policy> Policy::profile(std::string_view name) {
         p.subpixelBits = 8;                             // FIXED_ORDER 8 (lp_rast.h)
         return p;
     }
-    if (name == "mesa-softpipe") {
-        p.name = "mesa-softpipe";
+    // mesa-softpipe-fbo: softpipe drawing into a framebuffer object (the EGL backend), where its
+    // rows are not flipped as OSMesa's are: measured bottomRight (suite/tests/egl_backend_test.cpp).
+    if (name == "mesa-softpipe" || name == "mesa-softpipe-fbo") {
+        p.name = std::string(name);
         // Measured: softpipe on Mesa 22.3.6 interpolates colours perspective-correctly too
         // (scenes/shading/gouraud_perspective.toml fails by 0.44 under `linear`), although
         // GL-FACTS.md reads sp_state_derived.c as linear.
         p.colorInterpolation = Interpolation::perspective;
-        p.fillConvention = FillConvention::topRight;
+        p.fillConvention = name == "mesa-softpipe" ? FillConvention::topRight : FillConvention::bottomRight;
         p.subpixelBits = 4;
         // softpipe draws every quad through the draw module's pipeline (measured).
         p.quadSplit = QuadSplit::mesa;
         // Measured over the catalogue: softpipe's interpolated colours stray up to 3.6× as far
         // from the exact plane as llvmpipe's (lighting/shininess_0, surfaces/superquadric).
         p.interpolationRoundingScale = 4.0;
+        return p;
+    }
+    if (name == "zink-swiftshader") {
+        // Mesa's fixed-function program (the choices above) compiled by zink to SPIR-V and run by
+        // Google's SwiftShader, whose Chromium build (SWIFTSHADER_LEGACY_PRECISION) snaps vertices
+        // to 4 subpixel bits (src/Vulkan/VkConfig.hpp: SUBPIXEL_PRECISION_BITS).
+        p.name = "zink-swiftshader";
+        p.colorInterpolation = Interpolation::perspective;
+        p.fillConvention = FillConvention::bottomLeft;
+        p.subpixelBits = 4;
+        p.planesThroughSnappedVertices = true;
         return p;
     }
     return std::nullopt;
@@ -54,12 +67,13 @@ Policy Policy::conformant(const Policy& implementation) {
     p.colorInterpolation = implementation.colorInterpolation;
     p.provokingVertex = implementation.provokingVertex;
     p.quadsFollowProvokingVertex = implementation.quadsFollowProvokingVertex;
+    p.planesThroughSnappedVertices = implementation.planesThroughSnappedVertices;
     p.fillConvention = implementation.fillConvention;
     p.subpixelBits = implementation.subpixelBits;
     p.interpolationRoundingScale = implementation.interpolationRoundingScale;
     return p;
 }
 
-std::vector<std::string> Policy::profileNames() { return {"spec", "mesa-llvmpipe", "mesa-softpipe"}; }
+std::vector<std::string> Policy::profileNames() { return {"spec", "mesa-llvmpipe", "mesa-softpipe", "mesa-softpipe-fbo", "zink-swiftshader"}; }
 
 }  // namespace glint

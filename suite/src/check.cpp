@@ -32,6 +32,8 @@ bool isSuccess(Outcome o) { return o == Outcome::pass || o == Outcome::xfailVeri
 
 Policy implementationPolicy(const std::string& backend) {
     if (backend == "osmesa-softpipe") return *Policy::profile("mesa-softpipe");
+    if (backend == "egl-softpipe") return *Policy::profile("mesa-softpipe-fbo");
+    if (backend == "zink-swiftshader") return *Policy::profile("zink-swiftshader");
     return *Policy::profile("mesa-llvmpipe");
 }
 

@@ -64,7 +64,9 @@ TEST_CASE("suite.check.backend_failure_is_the_scenes_outcome_with_the_backends_w
 
 TEST_CASE("cli.check.injected_gl_error_marks_one_scene_and_checks_the_rest", "[unit]") {
     // Three scenes that pass on llvmpipe (the catalogue's conformance tests say so); the middle one
-    // gets GL_INVALID_ENUM through the test hook GLINT_TEST_INJECT_GL_ERROR (backend.h).
+    // gets a real GL_INVALID_ENUM in state setup, from glint_fault_cli, the test build of the CLI
+    // whose backend wraps one GL entry point when GLINT_TEST_INJECT_GL_ERROR names a scene
+    // (support/cli_gl_error_injection.cpp).
     const std::vector<std::string> scenes = {
         (kSourceDir / "scenes" / "lighting" / "diffuse.toml").string(),
         (kSourceDir / "scenes" / "lighting" / "emission.toml").string(),
@@ -73,7 +75,7 @@ TEST_CASE("cli.check.injected_gl_error_marks_one_scene_and_checks_the_rest", "[u
     std::vector<std::string> args{"check"};
     args.insert(args.end(), scenes.begin(), scenes.end());
 
-    const test::ProcessResult r = test::runGlint(args, {"GLINT_TEST_INJECT_GL_ERROR=lighting/emission.toml"});
+    const test::ProcessResult r = test::runGlint(args, {"GLINT_TEST_INJECT_GL_ERROR=lighting/emission.toml"}, GLINT_FAULT_CLI);
     CAPTURE(r.exitCode, r.out, r.err);
     const std::vector<std::string> out = lines(r.out);
     std::vector<std::string> sceneLines;  // the first line of each scene's report
@@ -88,9 +90,14 @@ TEST_CASE("cli.check.injected_gl_error_marks_one_scene_and_checks_the_rest", "[u
     CHECK_THAT(r.out, Catch::Contains("2 passed, 1 failed, 0 input errors (3 scenes, backend osmesa)"));
     CHECK(r.exitCode == 1);
 
-    // The control: without the hook the same run passes, so the failure above is the hook's.
-    const test::ProcessResult clean = test::runGlint(args, {"GLINT_TEST_INJECT_GL_ERROR="});
+    // The controls: without the variable the same test build passes the same run, so the failure
+    // above is the injection's; and the production `glint` ignores the variable.
+    const test::ProcessResult clean = test::runGlint(args, {"GLINT_TEST_INJECT_GL_ERROR="}, GLINT_FAULT_CLI);
     CAPTURE(clean.out);
     CHECK(clean.exitCode == 0);
     CHECK_THAT(clean.out, Catch::Contains("3 passed, 0 failed"));
+    const test::ProcessResult production = test::runGlint(args, {"GLINT_TEST_INJECT_GL_ERROR=lighting/emission.toml"});
+    CAPTURE(production.out);
+    CHECK(production.exitCode == 0);
+    CHECK_THAT(production.out, Catch::Contains("3 passed, 0 failed"));
 }

@@ -29,10 +29,10 @@ inline std::string slurp(const std::filesystem::path& p) {
     return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
-// Runs GLINT_CLI with `args`; `env` entries ("NAME=value") are added to (and override) this
+// Runs `program` (GLINT_CLI unless told) with `args`; `env` entries ("NAME=value") are added to (and override) this
 // process's environment.
 inline ProcessResult runGlint(const std::vector<std::string>& args,
-                              const std::vector<std::string>& env = {}) {
+                              const std::vector<std::string>& env = {}, const char* program = GLINT_CLI) {
     namespace fs = std::filesystem;
     static int serial = 0;
     const fs::path dir = fs::temp_directory_path() / ("glint-subprocess-" + std::to_string(getpid()));
@@ -40,7 +40,7 @@ inline ProcessResult runGlint(const std::vector<std::string>& args,
     const fs::path outPath = dir / (std::to_string(++serial) + ".out");
     const fs::path errPath = dir / (std::to_string(serial) + ".err");
 
-    std::vector<std::string> argStore{GLINT_CLI};
+    std::vector<std::string> argStore{program};
     argStore.insert(argStore.end(), args.begin(), args.end());
     std::vector<char*> argv;
     for (std::string& a : argStore) argv.push_back(a.data());

@@ -78,8 +78,15 @@ struct Policy {
     // quad strips use their last vertex under both conventions (Mesa's gallium drivers report
     // false: "GL quads don't follow provoking vertex convention", draw/draw_pipe_vbuf.c).
     bool quadsFollowProvokingVertex = true;
+    // Whether the attribute planes (the barycentrics a colour, normal or position is interpolated
+    // with, GL 2.1 §3.5.1) pass through the vertices as snapped to the subpixel grid instead of
+    // through their exact window positions. GL leaves it open, within its subpixel precision; with
+    // few subpixel bits it moves an interpolated value by up to (gradient × half a grid step).
+    // SwiftShader sets up its planes from the snapped fixed-point positions
+    // (src/Pipeline/SetupRoutine.cpp: x0 = Float(X0) / subPixF).
+    bool planesThroughSnappedVertices = false;
 
-    // Profiles: "spec", "mesa-llvmpipe", "mesa-softpipe".
+    // Profiles: "spec", "mesa-llvmpipe", "mesa-softpipe", "mesa-softpipe-fbo", "zink-swiftshader".
     [[nodiscard]] static std::optional<Policy> profile(std::string_view name);
     [[nodiscard]] static std::vector<std::string> profileNames();
 

@@ -35,6 +35,8 @@ struct WindowVertex {
 struct Grid {
     int subpixelBits = 8;
     FillConvention fill = FillConvention::topLeft;
+    // Policy::planesThroughSnappedVertices: Fragment::lambda with respect to the snapped vertices.
+    bool planesThroughSnappedVertices = false;
 };
 
 // The pixels a call may touch: columns [0, width), rows [yBegin, yEnd).
@@ -52,8 +54,8 @@ struct Fragment {
     // since both use the very same snapped vertices and GL's rasterization is watertight.
     bool watertight = false;
     int sharedEdge = -1;  // watertight and uncertain at exactly one edge: that edge's index k
-    // Screen-space barycentrics of the pixel centre with respect to the unsnapped vertices; they
-    // sum to 1 and are negative outside the triangle (values extrapolate there, as GL's plane
+    // Screen-space barycentrics of the pixel centre with respect to the unsnapped vertices (the
+    // snapped ones under Grid::planesThroughSnappedVertices); they sum to 1 and are negative outside the triangle (values extrapolate there, as GL's plane
     // equations do for a pixel GL covers and the reference does not).
     std::array<double, 3> lambda{};
 };
@@ -199,6 +201,22 @@ void triangle(const std::array<WindowVertex, 3>& v, const Grid& grid, const Wind
     const bool haveArea = areaDouble != 0;
     // ed[k] = orient · (twice the signed area of (centre, edge k)): λ_k = ed[k] / (orient · A).
     const double invArea = haveArea ? 1.0 / (orient * areaDouble) : 0.0;
+    // Planes through the snapped vertices: λ_k = (P_k·c + Q_k) / area of the snapped triangle, the
+    // same barycentrics the double edge functions give, with every vertex on the 2^−b grid.
+    const bool snappedPlanes = grid.planesThroughSnappedVertices && !degenerateFixed;
+    std::array<double, 3> sx{}, sy{}, sq{};
+    if (snappedPlanes) {
+        const double invScale = 1.0 / scale, invAreaFixed = scale * scale / double(areaFixed);
+        for (std::size_t k = 0; k < 3; ++k) {
+            const std::size_t a = (k + 1) % 3, c = (k + 2) % 3;
+            const double ax = double(X[a]) * invScale, ay = double(Y[a]) * invScale;
+            const double dx = double(X[c] - X[a]) * invScale, dy = double(Y[c] - Y[a]) * invScale;
+            // λ_k(c) = (dx·(c_y − a_y) − dy·(c_x − a_x)) / A  =  sx·c_x + sy·c_y + sq
+            sx[k] = -dy * invAreaFixed;
+            sy[k] = dx * invAreaFixed;
+            sq[k] = (dy * ax - dx * ay) * invAreaFixed;
+        }
+    }
     for (int y = y0; y <= y1; ++y) {
         const std::int64_t py = (std::int64_t(y) << b) + half;
         const double cy = y + 0.5;
@@ -264,7 +282,9 @@ void triangle(const std::array<WindowVertex, 3>& v, const Grid& grid, const Wind
             f.certain = certain;
             f.watertight = watertight && !certain;
             f.sharedEdge = f.watertight && uncertainEdges == 1 ? lastUncertain : -1;
-            if (haveArea) {
+            if (snappedPlanes) {
+                for (std::size_t k = 0; k < 3; ++k) f.lambda[k] = sx[k] * cx + sy[k] * (y + 0.5) + sq[k];
+            } else if (haveArea) {
                 f.lambda = {ed[0] * invArea, ed[1] * invArea, ed[2] * invArea};
             } else {
                 f.lambda = {1.0 / 3, 1.0 / 3, 1.0 / 3};

@@ -6,10 +6,14 @@
 // both renderers see the same vertices. State that ExpandedScene does not carry (shade model,
 // enables, light model, colour material, framebuffer) is read from the SceneDesc.
 //
-// Backends: "osmesa" (Mesa's OSMesa on llvmpipe) and "osmesa-softpipe". Gallium creates one
-// screen per process, so one driver per process: see makeBackend.
+// Backends (backendNames()): "osmesa" and "osmesa-softpipe" (Mesa's OSMesa on llvmpipe and on
+// softpipe); "egl", whatever driver the system's EGL gives (a GPU's, on a machine with one: how a
+// user tests their own driver); "egl-llvmpipe", "egl-softpipe"; "zink-lavapipe" and
+// "zink-swiftshader" (Mesa's GL on Vulkan, on Mesa's lavapipe and on Google's SwiftShader). Gallium
+// chooses its driver once per process, at the first context, so one backend per process: see
+// makeBackend. The GL calls a scene makes are the same on every backend (gl_context.h).
 //
-// Not implemented: EGL (the successor of OSMesa after Mesa 25.1), textures, fog, lines.
+// Not implemented: textures, fog, lines.
 #pragma once
 
 #include "glint/reference/geometry.h"
@@ -56,24 +60,20 @@ public:
         return out;
     }
     [[nodiscard]] virtual std::string name() const = 0;
+    // GL_RENDERER and GL_VERSION of the context, read when it was created (what GlImage carries
+    // too); empty for a backend that is no GL context (a test double).
+    [[nodiscard]] virtual std::string renderer() const { return {}; }
+    [[nodiscard]] virtual std::string glVersion() const { return {}; }
 };
 
-struct BackendOptions {
-    // Test hook: once the scene's state is set, issue glEnable with a value that is no GL enum,
-    // so that the GL_INVALID_ENUM path (BackendError) can be exercised on a working context.
-    bool injectInvalidEnum = false;
-    // The same from outside the process, per scene (osmesa backends): when the environment
-    // variable GLINT_TEST_INJECT_GL_ERROR is set to a non-empty string, every scene whose
-    // SceneDesc::path contains it gets the invalid glEnable. A test hook, for `glint check` runs
-    // in which one scene must fail with a GL error; never set it otherwise.
-};
-
-// "osmesa" or "osmesa-softpipe". The driver is chosen with GALLIUM_DRIVER before the process's
-// first context is created (this function sets it), and checked against GL_RENDERER afterwards.
-// Throws BackendUnavailable when the context cannot be created, when GL_RENDERER does not name the
-// driver, or when this process already created a context with the other driver;
+// A backend of backendNames(). Each sets its driver's environment (GALLIUM_DRIVER,
+// LIBGL_ALWAYS_SOFTWARE, VK_ICD_FILENAMES) before the process's first context, and after creating
+// the context reads GL_RENDERER and refuses one that is not the driver asked for. Throws
+// BackendUnavailable when the context cannot be created, when GL_RENDERER does not name the driver
+// (the message quotes it), or when this process already created a context of another backend;
 // std::invalid_argument for an unknown name.
-[[nodiscard]] std::unique_ptr<Backend> makeBackend(std::string_view name, BackendOptions options = {});
+[[nodiscard]] std::unique_ptr<Backend> makeBackend(std::string_view name);
+// The names makeBackend knows, in the order the CLI lists them.
 [[nodiscard]] std::vector<std::string> backendNames();
 
 }  // namespace glint::suite

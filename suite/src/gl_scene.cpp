@@ -1,0 +1,263 @@
+// The GL calls of a scene, the same on every context (gl_context.h): state in scene order, then
+// each batch between glBegin and glEnd, then glFinish and the colour buffer read back.
+//
+// Choices the brief leaves open, and why:
+// - The projection is loaded with glLoadMatrixd(ExpandedScene::projection) instead of
+//   re-issuing glOrtho/glFrustum: both sides then start from the very same double matrix, and GL
+//   rounds it to float exactly once, as it would the matrix glOrtho builds.
+// - Lights are set under the identity modelview with the eye-space values of
+//   ExpandedScene::lightsEye. glLightfv stores position and spot direction transformed by the
+//   modelview in force (GL 2.1 §2.14.2), so this stores the same values as setting the scene's
+//   values under the view, up to the float rounding of that one transform.
+// - Phong shading runs a GLSL program that reads the same state (phong_program.h).
+#include "gl_common.h"
+#include "phong_program.h"
+
+#include <glm/gtc/type_ptr.hpp>
+
+#include <array>
+
+namespace glint::suite {
+
+namespace {
+
+const char* glErrorName(GLenum e) {
+    switch (e) {
+        case GL_INVALID_ENUM: return "GL_INVALID_ENUM";
+        case GL_INVALID_VALUE: return "GL_INVALID_VALUE";
+        case GL_INVALID_OPERATION: return "GL_INVALID_OPERATION";
+        case GL_STACK_OVERFLOW: return "GL_STACK_OVERFLOW";
+        case GL_STACK_UNDERFLOW: return "GL_STACK_UNDERFLOW";
+        case GL_OUT_OF_MEMORY: return "GL_OUT_OF_MEMORY";
+        case GL_INVALID_FRAMEBUFFER_OPERATION: return "GL_INVALID_FRAMEBUFFER_OPERATION";
+        default: return "unknown GL error";
+    }
+}
+
+}  // namespace
+
+void checkGl(const GlApi& gl, std::string_view site) {
+    std::string codes;
+    for (int i = 0; i < 16; ++i) {
+        const GLenum e = gl.GetError();
+        if (e == GL_NO_ERROR) break;
+        if (!codes.empty()) codes += ", ";
+        codes += fmt::format("{} (0x{:04X})", glErrorName(e), unsigned(e));
+    }
+    if (!codes.empty()) throw BackendError(fmt::format("GL error {} after {}", codes, site));
+}
+
+std::string glString(const GlApi& gl, GLenum e) {
+    const auto* s = reinterpret_cast<const char*>(gl.GetString(e));
+    return s ? s : "";
+}
+
+namespace {
+
+GLenum glPrimitive(Primitive p) {
+    switch (p) {
+        case Primitive::points: return GL_POINTS;
+        case Primitive::triangles: return GL_TRIANGLES;
+        case Primitive::triangleStrip: return GL_TRIANGLE_STRIP;
+        case Primitive::triangleFan: return GL_TRIANGLE_FAN;
+        case Primitive::quads: return GL_QUADS;
+        case Primitive::quadStrip: return GL_QUAD_STRIP;
+        case Primitive::polygon: return GL_POLYGON;
+    }
+    return GL_TRIANGLES;
+}
+
+GLenum glFace(Face f) {
+    switch (f) {
+        case Face::front: return GL_FRONT;
+        case Face::back: return GL_BACK;
+        case Face::frontAndBack: return GL_FRONT_AND_BACK;
+    }
+    return GL_FRONT_AND_BACK;
+}
+
+GLenum glColorMaterialMode(ColorMaterialMode m) {
+    switch (m) {
+        case ColorMaterialMode::emission: return GL_EMISSION;
+        case ColorMaterialMode::ambient: return GL_AMBIENT;
+        case ColorMaterialMode::diffuse: return GL_DIFFUSE;
+        case ColorMaterialMode::specular: return GL_SPECULAR;
+        case ColorMaterialMode::ambientAndDiffuse: return GL_AMBIENT_AND_DIFFUSE;
+    }
+    return GL_AMBIENT_AND_DIFFUSE;
+}
+
+std::array<GLfloat, 4> f4(const glm::dvec4& v) {
+    return {GLfloat(v.x), GLfloat(v.y), GLfloat(v.z), GLfloat(v.w)};
+}
+
+class GlSceneBackend final : public Backend {
+public:
+    explicit GlSceneBackend(std::unique_ptr<GlContext> context)
+        : context_(std::move(context)), gl_(context_->api()) {
+        readLimits();
+    }
+    ~GlSceneBackend() override {
+        if (program_) gl_.DeleteProgram(program_);
+    }
+    GlSceneBackend(const GlSceneBackend&) = delete;
+    GlSceneBackend& operator=(const GlSceneBackend&) = delete;
+
+    [[nodiscard]] std::string name() const override { return context_->name(); }
+    [[nodiscard]] std::string renderer() const override { return context_->renderer(); }
+    [[nodiscard]] std::string glVersion() const override { return context_->version(); }
+
+    void render(const SceneDesc& scene, const ExpandedScene& expanded, GlImage& out) override {
+        if (scene.width <= 0 || scene.height <= 0)
+            throw std::invalid_argument(fmt::format("scene size {}×{} is not positive", scene.width, scene.height));
+        context_->bindFramebuffer(scene.width, scene.height, scene.framebuffer == FramebufferFormat::rgba8);
+        checkGl(gl_, "binding the framebuffer");
+        resetState();
+        checkGl(gl_, "state reset");
+        setState(scene, expanded);
+        checkGl(gl_, "state setup (viewport, clear, enables, projection, light model, lights, colour material)");
+        for (std::size_t b = 0; b < expanded.batches.size(); ++b) {
+            drawBatch(expanded.batches[b]);
+            checkGl(gl_, fmt::format("batch {} (glMaterial, glLoadMatrixd, glBegin … glEnd)", b));
+        }
+        gl_.Finish();
+        checkGl(gl_, "glFinish");
+        context_->readColor(out.color);
+        checkGl(gl_, "reading the colour buffer");
+        out.renderer = context_->renderer();
+        out.version = context_->version();
+        out.subpixelBits = subpixelBits_;
+    }
+
+private:
+    void readLimits() {
+        gl_.GetIntegerv(GL_SUBPIXEL_BITS, &subpixelBits_);
+        checkGl(gl_, "context creation");
+    }
+
+    // The context is reused across scenes: undo what a previous scene may have enabled.
+    void resetState() {
+        if (program_) gl_.UseProgram(0);
+        for (int i = 0; i < kMaxLights; ++i) gl_.Disable(GLenum(GL_LIGHT0 + i));
+        for (GLenum cap : {GL_LIGHTING, GL_NORMALIZE, GL_RESCALE_NORMAL, GL_DEPTH_TEST, GL_CULL_FACE,
+                           GL_COLOR_MATERIAL, GL_BLEND, GL_DITHER})
+            gl_.Disable(cap);
+    }
+
+    void setState(const SceneDesc& scene, const ExpandedScene& expanded) {
+        gl_.Viewport(0, 0, scene.width, scene.height);
+        gl_.ClearColor(GLfloat(scene.background.r), GLfloat(scene.background.g), GLfloat(scene.background.b),
+                       GLfloat(scene.background.a));
+        gl_.ClearDepth(1.0);
+        gl_.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+
+        gl_.ShadeModel(scene.shadeModel == ShadeModel::flat ? GL_FLAT : GL_SMOOTH);
+        if (scene.lighting) gl_.Enable(GL_LIGHTING);
+        if (scene.normalize) gl_.Enable(GL_NORMALIZE);
+        if (scene.rescaleNormal) gl_.Enable(GL_RESCALE_NORMAL);
+        if (scene.depthTest) {
+            gl_.Enable(GL_DEPTH_TEST);
+            gl_.DepthFunc(GL_LESS);
+        }
+        gl_.FrontFace(scene.frontFace == FrontFace::ccw ? GL_CCW : GL_CW);
+        if (scene.cullFace != CullFace::none) {
+            gl_.Enable(GL_CULL_FACE);
+            gl_.CullFace(scene.cullFace == CullFace::front  ? GL_FRONT
+                         : scene.cullFace == CullFace::back ? GL_BACK
+                                                            : GL_FRONT_AND_BACK);
+        }
+        if (gl_.ProvokingVertex) {
+            gl_.ProvokingVertex(scene.provokingVertex == ProvokingVertex::first ? GL_FIRST_VERTEX_CONVENTION
+                                                                               : GL_LAST_VERTEX_CONVENTION);
+        } else if (scene.provokingVertex == ProvokingVertex::first) {
+            throw BackendError(fmt::format("{}: the scene asks for the first-vertex convention and {} has no "
+                                           "glProvokingVertex (GL 3.2 / ARB_provoking_vertex)",
+                                           name(), renderer()));
+        }
+
+        gl_.MatrixMode(GL_PROJECTION);
+        gl_.LoadMatrixd(glm::value_ptr(expanded.projection));
+        gl_.MatrixMode(GL_MODELVIEW);
+        gl_.LoadIdentity();
+
+        gl_.LightModelfv(GL_LIGHT_MODEL_AMBIENT, f4(scene.lightModel.ambient).data());
+        gl_.LightModeli(GL_LIGHT_MODEL_LOCAL_VIEWER, scene.lightModel.localViewer ? GL_TRUE : GL_FALSE);
+        gl_.LightModeli(GL_LIGHT_MODEL_TWO_SIDE, scene.lightModel.twoSide ? GL_TRUE : GL_FALSE);
+        gl_.LightModeli(GL_LIGHT_MODEL_COLOR_CONTROL, scene.lightModel.colorControl == ColorControl::separateSpecular
+                                                          ? GL_SEPARATE_SPECULAR_COLOR
+                                                          : GL_SINGLE_COLOR);
+        if (expanded.lightsEye.size() > std::size_t(kMaxLights))
+            throw std::invalid_argument(fmt::format("{} lights, GL has {}", expanded.lightsEye.size(), kMaxLights));
+        // Under the identity modelview: lightsEye already holds what glLightfv stores.
+        for (std::size_t i = 0; i < expanded.lightsEye.size(); ++i) {
+            const auto id = GLenum(GL_LIGHT0 + GLenum(i));
+            // A reused context may hold an earlier scene's light i: every parameter is set.
+            setLight(id, expanded.lightsEye[i]);
+            gl_.Enable(id);
+        }
+        gl_.ColorMaterial(glFace(scene.colorMaterial.face), glColorMaterialMode(scene.colorMaterial.mode));
+        if (scene.colorMaterial.enabled) gl_.Enable(GL_COLOR_MATERIAL);
+        gl_.PointSize(1.0f);
+
+        if (scene.shadeModel == ShadeModel::phong && scene.lighting) {
+            if (!program_) program_ = buildPhongProgram(gl_, name());
+            usePhongProgram(gl_, program_, scene, int(expanded.lightsEye.size()));
+        }
+    }
+
+    void setMaterial(GLenum face, const Material& m) const {
+        gl_.Materialfv(face, GL_AMBIENT, f4(m.ambient).data());
+        gl_.Materialfv(face, GL_DIFFUSE, f4(m.diffuse).data());
+        gl_.Materialfv(face, GL_SPECULAR, f4(m.specular).data());
+        gl_.Materialfv(face, GL_EMISSION, f4(m.emission).data());
+        gl_.Materialf(face, GL_SHININESS, GLfloat(m.shininess.value()));
+    }
+
+    void setLight(GLenum id, const Light& light) const {
+        gl_.Lightfv(id, GL_AMBIENT, f4(light.ambient).data());
+        gl_.Lightfv(id, GL_DIFFUSE, f4(light.diffuse).data());
+        gl_.Lightfv(id, GL_SPECULAR, f4(light.specular).data());
+        gl_.Lightfv(id, GL_POSITION, f4(light.positionEye).data());
+        const std::array<GLfloat, 3> dir{GLfloat(light.spotDirectionEye.x), GLfloat(light.spotDirectionEye.y),
+                                         GLfloat(light.spotDirectionEye.z)};
+        gl_.Lightfv(id, GL_SPOT_DIRECTION, dir.data());
+        gl_.Lightf(id, GL_SPOT_EXPONENT, GLfloat(light.spotExponent.value()));
+        gl_.Lightf(id, GL_SPOT_CUTOFF, GLfloat(light.spotCutoff.degrees()));
+        gl_.Lightf(id, GL_CONSTANT_ATTENUATION, GLfloat(light.attenuation.constant()));
+        gl_.Lightf(id, GL_LINEAR_ATTENUATION, GLfloat(light.attenuation.linear()));
+        gl_.Lightf(id, GL_QUADRATIC_ATTENUATION, GLfloat(light.attenuation.quadratic()));
+    }
+
+    void drawBatch(const DrawBatch& batch) const {
+        // Always both faces: a face the scene does not distinguish still has the scene's material.
+        setMaterial(GL_FRONT, batch.front);
+        setMaterial(GL_BACK, batch.back);
+        gl_.MatrixMode(GL_MODELVIEW);
+        gl_.LoadMatrixd(glm::value_ptr(batch.modelview));
+        const bool points = batch.draw == DrawMode::points || batch.primitive == Primitive::points;
+        if (!batch.perVertexColor && !batch.vertices.empty()) {
+            const Color& c = batch.vertices.front().color;
+            gl_.Color4d(c.r, c.g, c.b, c.a);
+        }
+        gl_.Begin(points ? GL_POINTS : glPrimitive(batch.primitive));
+        for (const Vertex& v : batch.vertices) {
+            if (batch.perVertexColor) gl_.Color4d(v.color.r, v.color.g, v.color.b, v.color.a);
+            gl_.Normal3d(v.normal.x, v.normal.y, v.normal.z);
+            gl_.Vertex3d(v.position.x, v.position.y, v.position.z);
+        }
+        gl_.End();
+    }
+
+    std::unique_ptr<GlContext> context_;
+    const GlApi& gl_;
+    GLint subpixelBits_ = 0;
+    GLuint program_ = 0;
+};
+
+}  // namespace
+
+std::unique_ptr<Backend> makeGlBackend(std::unique_ptr<GlContext> context) {
+    return std::make_unique<GlSceneBackend>(std::move(context));
+}
+
+}  // namespace glint::suite
