@@ -1189,7 +1189,7 @@ void render(const SceneDesc& scene, const ExpandedScene& expanded, const Policy&
     }
 
     const int W = scene.width, H = scene.height;
-    const raster::Grid grid{policy.subpixelBits, policy.fillConvention};
+    const raster::Grid grid{policy.subpixelBits, policy.fillConvention, policy.planesThroughSnappedVertices};
 
     // The image is worked in bands of rows. Each band lists the primitives that may touch it, in
     // submission order, and is rasterized and resolved whole by one thread into a band-sized
