@@ -53,6 +53,8 @@ std::optional<Policy> Policy::profile(std::string_view name) {
         p.fillConvention = FillConvention::bottomLeft;
         p.subpixelBits = 4;
         p.planesThroughSnappedVertices = true;
+        p.quadSplit = QuadSplit::mesa;
+        p.quadsFollowProvokingVertex = true;
         return p;
     }
     return std::nullopt;
