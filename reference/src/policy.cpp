@@ -44,17 +44,23 @@ std::optional<Policy> Policy::profile(std::string_view name) {
         p.interpolationRoundingScale = 4.0;
         return p;
     }
-    if (name == "zink-swiftshader") {
-        // Mesa's fixed-function program (the choices above) compiled by zink to SPIR-V and run by
-        // Google's SwiftShader, whose Chromium build (SWIFTSHADER_LEGACY_PRECISION) snaps vertices
-        // to 4 subpixel bits (src/Vulkan/VkConfig.hpp: SUBPIXEL_PRECISION_BITS).
-        p.name = "zink-swiftshader";
+    // zink: Mesa's GL on Vulkan. Vulkan has no quads; zink's are split (v0,v1,v3),(v1,v2,v3) and
+    // follow the provoking-vertex convention (measured on lavapipe and on SwiftShader alike:
+    // scenes/shading/quads_smooth.toml, flat_quads_first.toml, flat_quad_strip_first.toml).
+    if (name == "zink-lavapipe" || name == "zink-swiftshader") {
+        p.name = std::string(name);
         p.colorInterpolation = Interpolation::perspective;
         p.fillConvention = FillConvention::bottomLeft;
-        p.subpixelBits = 4;
-        p.planesThroughSnappedVertices = true;
         p.quadSplit = QuadSplit::mesa;
         p.quadsFollowProvokingVertex = true;
+        p.subpixelBits = 8;  // lavapipe rasterizes as llvmpipe does
+        if (name == "zink-swiftshader") {
+            // Google's SwiftShader as Chromium builds it (SWIFTSHADER_LEGACY_PRECISION): vertices
+            // snapped to 4 subpixel bits (src/Vulkan/VkConfig.hpp: SUBPIXEL_PRECISION_BITS), and
+            // the attribute planes set up from the snapped positions (src/Pipeline/SetupRoutine.cpp).
+            p.subpixelBits = 4;
+            p.planesThroughSnappedVertices = true;
+        }
         return p;
     }
     return std::nullopt;
@@ -76,6 +82,6 @@ Policy Policy::conformant(const Policy& implementation) {
     return p;
 }
 
-std::vector<std::string> Policy::profileNames() { return {"spec", "mesa-llvmpipe", "mesa-softpipe", "mesa-softpipe-fbo", "zink-swiftshader"}; }
+std::vector<std::string> Policy::profileNames() { return {"spec", "mesa-llvmpipe", "mesa-softpipe", "mesa-softpipe-fbo", "zink-lavapipe", "zink-swiftshader"}; }
 
 }  // namespace glint

@@ -221,7 +221,7 @@ TEMPLATE_TEST_CASE("reference.policy.specular_model.blinn_and_phong_at_an_obliqu
 
 TEST_CASE("reference.policy.profiles.every_listed_name_exists", "[unit]") {
     const std::vector<std::string> kNames{"spec", "mesa-llvmpipe", "mesa-softpipe", "mesa-softpipe-fbo",
-                                          "zink-swiftshader"};
+                                          "zink-lavapipe", "zink-swiftshader"};
     CHECK(Policy::profileNames() == kNames);
     for (const std::string& name : kNames) {
         CAPTURE(name);

@@ -33,7 +33,7 @@ bool isSuccess(Outcome o) { return o == Outcome::pass || o == Outcome::xfailVeri
 Policy implementationPolicy(const std::string& backend) {
     if (backend == "osmesa-softpipe") return *Policy::profile("mesa-softpipe");
     if (backend == "egl-softpipe") return *Policy::profile("mesa-softpipe-fbo");
-    if (backend == "zink-swiftshader") return *Policy::profile("zink-swiftshader");
+    if (backend == "zink-lavapipe" || backend == "zink-swiftshader") return *Policy::profile(backend);
     return *Policy::profile("mesa-llvmpipe");
 }
 

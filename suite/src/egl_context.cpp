@@ -18,7 +18,6 @@
 
 #include <array>
 #include <cstdlib>
-#include <cstring>
 #include <mutex>
 #include <vector>
 

@@ -86,7 +86,8 @@ struct Policy {
     // (src/Pipeline/SetupRoutine.cpp: x0 = Float(X0) / subPixF).
     bool planesThroughSnappedVertices = false;
 
-    // Profiles: "spec", "mesa-llvmpipe", "mesa-softpipe", "mesa-softpipe-fbo", "zink-swiftshader".
+    // Profiles: "spec", "mesa-llvmpipe", "mesa-softpipe", "mesa-softpipe-fbo", "zink-lavapipe",
+    // "zink-swiftshader".
     [[nodiscard]] static std::optional<Policy> profile(std::string_view name);
     [[nodiscard]] static std::vector<std::string> profileNames();
 
