@@ -29,19 +29,40 @@ std::optional<Policy> Policy::profile(std::string_view name) {
         p.subpixelBits = 8;                             // FIXED_ORDER 8 (lp_rast.h)
         return p;
     }
-    if (name == "mesa-softpipe") {
-        p.name = "mesa-softpipe";
+    // mesa-softpipe-fbo: softpipe drawing into a framebuffer object (the EGL backend), where its
+    // rows are not flipped as OSMesa's are: measured bottomRight (suite/tests/egl_backend_test.cpp).
+    if (name == "mesa-softpipe" || name == "mesa-softpipe-fbo") {
+        p.name = std::string(name);
         // Measured: softpipe on Mesa 22.3.6 interpolates colours perspective-correctly too
         // (scenes/shading/gouraud_perspective.toml fails by 0.44 under `linear`), although
         // GL-FACTS.md reads sp_state_derived.c as linear.
         p.colorInterpolation = Interpolation::perspective;
-        p.fillConvention = FillConvention::topRight;
+        p.fillConvention = name == "mesa-softpipe" ? FillConvention::topRight : FillConvention::bottomRight;
         p.subpixelBits = 4;
         // softpipe draws every quad through the draw module's pipeline (measured).
         p.quadSplit = QuadSplit::mesa;
         // Measured over the catalogue: softpipe's interpolated colours stray up to 3.6× as far
         // from the exact plane as llvmpipe's (lighting/shininess_0, surfaces/superquadric).
         p.interpolationRoundingScale = 4.0;
+        return p;
+    }
+    // zink: Mesa's GL on Vulkan. Vulkan has no quads; zink's are split (v0,v1,v3),(v1,v2,v3) and
+    // follow the provoking-vertex convention (measured on lavapipe and on SwiftShader alike:
+    // scenes/shading/quads_smooth.toml, flat_quads_first.toml, flat_quad_strip_first.toml).
+    if (name == "zink-lavapipe" || name == "zink-swiftshader") {
+        p.name = std::string(name);
+        p.colorInterpolation = Interpolation::perspective;
+        p.fillConvention = FillConvention::bottomLeft;
+        p.quadSplit = QuadSplit::mesa;
+        p.quadsFollowProvokingVertex = true;
+        p.subpixelBits = 8;  // lavapipe rasterizes as llvmpipe does
+        if (name == "zink-swiftshader") {
+            // Google's SwiftShader as Chromium builds it (SWIFTSHADER_LEGACY_PRECISION): vertices
+            // snapped to 4 subpixel bits (src/Vulkan/VkConfig.hpp: SUBPIXEL_PRECISION_BITS), and
+            // the attribute planes set up from the snapped positions (src/Pipeline/SetupRoutine.cpp).
+            p.subpixelBits = 4;
+            p.planesThroughSnappedVertices = true;
+        }
         return p;
     }
     return std::nullopt;
@@ -56,6 +77,7 @@ Policy Policy::conformant(const Policy& implementation) {
     p.colorInterpolation = implementation.colorInterpolation;
     p.provokingVertex = implementation.provokingVertex;
     p.quadsFollowProvokingVertex = implementation.quadsFollowProvokingVertex;
+    p.planesThroughSnappedVertices = implementation.planesThroughSnappedVertices;
     p.fillConvention = implementation.fillConvention;
     p.subpixelBits = implementation.subpixelBits;
     p.interpolationRoundingScale = implementation.interpolationRoundingScale;
@@ -63,6 +85,6 @@ Policy Policy::conformant(const Policy& implementation) {
     return p;
 }
 
-std::vector<std::string> Policy::profileNames() { return {"spec", "mesa-llvmpipe", "mesa-softpipe"}; }
+std::vector<std::string> Policy::profileNames() { return {"spec", "mesa-llvmpipe", "mesa-softpipe", "mesa-softpipe-fbo", "zink-lavapipe", "zink-swiftshader"}; }
 
 }  // namespace glint

@@ -82,7 +82,7 @@ constexpr int kBand = 16;
 void drawBands(const Pipeline& p, pipeline::WorkingMemory& memory, RefImage& out) {
     const SceneDesc& scene = p.scene;
     const int W = scene.width, H = scene.height;
-    const raster::Grid grid{p.policy.subpixelBits, p.policy.fillConvention};
+    const raster::Grid grid{p.policy.subpixelBits, p.policy.fillConvention, p.policy.planesThroughSnappedVertices};
     const int bands = (H + kBand - 1) / kBand;
     std::vector<std::vector<std::uint32_t>>& bins = memory.bins;
     bins.resize(std::size_t(std::max(bands, 0)));

@@ -35,6 +35,8 @@ bool isSuccess(Outcome o) { return o != Outcome::fail && o != Outcome::xpass && 
 
 Policy implementationPolicy(const std::string& backend) {
     if (backend == "osmesa-softpipe") return *Policy::profile("mesa-softpipe");
+    if (backend == "egl-softpipe") return *Policy::profile("mesa-softpipe-fbo");
+    if (backend == "zink-lavapipe" || backend == "zink-swiftshader") return *Policy::profile(backend);
     return *Policy::profile("mesa-llvmpipe");
 }
 
