@@ -5,6 +5,7 @@
 // bless never deletes a golden: it writes through writeGolden (each file temporary + rename), and
 // removes only its own stale temporaries (golden.h), which is what a killed bless leaves behind.
 #include "commands.h"
+#include "progress.h"
 
 #include "glint/reference/render.h"
 #include "glint/suite/format.h"
@@ -16,7 +17,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
-#include <unistd.h>
 
 namespace glint::cli {
 namespace fs = std::filesystem;
@@ -37,22 +37,6 @@ std::string blessCommand(const std::string& scene, const std::string& goldenDir,
         s += " --golden-dir " + suite::shellQuote(goldenDir);
     return s;
 }
-
-// A progress line on stderr, only on a terminal, erased before each scene line is printed.
-class Progress {
-public:
-    explicit Progress(std::size_t total) : total_(total), tty_(::isatty(STDERR_FILENO) == 1 && total > 1) {}
-    void show(std::size_t i, const std::string& key) {
-        if (tty_) fmt::print(stderr, "\r\033[K[{}/{}] {}", i + 1, total_, key);
-    }
-    void clear() {
-        if (tty_) fmt::print(stderr, "\r\033[K");
-    }
-
-private:
-    std::size_t total_;
-    bool tty_;
-};
 
 int runBless(const BlessArgs& args) {
     const std::vector<std::string> scenes = collectScenes(args.paths);

@@ -3,6 +3,7 @@
 // --report, the report page that shows it. --report DIR writes DIR/index.html with every scene;
 // --json FILE the same data (schema: suite/report/README.md); --junit FILE JUnit XML for CI.
 #include "commands.h"
+#include "progress.h"
 
 #include "glint/suite/check.h"
 #include "glint/suite/format.h"
@@ -167,12 +168,18 @@ int runCheck(const CheckArgs& args) {
     report.started = utcNow();
     const std::string indexFile = args.reportDir.empty() ? std::string() : (fs::path(args.reportDir) / "index.html").string();
     int inputErrors = 0, failures = 0, passes = 0;
-    for (const std::string& path : scenes) {
+    std::vector<std::string> failed;  // the first line of each, repeated at the end
+    Progress progress(scenes.size());
+    for (std::size_t i = 0; i < scenes.size(); ++i) {
+        const std::string& path = scenes[i];
+        progress.show(i, suite::sceneKey(path));
         SceneDesc asWritten;
         try {
             asWritten = suite::loadScene(path);
         } catch (const suite::SceneError& e) {
+            progress.clear();
             fmt::print("{:<15} {}\n", "INPUT-ERROR", e.what());
+            failed.push_back(fmt::format("{:<15} {}", "INPUT-ERROR", e.what()));
             ++inputErrors;
             continue;
         }
@@ -187,6 +194,8 @@ int runCheck(const CheckArgs& args) {
         const std::string reportRef = indexFile.empty() ? std::string() : indexFile + "#" + suite::reportAnchor(e);
         const std::string line = sceneLine(path, args.backend, scene, c, reportRef);
         // Quiet on success: a pass is its one line; anything else keeps its evidence lines.
+        progress.clear();
+        if (!ok) failed.push_back(line.substr(0, line.find('\n')));
         fmt::print("{}\n", c.outcome == suite::Outcome::pass ? line.substr(0, line.find('\n')) : line);
         if (e.golden.side != suite::MovedSide::notJudged)
             fmt::print("    which side moved: {}: {}\n", toString(e.golden.side), e.golden.detail);
@@ -199,6 +208,12 @@ int runCheck(const CheckArgs& args) {
     if (!args.reportDir.empty()) suite::writeHtmlReport(args.reportDir, report);
     if (!args.jsonFile.empty()) suite::writeJsonReport(args.jsonFile, report);
     if (!args.junitFile.empty()) suite::writeJunitReport(args.junitFile, report);
+    progress.clear();
+    // The run's failures once more, together, when they are among other scenes' lines.
+    if (!failed.empty() && scenes.size() > 1) {
+        fmt::print("failures:\n");
+        for (const std::string& f : failed) fmt::print("  {}\n", f);
+    }
     if (failures || inputErrors || scenes.size() > 1)
         fmt::print("{} passed, {} failed, {} input errors ({} scenes, backend {}){}\n", passes, failures, inputErrors,
                    scenes.size(), args.backend, indexFile.empty() ? "" : "; report " + indexFile);

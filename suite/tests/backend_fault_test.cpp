@@ -76,10 +76,12 @@ TEST_CASE("cli.check.injected_gl_error_marks_one_scene_and_checks_the_rest", "[u
     const test::ProcessResult r = test::runGlint(args, {"GLINT_TEST_INJECT_GL_ERROR=lighting/emission.toml"});
     CAPTURE(r.exitCode, r.out, r.err);
     const std::vector<std::string> out = lines(r.out);
-    std::vector<std::string> sceneLines;  // the first line of each scene's report
-    for (const std::string& l : out)
+    std::vector<std::string> sceneLines;  // the first line of each scene's report, before the closing list
+    for (const std::string& l : out) {
+        if (l == "failures:") break;
         for (const std::string& s : scenes)
             if (l.find(" " + s + " [") != std::string::npos) sceneLines.push_back(l);
+    }
     REQUIRE(sceneLines.size() == 3);
     CHECK_THAT(sceneLines[0], Catch::StartsWith("PASS "));
     CHECK_THAT(sceneLines[1], Catch::StartsWith("BACKEND-ERROR ") && Catch::Contains("GL_INVALID_ENUM") &&

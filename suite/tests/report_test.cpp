@@ -278,7 +278,8 @@ TEST_CASE("report.html.chromium_loads_every_image_of_a_failing_run", "[.][report
     UNSCOPED_INFO("screenshot: " << shot.string());
 }
 
-// glint check --junit on a real run: one failure (the +2/255 tint of --perturb-gl) and one pass.
+// glint check --junit on a real run: one failure (the +2/255 tint of --perturb-gl) and one pass;
+// the run ends with the list of its failures.
 TEST_CASE("cli.check.junit_file_carries_the_failure_line", "[unit]") {
     const char* cli = GLINT_CLI;
     const fs::path dir = fs::temp_directory_path() / fmt::format("glint-junit-test-{}", getpid());
@@ -291,6 +292,12 @@ TEST_CASE("cli.check.junit_file_carries_the_failure_line", "[unit]") {
                         scenes, cli, junit.string()));
     INFO(check.output);
     CHECK(check.status == 1);
+    // The failure's first line again, in the closing list, and the passing scene not in it.
+    const std::size_t list = check.output.find("\nfailures:\n");
+    REQUIRE(list != std::string::npos);
+    CHECK(std::regex_search(check.output.substr(list),
+                            std::regex("^\nfailures:\n  FAIL +\\S*lighting/diffuse\\.toml \\[osmesa float\\] max ")));
+    CHECK(check.output.substr(list).find("emission") == std::string::npos);
     const std::string j = slurp(junit);
     INFO(j);
     CHECK(j.find("<testsuite name=\"lighting\" tests=\"2\" failures=\"1\" errors=\"0\" skipped=\"0\"") !=
