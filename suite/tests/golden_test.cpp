@@ -2,6 +2,7 @@
 // can be in, the stale-temporary cleanup that makes a killed bless recoverable, and the judgement
 // of which side moved. The
 // bless-under-SIGKILL fault test is bless_test.cpp.
+#include "glint/reference/render.h"
 #include "glint/suite/golden.h"
 
 #include "glint/suite/format.h"
