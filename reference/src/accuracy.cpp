@@ -316,7 +316,7 @@ SceneDesc studyScene(const StudySceneSpec& spec) {
         LightDesc l;
         l.light = Light::defaults(0);
         const double a = 2 * 3.14159265358979 * i / spec.lights;
-        l.light.positionEye = spec.lights == 1 ? glm::dvec4(1.2, 1.5, 1.0, 1)
+        l.position = spec.lights == 1 ? glm::dvec4(1.2, 1.5, 1.0, 1)
                                                : glm::dvec4(1.6 * std::cos(a), 1.6 * std::sin(a), 0.8 + 0.2 * (i % 3), 1);
         l.light.diffuse = Color(glm::dvec3(0.9 * share), 1);
         l.light.specular = Color(glm::dvec3(std::min(1.0, 2.0 * share)), 1);

@@ -110,7 +110,7 @@ EffectSet deriveEffects(const SceneDesc& s) {
         ambient = ambient || a;
         diffuse = diffuse || d;
         specular = specular || sp;
-        if (l.isPositional()) {
+        if (s.lights[i].isPositional()) {
             e.set(Effect::positionalLight);
             if (!l.attenuation.isDefault()) e.set(Effect::attenuation);
         } else {

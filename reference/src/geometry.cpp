@@ -296,8 +296,8 @@ Light lightToEye(const LightDesc& desc, const glm::dmat4& view) {
     // its upper left 3×3.
     const glm::dmat4 m = desc.space == LightSpace::eye ? glm::dmat4(1.0) : view;
     Light light = desc.light;
-    light.positionEye = m * desc.light.positionEye;
-    light.spotDirectionEye = glm::dmat3(m) * desc.light.spotDirectionEye;
+    light.positionEye = m * desc.position;
+    light.spotDirectionEye = glm::dmat3(m) * desc.spotDirection;
     return light;
 }
 
@@ -318,7 +318,6 @@ ExpandedScene expandScene(const SceneDesc& scene) {
 
     for (const ObjectDesc& obj : scene.objects) {
         DrawBatch batch;
-        batch.objectTransform = obj.transform;
         batch.modelview = out.view * transformMatrix(obj.transform);
         const FaceMaterials materials = faceMaterials(scene, obj);
         batch.front = materials.front;

@@ -75,7 +75,6 @@ Policy Policy::conformant(const Policy& implementation) {
     p.quadSplitWhenClipping = implementation.quadSplitWhenClipping;
     p.polygonMode = implementation.polygonMode;
     p.colorInterpolation = implementation.colorInterpolation;
-    p.provokingVertex = implementation.provokingVertex;
     p.quadsFollowProvokingVertex = implementation.quadsFollowProvokingVertex;
     p.planesThroughSnappedVertices = implementation.planesThroughSnappedVertices;
     p.fillConvention = implementation.fillConvention;

@@ -23,7 +23,7 @@ SceneDesc diffuseOnly() {
     LightDesc l;
     l.light = Light::defaults(0);
     l.light.specular = Color(0, 0, 0, 1);
-    l.light.positionEye = {1, 1, 1, 0};
+    l.position = {1, 1, 1, 0};
     s.lights.push_back(l);
     ObjectDesc o;
     SurfaceDesc surf;
@@ -89,7 +89,7 @@ TEST_CASE("reference.effects.each_flag_from_its_state", "[unit]") {
     SECTION("attenuation only on a positional light") {
         s.lights[0].light.attenuation = Attenuation(1, 0.5, 0);
         CHECK_FALSE(deriveEffects(s).has(Effect::attenuation));  // w = 0: att = 1
-        s.lights[0].light.positionEye.w = 1;
+        s.lights[0].position.w = 1;
         CHECK(deriveEffects(s).has(Effect::attenuation));
         CHECK(deriveEffects(s).has(Effect::positionalLight));
         CHECK_FALSE(deriveEffects(s).has(Effect::directionalLight));
@@ -155,13 +155,13 @@ TEST_CASE("reference.effects.specialized_kernel_matches_light_vertex_bitwise", "
     p.light = Light::defaults(1);
     p.light.diffuse = Color(0.3, 0.4, 0.5, 1);
     p.light.specular = Color(0.2, 0.2, 0.2, 1);
-    p.light.positionEye = {-1, 0.5, 2, 1};
+    p.position = {-1, 0.5, 2, 1};
     s.lights.push_back(p);
     for (unsigned variant = 0; variant < 16; ++variant) {
         s.lightModel.localViewer = (variant & 1) != 0;
         s.lights[1].light.attenuation = (variant & 2) ? Attenuation(0.5, 0.3, 0.1) : Attenuation();
         s.lights[1].light.spotCutoff = (variant & 4) ? SpotCutoff(40) : SpotCutoff(180);
-        s.lights[1].light.spotDirectionEye = {0.5, -0.25, -1};
+        s.lights[1].spotDirection = {0.5, -0.25, -1};
         s.lightModel.colorControl = (variant & 8) ? ColorControl::separateSpecular : ColorControl::single;
         const EffectSet e = deriveEffects(s);
         const std::vector<Light> lights = {s.lights[0].light, s.lights[1].light};

@@ -69,8 +69,8 @@ TEST_CASE("reference.geometry.light_position_and_spot_direction_follow_the_model
     c.center = {0, 0, 0};
     const glm::dmat4 view = viewMatrix(c);  // translate (0, 0, −5)
     LightDesc d;
-    d.light.positionEye = {1, 0, 0, 1};
-    d.light.spotDirectionEye = {0, 0, -1};
+    d.position = {1, 0, 0, 1};
+    d.spotDirection = {0, 0, -1};
     d.space = LightSpace::world;
     const Light w = lightToEye(d, view);
     requireNear(w.positionEye, {1, 0, -5, 1});

@@ -1,6 +1,6 @@
 // Every Policy field that lighting.h reads, at an input where its two settings give different
 // answers that are each right for the implementation they model; and the named profiles.
-// (The raster fields — quadSplit, polygonMode, colorInterpolation, provokingVertex,
+// (The raster fields — quadSplit, polygonMode, colorInterpolation,
 // fillConvention, subpixelBits — are exercised by the renderer's tests.)
 #include "glint/reference/lighting.h"
 #include "glint/reference/policy.h"

@@ -171,7 +171,7 @@ TEST_CASE("reference.render.deterministic_for_any_thread_count", "[unit]") {
     s.camera.center = {0, 0, 0};
     LightDesc l;
     l.light = Light::defaults(0);
-    l.light.positionEye = {1, 2, 3, 1};
+    l.position = {1, 2, 3, 1};
     l.space = LightSpace::world;
     s.lights.push_back(l);
     s.frontMaterial.specular = Color(0.5, 0.5, 0.5, 1);
@@ -209,7 +209,7 @@ TEST_CASE("reference.render.sphere_ambiguous_band_is_thin", "[unit]") {
     s.camera.center = {0, 0, 0};
     LightDesc l;
     l.light = Light::defaults(0);
-    l.light.positionEye = {1, 1, 1, 0};
+    l.position = {1, 1, 1, 0};
     s.lights.push_back(l);
     s.frontMaterial.specular = Color(1, 1, 1, 1);
     s.frontMaterial.shininess = Exponent(30);

@@ -23,7 +23,7 @@ TEST_CASE("reference.shading.flat_plane_directional_light_is_uniform", "[unit]")
     s.width = s.height = 32;
     LightDesc l;
     l.light = Light::defaults(0);
-    l.light.positionEye = {1, 2, 2, 0};
+    l.position = {1, 2, 2, 0};
     s.lights.push_back(l);
     s.frontMaterial.diffuse = Color(0.8, 0.6, 0.4, 1);
     s.objects.push_back(test::object(Primitive::quads, {{-2, -2, 0}, {2, -2, 0}, {2, 2, 0}, {-2, 2, 0}}));

@@ -262,10 +262,11 @@ PixelTolerance deriveTolerance(const SceneDesc& scene, const EffectSet& effects,
     if (effects.has(Effect::lighting)) {
         terms = 2;
         for (int i : effects.activeLights) {
-            const Light& l = scene.lights[std::size_t(i)].light;
+            const LightDesc& desc = scene.lights[std::size_t(i)];
+            const Light& l = desc.light;
             terms += 3;
             const bool spot = !l.spotCutoff.isOmni();
-            if (l.isPositional() && !l.attenuation.isDefault()) ++terms;
+            if (desc.isPositional() && !l.attenuation.isDefault()) ++terms;
             if (spot) ++terms;
             if (!approximatePow) continue;
             if (std::find(effects.specularLights.begin(), effects.specularLights.end(), i) != effects.specularLights.end())

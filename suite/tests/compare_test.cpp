@@ -46,7 +46,7 @@ RefImage rampDisc() {
 PixelTolerance typicalFloatTolerance(int size) {
     SceneDesc scene;
     scene.width = scene.height = size;
-    scene.lights.push_back({Light::defaults(0), LightSpace::eye});
+    scene.lights.push_back({.light = Light::defaults(0)});
     scene.frontMaterial.specular = Color(1, 1, 1, 1);
     scene.frontMaterial.shininess = Exponent(32);
     scene.objects.emplace_back();
@@ -144,7 +144,7 @@ TEST_CASE("suite.compare.wrong_spot_exponent_fails_inside_the_cone_only", "[unit
     };
     SceneDesc scene;
     scene.width = scene.height = 32;
-    LightDesc spot{Light::defaults(0), LightSpace::eye};
+    LightDesc spot{.light = Light::defaults(0)};
     spot.light.spotCutoff = SpotCutoff(30);
     spot.light.spotExponent = Exponent(10);
     scene.lights.push_back(spot);
@@ -282,7 +282,7 @@ TEST_CASE("suite.compare.nan_fails_every_class", "[unit]") {
 TEST_CASE("suite.compare.tolerance_budget_follows_the_features", "[unit]") {
     const Policy llvmpipe = *Policy::profile("mesa-llvmpipe");
     SceneDesc scene;
-    scene.lights.push_back({Light::defaults(0), LightSpace::eye});
+    scene.lights.push_back({.light = Light::defaults(0)});
     scene.frontMaterial.specular = Color(1, 1, 1, 1);
     scene.objects.emplace_back();
 
@@ -319,7 +319,7 @@ TEST_CASE("suite.compare.tolerance_budget_follows_the_features", "[unit]") {
 // The exp2/log2 pow budget is the Policy's powEvaluation, whatever the policy is called.
 TEST_CASE("suite.compare.pow_budget_follows_policy_pow_evaluation_not_its_name", "[unit]") {
     SceneDesc scene;
-    scene.lights.push_back({Light::defaults(0), LightSpace::eye});
+    scene.lights.push_back({.light = Light::defaults(0)});
     scene.frontMaterial.specular = Color(1, 1, 1, 1);
     scene.frontMaterial.shininess = Exponent(64);
     scene.objects.emplace_back();
@@ -349,7 +349,7 @@ TEST_CASE("suite.compare.tolerance_counts_only_terms_that_can_be_non_zero", "[un
     const Policy llvmpipe = *Policy::profile("mesa-llvmpipe");
     SceneDesc scene;
     scene.shadeModel = ShadeModel::phong;
-    scene.lights.push_back({Light::defaults(0), LightSpace::eye});
+    scene.lights.push_back({.light = Light::defaults(0)});
     scene.frontMaterial.specular = Color(1, 1, 1, 1);
     scene.frontMaterial.shininess = Exponent(16);
     scene.objects.emplace_back();
@@ -357,7 +357,7 @@ TEST_CASE("suite.compare.tolerance_counts_only_terms_that_can_be_non_zero", "[un
     INFO(base.reason);
 
     SECTION("a dark light") {
-        LightDesc dark{Light::defaults(1), LightSpace::eye};
+        LightDesc dark{.light = Light::defaults(1)};
         dark.light.ambient = dark.light.diffuse = dark.light.specular = Color(0, 0, 0, 1);
         scene.lights.push_back(dark);
         const PixelTolerance t = deriveTolerance(scene, llvmpipe);

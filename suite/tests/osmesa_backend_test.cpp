@@ -61,7 +61,7 @@ TEST_CASE("suite.osmesa.phong_quad_with_constant_normal_is_uniform", "[unit]") {
     SceneDesc s;
     s.width = s.height = 8;
     s.shadeModel = ShadeModel::phong;
-    s.lights.push_back({Light::defaults(0), LightSpace::eye});
+    s.lights.push_back({.light = Light::defaults(0)});
     ExpandedScene e;
     e.projection = glm::ortho(-1.0, 1.0, -1.0, 1.0, -10.0, 10.0);
     e.lightsEye = {Light::defaults(0)};

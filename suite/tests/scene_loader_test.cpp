@@ -95,8 +95,8 @@ TEST_CASE("suite.scene_loader.defaults_are_gl_initial_state", "[unit]") {
     for (const glint::LightDesc& d : s.lights) {
         CHECK(d.space == glint::LightSpace::eye);
         CHECK(same(d.light.ambient, Color(0, 0, 0, 1)));
-        CHECK(d.light.positionEye == glm::dvec4(0, 0, 1, 0));
-        CHECK(d.light.spotDirectionEye == glm::dvec3(0, 0, -1));
+        CHECK(d.position == glm::dvec4(0, 0, 1, 0));
+        CHECK(d.spotDirection == glm::dvec3(0, 0, -1));
         CHECK(d.light.spotExponent.value() == 0);
         CHECK(d.light.spotCutoff.degrees() == 180);
         CHECK(d.light.attenuation.constant() == 1);
@@ -241,12 +241,11 @@ attenuation = [0.5, 0.25, 0.125]
     CHECK(same(s.lights[0].light.specular, Color(0, 0, 0, 1)));
     const glint::LightDesc& d = s.lights[1];
     CHECK(d.space == glint::LightSpace::world);
-    CHECK(d.light.positionEye == glm::dvec4(1, 2, 3, 1));
-    CHECK(d.light.isPositional());
+    CHECK(d.position == glm::dvec4(1, 2, 3, 1));
     CHECK(same(d.light.ambient, Color(0.1, 0.1, 0.1, 1)));
     CHECK(same(d.light.diffuse, Color(0.5, 0.25, 0.125, 1)));
     CHECK(same(d.light.specular, Color(0.3, 0.3, 0.3, 1)));
-    CHECK(d.light.spotDirectionEye == glm::dvec3(0, -1, 0));
+    CHECK(d.spotDirection == glm::dvec3(0, -1, 0));
     CHECK(d.light.spotExponent.value() == 12.5);
     CHECK(d.light.spotCutoff.degrees() == 45);
     CHECK(d.light.attenuation.constant() == 0.5);

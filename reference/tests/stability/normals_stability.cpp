@@ -378,7 +378,7 @@ TEST_CASE("stability.normals.phong_cancelling_normals", "[stability]") {
     s.lighting = true;
     s.shadeModel = ShadeModel::phong;
     s.lightModel.ambient = Color(0.2, 0.2, 0.2, 1);
-    s.lights.push_back({Light::defaults(0), LightSpace::eye});
+    s.lights.push_back({.light = Light::defaults(0)});
     s.frontMaterial.ambient = s.backMaterial.ambient = Color(0.25, 0.25, 0.25, 1);
     s.frontMaterial.diffuse = s.backMaterial.diffuse = Color(0.5, 0.5, 0.5, 1);
     ObjectDesc o = test::object(Primitive::triangles, {{0.5, 0, 0}, {6.5, 0, 0}, {6.5, 4, 0},

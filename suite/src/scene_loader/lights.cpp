@@ -25,7 +25,7 @@ LightDesc Parser::light(const Table& t, int index) const {
     if (const auto* n = t["position"]) {
         const std::string key = t.at("position");
         const auto v = reals(*n, key, 4, 4, "[x, y, z, w]");
-        l.positionEye = {v[0], v[1], v[2], v[3]};
+        d.position = {v[0], v[1], v[2], v[3]};
         // A directional light is its direction: (0, 0, 0, 0) has none, and VP would be 0/0.
         if (v[3] == 0 && v[0] == 0 && v[1] == 0 && v[2] == 0)
             fail(*n, key, "expected a non-zero direction for a directional light (w = 0), got [0, 0, 0, 0]");
@@ -36,7 +36,7 @@ LightDesc Parser::light(const Table& t, int index) const {
     if (const auto* n = t["diffuse"]) l.diffuse = color(*n, t.at("diffuse"));
     if (const auto* n = t["specular"]) l.specular = color(*n, t.at("specular"));
     // The spot direction is normalized by the lighting equation: a zero vector has no direction.
-    if (const auto* n = t["spot_direction"]) l.spotDirectionEye = nonZeroVec3(*n, t.at("spot_direction"));
+    if (const auto* n = t["spot_direction"]) d.spotDirection = nonZeroVec3(*n, t.at("spot_direction"));
     if (const auto* n = t["spot_exponent"]) l.spotExponent = exponent(*n, t.at("spot_exponent"), "GL_SPOT_EXPONENT");
     if (const auto* n = t["spot_cutoff"]) {
         const std::string key = t.at("spot_cutoff");

@@ -35,7 +35,7 @@ inline PointScene litPoint(ShadeModel shade) {
     light.spotCutoff = SpotCutoff(45);
     light.spotExponent = Exponent(2);
     light.attenuation = Attenuation(1, 0.5, 0.25);
-    s.lights.push_back({light, LightSpace::eye});
+    s.lights.push_back({.light = light, .position = light.positionEye, .spotDirection = light.spotDirectionEye});
     Material m;
     m.ambient = Color(0.2, 0.2, 0.2, 1);
     m.diffuse = Color(0.8, 0.8, 0.8, 0.7);

@@ -26,7 +26,6 @@ struct DrawBatch {
                                                  // (face normals on a strip become triangles)
     std::vector<Vertex> vertices;
     glm::dmat4 modelview{1.0};                   // view × object transforms
-    std::vector<TransformOp> objectTransform;    // the calls that built it after the view
     Material front, back;
     bool perVertexColor = false;  // issue glColor before each vertex (else `vertices[0].color` once)
     DrawMode draw = DrawMode::triangles;

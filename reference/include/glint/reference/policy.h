@@ -75,7 +75,6 @@ struct Policy {
     QuadSplit quadSplitWhenClipping = QuadSplit::mesa;
     PolygonMode polygonMode = PolygonMode::fanFromV0;
     Interpolation colorInterpolation = Interpolation::perspective;
-    ProvokingVertex provokingVertex = ProvokingVertex::last;
     FillConvention fillConvention = FillConvention::topLeft;
     int subpixelBits = 8;
     // How much more attribute-interpolation rounding the implementation shows than llvmpipe's

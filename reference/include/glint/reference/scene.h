@@ -45,9 +45,16 @@ enum class LightSpace {
     world,  // glLightfv under the camera's view matrix
 };
 
+// A light as the scene writes it. `position` and `spotDirection` are in `space`, as glLightfv
+// receives them; expandScene() transforms them into `light`'s eye-space positionEye and
+// spotDirectionEye (lightToEye), which are left at their defaults here.
 struct LightDesc {
-    Light light;  // position and spot direction as written in the scene, in `space`
+    Light light;  // colours, attenuation and spot exponent and cutoff
+    glm::dvec4 position{0.0, 0.0, 1.0, 0.0};
+    glm::dvec3 spotDirection{0.0, 0.0, -1.0};
     LightSpace space = LightSpace::eye;
+    // w ≠ 0 in any space: the modelview keeps w.
+    [[nodiscard]] bool isPositional() const { return position.w != 0.0; }
 };
 
 enum class Primitive { points, triangles, triangleStrip, triangleFan, quads, quadStrip, polygon };
