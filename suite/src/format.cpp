@@ -10,6 +10,24 @@ std::string formatColor(const glm::vec4& c) {
 
 const char* framebufferName(FramebufferFormat format) { return format == FramebufferFormat::rgba8 ? "rgba8" : "float"; }
 
+std::string escapeMarkup(std::string_view text) {
+    std::string out;
+    out.reserve(text.size());
+    for (const char c : text) {
+        switch (c) {
+            case '&': out += "&amp;"; break;
+            case '<': out += "&lt;"; break;
+            case '>': out += "&gt;"; break;
+            case '"': out += "&quot;"; break;
+            case '\'': out += "&apos;"; break;
+            default:
+                if (static_cast<unsigned char>(c) < 0x20 && c != '\n' && c != '\t' && c != '\r') break;
+                out += c;
+        }
+    }
+    return out;
+}
+
 std::string shellQuote(const std::string& arg) {
     if (!arg.empty() &&
         arg.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789-_./=+:,") ==

@@ -18,20 +18,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string html(std::string_view s) {
-    std::string out;
-    for (const char c : s) {
-        switch (c) {
-            case '&': out += "&amp;"; break;
-            case '<': out += "&lt;"; break;
-            case '>': out += "&gt;"; break;
-            case '"': out += "&quot;"; break;
-            default: out += c;
-        }
-    }
-    return out;
-}
-
 std::string readText(const std::string& path) {
     std::ifstream in(path, std::ios::binary);
     std::stringstream ss;
@@ -158,21 +144,21 @@ window.addEventListener('load',function(){var imgs=document.images,bad=0;
 )";
 
 std::string figure(const std::string& src, const std::string& caption) {
-    return fmt::format("<figure><img class=px src=\"{}\" alt=\"{}\"><figcaption>{}</figcaption></figure>", html(src),
-                       html(caption), caption);
+    return fmt::format("<figure><img class=px src=\"{}\" alt=\"{}\"><figcaption>{}</figcaption></figure>", escapeMarkup(src),
+                       escapeMarkup(caption), caption);
 }
 
 std::string section(const ReportEntry& e) {
     const CompareResult& r = e.result;
     std::string s = fmt::format(
         "<section id=\"{}\" class={} data-verdict={}>\n<h2>{} <small>[{} {}]</small> <span class=\"v\">{}</span></h2>\n",
-        reportAnchor(e), verdictClass(e.outcome), verdictClass(e.outcome), html(e.sceneKey), html(e.backend),
-        html(e.framebuffer), toString(e.outcome));
-    if (!e.description.empty()) s += fmt::format("<p>{}</p>\n", html(e.description));
+        reportAnchor(e), verdictClass(e.outcome), verdictClass(e.outcome), escapeMarkup(e.sceneKey), escapeMarkup(e.backend),
+        escapeMarkup(e.framebuffer), toString(e.outcome));
+    if (!e.description.empty()) s += fmt::format("<p>{}</p>\n", escapeMarkup(e.description));
     if (e.outcome == Outcome::skip) {
         s += "<p>not run: skipped by its expectation</p>\n";
     } else if (!e.error.empty()) {
-        s += fmt::format("<p>backend error: <code>{}</code></p>\n", html(e.error));
+        s += fmt::format("<p>backend error: <code>{}</code></p>\n", escapeMarkup(e.error));
     } else {
         s += fmt::format("<p>max error {:.4g} (τ {:.4g}); pixels: interior {}, ambiguous {}, background {}; failing: interior {}, ambiguous {}, background {}</p>\n",
                          r.maxError, r.tolerance, r.pixels.interior, r.pixels.ambiguous, r.pixels.background,
@@ -187,12 +173,12 @@ std::string section(const ReportEntry& e) {
                 formatColor(r.worst->allowedLow), formatColor(r.worst->allowedHigh));
     }
     if (e.golden.side != MovedSide::notJudged)
-        s += fmt::format("<p><b>which side moved:</b> {} — {}</p>\n", toString(e.golden.side), html(e.golden.detail));
+        s += fmt::format("<p><b>which side moved:</b> {} — {}</p>\n", toString(e.golden.side), escapeMarkup(e.golden.detail));
     if (!e.deviationPolicy.empty())
-        s += fmt::format("<p>expectation (policy {}): {} [{}]</p>\n", html(e.deviationPolicy), html(e.deviationReason), html(e.deviationSource));
+        s += fmt::format("<p>expectation (policy {}): {} [{}]</p>\n", escapeMarkup(e.deviationPolicy), escapeMarkup(e.deviationReason), escapeMarkup(e.deviationSource));
     else if (!e.expectationKind.empty())
-        s += fmt::format("<p>expectation ([[{}]] at {}): {}</p>\n", html(e.expectationKind), html(e.expectationWhere),
-                         html(e.deviationReason));
+        s += fmt::format("<p>expectation ([[{}]] at {}): {}</p>\n", escapeMarkup(e.expectationKind), escapeMarkup(e.expectationWhere),
+                         escapeMarkup(e.deviationReason));
     s += "<div>";
     const ReportImages& im = e.images;
     if (!im.reference.empty()) s += figure(im.reference, "reference");
@@ -201,20 +187,20 @@ std::string section(const ReportEntry& e) {
         s += fmt::format("<figure><img class=px src=\"{}\" alt=\"difference\"><img class=legend src=\"legend.png\" alt=\"heat map scale\">"
                          "<div class=scale><span style=\"left:0%\">τ/1000</span><span style=\"left:{:.0f}%\">τ = {:.3g}</span><span style=\"left:100%\">100τ</span></div>"
                          "<figcaption>|GL − reference|, max over channels, log scale</figcaption></figure>",
-                         html(im.difference), 100 * kHeatmapToleranceMark, r.tolerance);
+                         escapeMarkup(im.difference), 100 * kHeatmapToleranceMark, r.tolerance);
     }
     if (!im.reference.empty() && !im.gl.empty())
         s += fmt::format("<figure><img class=\"px flick\" src=\"{0}\" data-ref=\"{0}\" data-gl=\"{1}\" alt=\"flicker\"><figcaption>flicker: reference</figcaption></figure>",
-                         html(im.reference), html(im.gl));
+                         escapeMarkup(im.reference), escapeMarkup(im.gl));
     if (!im.mask.empty())
         s += fmt::format("<figure><img class=px src=\"{}\" alt=\"coverage\"><figcaption>coverage: {}background {}interior {}ambiguous</figcaption></figure>",
-                         html(im.mask), swatch(kMaskBackground), swatch(kMaskInterior), swatch(kMaskAmbiguous));
+                         escapeMarkup(im.mask), swatch(kMaskBackground), swatch(kMaskInterior), swatch(kMaskAmbiguous));
     s += "</div>\n";
-    s += fmt::format("<p>tolerance: τ = {:.4g} ({} framebuffer): {}</p>\n", e.tolerance.abs, html(e.framebuffer), html(e.tolerance.reason));
+    s += fmt::format("<p>tolerance: τ = {:.4g} ({} framebuffer): {}</p>\n", e.tolerance.abs, escapeMarkup(e.framebuffer), escapeMarkup(e.tolerance.reason));
     s += fmt::format("<p>reference policy: <code>{}</code>; GL_RENDERER <code>{}</code>, GL_VERSION <code>{}</code>, GL_SUBPIXEL_BITS {}; reference {:.1f} ms, GL {:.1f} ms</p>\n",
-                     html(e.policy), html(e.renderer), html(e.glVersion), e.subpixelBits, e.referenceMs, e.glMs);
-    s += fmt::format("<p>reproduce: <code>{}</code></p>\n", html(e.command));
-    s += fmt::format("<details><summary>{}</summary><pre>{}</pre></details>\n</section>\n", html(e.scenePath), html(e.sceneText));
+                     escapeMarkup(e.policy), escapeMarkup(e.renderer), escapeMarkup(e.glVersion), e.subpixelBits, e.referenceMs, e.glMs);
+    s += fmt::format("<p>reproduce: <code>{}</code></p>\n", escapeMarkup(e.command));
+    s += fmt::format("<details><summary>{}</summary><pre>{}</pre></details>\n</section>\n", escapeMarkup(e.scenePath), escapeMarkup(e.sceneText));
     return s;
 }
 
@@ -367,9 +353,9 @@ std::string reportHtml(const Report& report) {
     std::string s = "<!DOCTYPE html>\n<html lang=en><head><meta charset=utf-8><title>glint check</title>\n<style>";
     s += kStyle;
     s += "</style></head>\n<body data-loaded=pending>\n<h1>glint check</h1>\n";
-    s += fmt::format("<p>glint {} · {} · {} · {} scenes in {:.1f} s</p>\n<p><code>{}</code></p>\n", html(report.glintVersion),
-                     html(report.glStack), html(report.started), report.entries.size(), report.totalMs / 1000.0,
-                     html(report.invocation));
+    s += fmt::format("<p>glint {} · {} · {} · {} scenes in {:.1f} s</p>\n<p><code>{}</code></p>\n", escapeMarkup(report.glintVersion),
+                     escapeMarkup(report.glStack), escapeMarkup(report.started), report.entries.size(), report.totalMs / 1000.0,
+                     escapeMarkup(report.invocation));
     s += "<p>";
     for (const char* v : {"pass", "fail", "xfail", "flake", "xpass", "error", "skip"})
         if (counts.count(v)) s += fmt::format("<span class=\"v {}\">{} {}</span> &nbsp; ", v, counts[v], v);
@@ -383,7 +369,7 @@ std::string reportHtml(const Report& report) {
         s += fmt::format(
             "<tr class={0} data-verdict={0}><td><a href=\"#{1}\">{2}</a></td><td>{3}</td><td>{4}</td><td class=v>{5}</td>"
             "<td class=n>{6:.3g}</td><td class=n>{7:.3g}</td><td class=n>{8}</td><td class=n>{9:.1f}</td><td class=n>{10:.1f}</td><td>{11}</td></tr>\n",
-            verdictClass(e.outcome), reportAnchor(e), html(e.sceneKey), html(e.backend), html(e.framebuffer),
+            verdictClass(e.outcome), reportAnchor(e), escapeMarkup(e.sceneKey), escapeMarkup(e.backend), escapeMarkup(e.framebuffer),
             toString(e.outcome), e.result.maxError, e.tolerance.abs, e.result.pixels.ambiguous, e.referenceMs, e.glMs,
             e.golden.side == MovedSide::notJudged ? "" : toString(e.golden.side));
     }

@@ -2,6 +2,7 @@
 // first component), one <testcase> per check, named so that a CI page groups them as the scene
 // tree does. The failure message is compare.h's describe(): the worst pixel, its allowed interval
 // and τ with its reason.
+#include "glint/suite/format.h"
 #include "glint/suite/report.h"
 
 #include "json.h"
@@ -12,24 +13,6 @@
 
 namespace glint::suite {
 namespace {
-
-// XML text and attribute values: the five entities, and characters XML 1.0 cannot carry dropped.
-std::string xml(std::string_view s) {
-    std::string out;
-    for (const char c : s) {
-        switch (c) {
-            case '&': out += "&amp;"; break;
-            case '<': out += "&lt;"; break;
-            case '>': out += "&gt;"; break;
-            case '"': out += "&quot;"; break;
-            case '\'': out += "&apos;"; break;
-            default:
-                if (static_cast<unsigned char>(c) < 0x20 && c != '\n' && c != '\t' && c != '\r') break;
-                out += c;
-        }
-    }
-    return out;
-}
 
 std::string category(const std::string& key) {
     const std::size_t slash = key.find('/');
@@ -51,27 +34,27 @@ std::string testcaseBody(const ReportEntry& e) {
     const std::string outcome = toString(e.outcome);
     switch (e.outcome) {
         case Outcome::pass: return "";
-        case Outcome::skip: return fmt::format("<skipped message=\"{}\"/>", xml(expectationText(e)));
+        case Outcome::skip: return fmt::format("<skipped message=\"{}\"/>", escapeMarkup(expectationText(e)));
         case Outcome::xfailVerified:
         case Outcome::xfail:
         case Outcome::flake: {
             std::string out = outcome + ": " + expectationText(e);
             if (!e.error.empty()) out += "\nbackend error: " + e.error;
             else out += "\n" + describe(e.result);
-            return fmt::format("<system-out>{}</system-out>", xml(out));
+            return fmt::format("<system-out>{}</system-out>", escapeMarkup(out));
         }
-        case Outcome::backendError: return fmt::format("<error type=\"{}\" message=\"{}\"/>", outcome, xml(e.error));
+        case Outcome::backendError: return fmt::format("<error type=\"{}\" message=\"{}\"/>", outcome, escapeMarkup(e.error));
         case Outcome::xpass:
             return fmt::format(
                 "<failure type=\"{}\" message=\"{}\"/>", outcome,
-                xml("the expected failure no longer reproduces; remove the expectation. " + expectationText(e)));
+                escapeMarkup("the expected failure no longer reproduces; remove the expectation. " + expectationText(e)));
         case Outcome::fail: break;
     }
     std::string message = describe(e.result);
     if (e.golden.side != MovedSide::notJudged)
         message += fmt::format("; which side moved: {}: {}", toString(e.golden.side), e.golden.detail);
-    return fmt::format("<failure type=\"{}\" message=\"{}\">{}</failure>", outcome, xml(message),
-                       xml("reproduce: " + e.command));
+    return fmt::format("<failure type=\"{}\" message=\"{}\">{}</failure>", outcome, escapeMarkup(message),
+                       escapeMarkup("reproduce: " + e.command));
 }
 
 }  // namespace
@@ -104,12 +87,12 @@ std::string reportJunit(const Report& report) {
     for (const auto& [name, s] : suites) {
         out += fmt::format(
             "  <testsuite name=\"{}\" tests=\"{}\" failures=\"{}\" errors=\"{}\" skipped=\"{}\" time=\"{:.3f}\" timestamp=\"{}\">\n",
-            xml(name), s.entries.size(), s.failures, s.errors, s.skipped, s.seconds, xml(report.started));
+            escapeMarkup(name), s.entries.size(), s.failures, s.errors, s.skipped, s.seconds, escapeMarkup(report.started));
         for (const ReportEntry* e : s.entries) {
             const std::string classname = fmt::format("glint.{}.{}.{}", e->backend, e->framebuffer, name);
             const std::string body = testcaseBody(*e);
-            out += fmt::format("    <testcase classname=\"{}\" name=\"{}\" file=\"{}\" time=\"{:.3f}\"", xml(classname),
-                               xml(testName(e->sceneKey)), xml(e->scenePath), (e->referenceMs + e->glMs) / 1000.0);
+            out += fmt::format("    <testcase classname=\"{}\" name=\"{}\" file=\"{}\" time=\"{:.3f}\"", escapeMarkup(classname),
+                               escapeMarkup(testName(e->sceneKey)), escapeMarkup(e->scenePath), (e->referenceMs + e->glMs) / 1000.0);
             out += body.empty() ? std::string("/>\n") : ">" + body + "</testcase>\n";
         }
         out += "  </testsuite>\n";

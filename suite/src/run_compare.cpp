@@ -1,5 +1,6 @@
 #include "glint/suite/run_compare.h"
 
+#include "glint/suite/format.h"
 #include "glint/suite/report.h"
 #include "json.h"
 
@@ -27,20 +28,6 @@ std::string summary(const RunCheck& c) {
     if (!c.maxError) return c.outcome;
     return fmt::format("{} max {:.3g} (tau {:.3g}, {:.2f} tau)", c.outcome, *c.maxError, c.tolerance,
                        c.tolerance > 0 ? *c.maxError / c.tolerance : 0.0);
-}
-
-std::string html(std::string_view s) {
-    std::string out;
-    for (const char c : s) {
-        switch (c) {
-            case '&': out += "&amp;"; break;
-            case '<': out += "&lt;"; break;
-            case '>': out += "&gt;"; break;
-            case '"': out += "&quot;"; break;
-            default: out += c;
-        }
-    }
-    return out;
 }
 
 constexpr std::array kGroups{RunChange::regression, RunChange::fix, RunChange::added, RunChange::removed,
@@ -159,8 +146,8 @@ std::string changesHtml(const Run& before, const Run& after, const std::vector<C
         "</style></head>\n<body>\n<h1>glint compare</h1>\n";
     s += fmt::format(
         "<p>old <code>{}</code> ({} checks; <code>{}</code>)<br>new <code>{}</code> ({} checks; <code>{}</code>)</p>\n",
-        html(before.file), before.checks.size(), html(before.invocation), html(after.file), after.checks.size(),
-        html(after.invocation));
+        escapeMarkup(before.file), before.checks.size(), escapeMarkup(before.invocation), escapeMarkup(after.file), after.checks.size(),
+        escapeMarkup(after.invocation));
     for (const RunChange g : kGroups) {
         std::string rows;
         int n = 0;
@@ -169,9 +156,9 @@ std::string changesHtml(const Run& before, const Run& after, const std::vector<C
             ++n;
             const RunCheck& id = c.after ? *c.after : *c.before;
             rows += fmt::format("<tr class={}><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
-                                toString(g), html(id.scene), html(id.backend), html(id.framebuffer),
-                                html(c.before ? summary(*c.before) : "(absent)"),
-                                html(c.after ? summary(*c.after) : "(absent)"));
+                                toString(g), escapeMarkup(id.scene), escapeMarkup(id.backend), escapeMarkup(id.framebuffer),
+                                escapeMarkup(c.before ? summary(*c.before) : "(absent)"),
+                                escapeMarkup(c.after ? summary(*c.after) : "(absent)"));
         }
         s += fmt::format("<h2 id={0} class={0}>{0}: {1}</h2>\n", toString(g), n);
         if (n)

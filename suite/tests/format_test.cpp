@@ -79,3 +79,14 @@ TEST_CASE("suite.format.framebuffer_names_are_the_scene_formats", "[unit]") {
     CHECK(std::string(gs::framebufferName(glint::FramebufferFormat::float32)) == "float");
     CHECK(std::string(gs::framebufferName(glint::FramebufferFormat::rgba8)) == "rgba8");
 }
+
+TEST_CASE("suite.format.markup_escapes_entities_and_drops_what_xml_cannot_carry", "[unit]") {
+    // Each character that could end an attribute, open a tag or start an entity is escaped once;
+    // the text between them is kept byte for byte (UTF-8 included).
+    CHECK(gs::escapeMarkup(R"(a"b'c<d>e&f)") == "a&quot;b&apos;c&lt;d&gt;e&amp;f");
+    CHECK(gs::escapeMarkup("&amp;") == "&amp;amp;");
+    CHECK(gs::escapeMarkup("τ ≤ 1e-5") == "τ ≤ 1e-5");
+    // A terminal escape in a scene name must not reach the report; tab, LF and CR may.
+    CHECK(gs::escapeMarkup("x\x1b[31my\x01z") == "x[31myz");
+    CHECK(gs::escapeMarkup("a\tb\nc\rd") == "a\tb\nc\rd");
+}

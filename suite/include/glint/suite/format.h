@@ -7,6 +7,7 @@
 #include <glm/vec4.hpp>
 
 #include <string>
+#include <string_view>
 
 namespace glint::suite {
 
@@ -16,6 +17,10 @@ namespace glint::suite {
 
 // The scene format's name of a framebuffer format: "float" or "rgba8".
 [[nodiscard]] const char* framebufferName(FramebufferFormat format);
+
+// Text for an HTML or XML text node or attribute value: the five entities escaped, and the control
+// characters XML 1.0 cannot carry (all below U+0020 but tab, LF and CR) dropped.
+[[nodiscard]] std::string escapeMarkup(std::string_view text);
 
 // An argument quoted for a POSIX shell when it needs to be (for printed commands).
 [[nodiscard]] std::string shellQuote(const std::string& arg);
