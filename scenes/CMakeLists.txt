@@ -13,16 +13,8 @@ set(glint_labels_osmesa-softpipe conformance osmesa-softpipe)
 set(glint_labels_egl-llvmpipe conformance egl-llvmpipe)
 set(glint_labels_zink-swiftshader swiftshader)
 
-# Known failures of zink-swiftshader that no policy models yet (README.md, "SwiftShader"); each
-# entry must keep failing the comparison (a FAIL line for that scene; a crash, a backend error or a
-# pass fails the ctest entry, so a fixed one is noticed):
-# - hard/near_zero_w*: a triangle clipped at the near plane with one vertex at w → 0 comes out as
-#   inf/NaN (float) or (1, 1, 0, 0) (rgba8) on every pixel it covers; probes with that vertex at
-#   eye z = −1e-4 … −0.09 differ from the reference by 3.6e-4 … 5.5e-5, beyond τ, so SwiftShader's
-#   clipped attributes lose precision as w shrinks.
-# - surfaces/metaballs (float): one interior pixel 2.5e-4 away (τ 2.8e-5), not yet explained.
-set(glint_xfail_zink-swiftshader hard/near_zero_w.toml.float hard/near_zero_w.toml.rgba8
-    hard/near_zero_w_1e-30.toml.float hard/near_zero_w_1e-30.toml.rgba8 surfaces/metaballs.toml.float)
+# Known failures of a backend are [[fail]] entries of its expectations (suite/expectations/), not
+# ctest properties: glint reports them XFAIL, and XPASS-stale (a failure) once they pass.
 
 foreach(scene IN LISTS glint_scenes)
   string(REGEX REPLACE "\\.toml$" "" name "${scene}")
@@ -38,10 +30,6 @@ foreach(scene IN LISTS glint_scenes)
         LABELS "${glint_labels_${backend}}"
         ENVIRONMENT "LP_NUM_THREADS=1"
         SKIP_RETURN_CODE 3)
-      if("${scene}.${fb}" IN_LIST glint_xfail_${backend})
-        string(REPLACE "." "\\." escaped "${scene}")
-        set_tests_properties(${test} PROPERTIES PASS_REGULAR_EXPRESSION "FAIL +[^ ]*${escaped} \\[")
-      endif()
     endforeach()
   endforeach()
 endforeach()
