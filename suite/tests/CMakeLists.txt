@@ -27,3 +27,4 @@ target_link_options(glint_fault_cli PRIVATE
   "LINKER:--wrap=_ZN5glint5suite11makeBackendESt17basic_string_viewIcSt11char_traitsIcEE")
 target_compile_definitions(glint_suite_tests PRIVATE GLINT_FAULT_CLI="$<TARGET_FILE:glint_fault_cli>")
 add_dependencies(glint_suite_tests glint_fault_cli)
+add_subdirectory(mutation)
