@@ -21,6 +21,25 @@ target_compile_definitions(glint_mutation PRIVATE GLINT_CLI="$<TARGET_FILE:glint
                                                   GLINT_MUTATE_LIB="$<TARGET_FILE:glint_mutate>")
 add_dependencies(glint_mutation glint glint_mutate)
 
-# Two checks side by side (PROCESSORS 2); exit 3 (backend unavailable) is a skip.
+# Two checks side by side (PROCESSORS 2): about 300 runs of the catalogue, 490 CPU-seconds on the
+# build machine (~4 min on 2 idle cores; the timeout leaves room for a shared machine). Exit 3
+# (backend unavailable) is a skip.
 add_test(NAME mutation.osmesa COMMAND glint_mutation --jobs 2)
-set_tests_properties(mutation.osmesa PROPERTIES LABELS mutation PROCESSORS 2 TIMEOUT 900 SKIP_RETURN_CODE 3)
+set_tests_properties(mutation.osmesa PROPERTIES LABELS mutation PROCESSORS 2 TIMEOUT 1800 SKIP_RETURN_CODE 3)
+
+# The interposer on its own, one scene each: a mutant reaches GL (the scene that exercises it
+# fails), and a name that is no mutant stops the run (exit 97) instead of running unmutated.
+add_test(NAME mutation.interposer.mutant_reaches_gl
+         COMMAND ${CMAKE_COMMAND} -E env LD_PRELOAD=$<TARGET_FILE:glint_mutate> GLINT_MUTANT=state.light_ambient_dropped
+                 $<TARGET_FILE:glint> check ${PROJECT_SOURCE_DIR}/scenes/lighting/light_ambient.toml)
+add_test(NAME mutation.interposer.unmutated_passes
+         COMMAND ${CMAKE_COMMAND} -E env LD_PRELOAD=$<TARGET_FILE:glint_mutate>
+                 $<TARGET_FILE:glint> check ${PROJECT_SOURCE_DIR}/scenes/lighting/light_ambient.toml)
+add_test(NAME mutation.interposer.unknown_mutant_stops_the_run
+         COMMAND ${CMAKE_COMMAND} -E env LD_PRELOAD=$<TARGET_FILE:glint_mutate> GLINT_MUTANT=no.such_mutant
+                 $<TARGET_FILE:glint> check ${PROJECT_SOURCE_DIR}/scenes/lighting/light_ambient.toml)
+set_tests_properties(mutation.interposer.mutant_reaches_gl PROPERTIES LABELS mutation
+                     PASS_REGULAR_EXPRESSION "FAIL +[^\n]*lighting/light_ambient")
+set_tests_properties(mutation.interposer.unmutated_passes PROPERTIES LABELS mutation ENVIRONMENT LP_NUM_THREADS=1)
+set_tests_properties(mutation.interposer.unknown_mutant_stops_the_run PROPERTIES LABELS mutation
+                     PASS_REGULAR_EXPRESSION "glint-mutation: GLINT_MUTANT=no.such_mutant: no such mutant")
