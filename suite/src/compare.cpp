@@ -19,15 +19,36 @@ double stored(float v, FramebufferFormat format) {
     return std::round(double(v) * 255.0) / 255.0;
 }
 
+// --- The conversion to fixed point ---------------------------------------------------------------
+//
+// GL 2.1 §2.14.9 (final colour processing): each component, clamped to [0, 1], "is converted (by
+// rounding to nearest) to a fixed-point value with m bits", the value k standing for k/(2^m − 1)
+// (§2.14.9, eq. 2.3's representation). So GL stores the level k nearest to 255·c_GL, and with GL's
+// c_GL within τ of the exact c: |k − 255·c| ≤ ½ + 255·τ. What the drivers run:
+//   softpipe: util_format's float_to_ubyte (util/u_math.h): f·(255/256) + 32768 in float, the level
+//     the low 8 mantissa bits: the add rounds 255·f to nearest-even at 2^-8 of 1 (2^15's ulp),
+//     after the product's own rounding, ≤ ½ ulp of a value < 1: 2^-25, i.e. 2^-17 levels;
+//   llvmpipe: gallivm's lp_build_clamped_float_to_unsigned_norm (lp_bld_conv.c) emits the same
+//     scale-and-bias sequence for 8-bit unorm, or a product by 255 rounded by cvtps2dq (nearest
+//     even), whose product rounds by ≤ ½ ulp of 255·f < 256: 2^-16 levels.
+// Either way the decision is taken on 255·c_GL + δ with |δ| ≤ 2^-16 levels, so GL's level obeys
+//   |k − 255·c| ≤ ½ + 2^-16 + 255·τ,
+// and the comparison is made against the reference's unrounded value (RefImage::unrounded): only a
+// rounding decision that the budgeted error can flip is forgiven, never a whole level. Measured
+// on both drivers (suite.osmesa.rgba8_conversion_rounds_to_nearest): levels k + ½ ± 2^-12 land on
+// the near side.
+constexpr double kHalfLevel = 0.5 / 255.0;
+constexpr double kConversionSlack = 0x1p-16 / 255.0;
+
 // How far `gl` is from `ref`, and how far beyond the allowance: each channel may differ by τ plus
-// one ulp of the reference value, which is known to its float precision only (without that ulp a
-// GL value exactly 1 LSB from an rgba8 reference level could fail on the float rounding of k/255).
+// `rounding` (rgba8: the conversion's half level and slack, above; float: 0) plus one ulp of the
+// reference value, which is known to its float precision only.
 // NaN anywhere gives +∞ for both, so it fails every rule.
 struct Distance {
     double error = 0;   // max over channels of |gl − ref|
-    double excess = 0;  // max over channels of |gl − ref| − (τ + ulp(ref))
+    double excess = 0;  // max over channels of |gl − ref| − (τ + rounding + ulp(ref))
 };
-Distance distance(const glm::vec4& gl, const glm::vec4& ref, float tau, FramebufferFormat format) {
+Distance distance(const glm::vec4& gl, const glm::vec4& ref, double tau, double rounding, FramebufferFormat format) {
     Distance d{0, -std::numeric_limits<double>::infinity()};
     for (int c = 0; c < 4; ++c) {
         const double e = std::abs(stored(gl[c], format) - double(ref[c]));
@@ -35,7 +56,7 @@ Distance distance(const glm::vec4& gl, const glm::vec4& ref, float tau, Framebuf
         const float r = std::abs(ref[c]);
         const double ulp = double(std::nextafter(r, std::numeric_limits<float>::infinity()) - r);
         d.error = std::max(d.error, e);
-        d.excess = std::max(d.excess, e - (double(tau) + ulp));
+        d.excess = std::max(d.excess, e - (tau + rounding + ulp));
     }
     return d;
 }
@@ -108,14 +129,32 @@ CompareResult compare(const RefImage& ref, const Image& gl, const PixelTolerance
     if (!ref.candidateBegin.empty() && ref.candidateBegin.back() > ref.candidates.size())
         throw std::invalid_argument("compare: candidateBegin points past the candidate list");
 
-    const float tau = tol.abs;
+    // rgba8: GL's level against the reference's unrounded value where the reference has it (a
+    // hand-made RefImage without it is taken as unrounded itself).
+    const bool fixedPoint = tol.framebuffer != FramebufferFormat::float32;
+    const bool unrounded = fixedPoint && !ref.unrounded.empty();
+    if (unrounded && (ref.unrounded.size() != n || ref.unroundedCandidates.size() != ref.candidates.size()))
+        throw std::invalid_argument(fmt::format(
+            "compare: {} unrounded pixels and {} unrounded candidates for {} pixels and {} candidates",
+            ref.unrounded.size(), ref.unroundedCandidates.size(), n, ref.candidates.size()));
+    const double rounding = fixedPoint ? kHalfLevel + kConversionSlack : 0.0;
+    const bool perPixel = tol.perPixel && ref.sensitivity.size() == n;
+    r.tolerance = perPixel ? 0.0f : tol.abs;
     std::size_t ambiguousOrdinal = 0;
     std::optional<WorstPixel> worstByExcess, worstByError;
     for (std::size_t i = 0; i < n; ++i) {
         const int x = int(i % std::size_t(gl.width)), y = int(i / std::size_t(gl.width));
         const glm::vec4& g = gl.pixels[i];
-        const glm::vec4& f = ref.color.pixels[i];
+        const glm::vec4& f = unrounded ? ref.unrounded[i] : ref.color.pixels[i];
+        // Per pixel, never above the global bound (which assumes the worst slope everywhere).
+        const double tau =
+            perPixel ? std::min(double(tol.abs), double(tol.base) +
+                                                     double(tol.interpolation) * ref.sensitivity[i].interpolation +
+                                                     double(tol.pow) * ref.sensitivity[i].pow)
+                     : double(tol.abs);
+        const float allowed = float(tau + rounding);
         WorstPixel p;
+        p.tau = float(tau);
         p.x = x;
         p.y = y;
         p.coverage = ref.coverage[i];
@@ -124,20 +163,20 @@ CompareResult compare(const RefImage& ref, const Image& gl, const PixelTolerance
         switch (p.coverage) {
             case Coverage::interior: {
                 ++r.pixels.interior;
-                const Distance d = distance(g, f, tau, tol.framebuffer);
+                const Distance d = distance(g, f, tau, rounding, tol.framebuffer);
                 p.error = float(d.error);
                 p.excess = float(d.excess);
-                p.allowedLow = f - glm::vec4(tau);
-                p.allowedHigh = f + glm::vec4(tau);
+                p.allowedLow = f - glm::vec4(allowed);
+                p.allowedHigh = f + glm::vec4(allowed);
                 if (!(d.excess <= 0)) ++r.failing.interior;
                 break;
             }
             case Coverage::background: {
                 ++r.pixels.background;
-                const double e = backgroundError(g, f, tol.framebuffer);
+                const double e = backgroundError(g, ref.color.pixels[i], tol.framebuffer);
                 p.error = float(e);
                 p.excess = float(e);
-                p.allowedLow = p.allowedHigh = storedBackground(f, tol.framebuffer);
+                p.allowedLow = p.allowedHigh = storedBackground(ref.color.pixels[i], tol.framebuffer);
                 if (!(e == 0)) ++r.failing.background;
                 break;
             }
@@ -148,7 +187,8 @@ CompareResult compare(const RefImage& ref, const Image& gl, const PixelTolerance
                 if (!ref.candidateBegin.empty()) {
                     const std::uint32_t b = ref.candidateBegin[slot], e = ref.candidateBegin[slot + 1];
                     if (b > e) throw std::invalid_argument("compare: candidateBegin is not non-decreasing");
-                    p.candidates.assign(ref.candidates.begin() + b, ref.candidates.begin() + e);
+                    const std::vector<glm::vec4>& list = unrounded ? ref.unroundedCandidates : ref.candidates;
+                    p.candidates.assign(list.begin() + b, list.begin() + e);
                 }
                 // render.h: the pixel's own colour is always a candidate.
                 if (std::find(p.candidates.begin(), p.candidates.end(), f) == p.candidates.end())
@@ -156,7 +196,7 @@ CompareResult compare(const RefImage& ref, const Image& gl, const PixelTolerance
                 Distance best{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
                 glm::vec4 nearest = f;
                 for (const glm::vec4& c : p.candidates) {
-                    const Distance d = distance(g, c, tau, tol.framebuffer);
+                    const Distance d = distance(g, c, tau, rounding, tol.framebuffer);
                     if (d.excess < best.excess) {
                         best = d;
                         nearest = c;
@@ -164,13 +204,14 @@ CompareResult compare(const RefImage& ref, const Image& gl, const PixelTolerance
                 }
                 p.error = float(best.error);
                 p.excess = float(best.excess);
-                p.allowedLow = nearest - glm::vec4(tau);
-                p.allowedHigh = nearest + glm::vec4(tau);
+                p.allowedLow = nearest - glm::vec4(allowed);
+                p.allowedHigh = nearest + glm::vec4(allowed);
                 if (!(best.excess <= 0)) ++r.failing.ambiguous;
                 break;
             }
         }
         r.maxError = std::max(r.maxError, p.error);
+        if (p.coverage != Coverage::background) r.tolerance = std::max(r.tolerance, p.tau);
         // Report the pixel furthest outside its allowance; on a pass, the largest error (the
         // largest excess would be an exact background pixel, whose allowance is zero).
         if (!worstByExcess || p.excess > worstByExcess->excess) worstByExcess = p;
@@ -199,18 +240,17 @@ std::string describe(const CompareResult& r) {
             for (const glm::vec4& c : w.candidates) s += " " + formatColor(c);
         }
     }
+    if (r.worst && r.worst->coverage != Coverage::background)
+        s += fmt::format("; its τ {:.3g}", r.worst->tau);
     s += fmt::format("; τ = {:.3g}: {}", r.tolerance, r.reason);
     return s;
 }
 
 // --- The error budget ---------------------------------------------------------------------------
 //
-// rgba8: GL rounds its float result to the nearest of 256 levels, so a GL value within ½ LSB of
-// the exact one can land one level away from the reference's rounding (or ½ LSB from its float
-// value); τ = 1 LSB = 1/255 covers both, and the float-level errors below are far smaller than ½
-// LSB, so nothing is added.
-//
-// float32: the sum of the terms the scene uses, each an upper estimate of that feature's error
+// τ is GL's error before the framebuffer stores it, the same for float32 and rgba8; an rgba8
+// comparison adds the conversion's half level to it (above: kHalfLevel, kConversionSlack), against
+// the reference's unrounded value. τ is the sum of the terms the scene uses, each an upper estimate of that feature's error
 // relative to a double-precision evaluation:
 //  - lighting rounding: single-precision evaluation carries ~1e-6 relative error per term of the
 //    equation (a few ulps from each product, normalization and rsqrt approximation); the terms are
@@ -245,10 +285,6 @@ PixelTolerance deriveTolerance(const SceneDesc& scene, const EffectSet& effects,
         t.framebuffer = scene.framebuffer;
         return t;
     }
-    if (scene.framebuffer == FramebufferFormat::rgba8)
-        return {1.0f / 255.0f, "rgba8 framebuffer: 1 LSB = 1/255 (GL and the reference may round to adjacent levels)",
-                FramebufferFormat::rgba8};
-
     // The largest shininess a lit specular term is raised to.
     const double shininess = effects.shininess;
     bool anyRasterized = false;
@@ -256,7 +292,7 @@ PixelTolerance deriveTolerance(const SceneDesc& scene, const EffectSet& effects,
         anyRasterized = anyRasterized || (o.draw != DrawMode::points && o.primitive != Primitive::points);
 
     int terms = 0;
-    double powTerm = 0;
+    double powTerm = 0, shininessPowTerm = 0;
     double maxSpotExponent = 0;
     const bool approximatePow = policy.powEvaluation == PowEvaluation::exp2Log2;
     if (effects.has(Effect::lighting)) {
@@ -270,7 +306,7 @@ PixelTolerance deriveTolerance(const SceneDesc& scene, const EffectSet& effects,
             if (spot) ++terms;
             if (!approximatePow) continue;
             if (std::find(effects.specularLights.begin(), effects.specularLights.end(), i) != effects.specularLights.end())
-                powTerm += 2e-7 * shininess;
+                shininessPowTerm += 2e-7 * shininess;
             if (spot) {
                 powTerm += 2e-7 * l.spotExponent.value();
                 maxSpotExponent = std::max(maxSpotExponent, l.spotExponent.value());
@@ -285,11 +321,20 @@ PixelTolerance deriveTolerance(const SceneDesc& scene, const EffectSet& effects,
                             std::ldexp(1.0, -24);
         if (phong) interpolationTerm *= 1.0 + shininess;
     }
+    powTerm += shininessPowTerm;
     const double storageTerm = std::ldexp(1.0, -22);
     const double tau = lightingTerm + powTerm + interpolationTerm + storageTerm;
 
-    std::string reason = fmt::format("float32 framebuffer: τ = {:.3g} = lighting rounding 1e-6 × {} terms ({:.3g})",
-                                     tau, terms, lightingTerm);
+    // Per pixel: the interpolation term from the pixel's own planes and lighting slopes, and for
+    // Phong the shininess pow term at the pixel's own x (RefImage::sensitivity).
+    const double roundingPerUnit = 3.0 * policy.interpolationRoundingScale * std::ldexp(1.0, -24);
+    const double perPixelBase = lightingTerm + storageTerm + (phong ? powTerm - shininessPowTerm : powTerm);
+
+    const bool fixedPoint = scene.framebuffer != FramebufferFormat::float32;
+    std::string reason = fixedPoint ? fmt::format("rgba8 framebuffer: GL's level k within ½ + 2^-16 + 255·τ of 255 × the "
+                                                  "unrounded reference (round to nearest, GL 2.1 §2.14.9); ")
+                                    : std::string("float32 framebuffer: ");
+    reason += fmt::format("τ = {:.3g} = lighting rounding 1e-6 × {} terms ({:.3g})", tau, terms, lightingTerm);
     if (approximatePow)
         reason += fmt::format(" + {} exp2/log2 pow, 2e-7 × exponent per light (shininess {:g}, spot exponent ≤ {:g}: {:.3g})",
                               policy.name, shininess, maxSpotExponent, powTerm);
@@ -302,7 +347,24 @@ PixelTolerance deriveTolerance(const SceneDesc& scene, const EffectSet& effects,
                               phong ? " × (1 + shininess)" : "",
                               interpolationTerm);
     reason += fmt::format(" + float storage 2^-22 ({:.3g})", storageTerm);
-    return {float(tau), reason, FramebufferFormat::float32};
+    PixelTolerance t{float(tau), reason, scene.framebuffer};
+    t.base = float(perPixelBase);
+    t.interpolation = float(anyRasterized && !effects.has(Effect::flatShading) ? roundingPerUnit : 0.0);
+    t.pow = float(phong && approximatePow ? 2e-7 : 0.0);
+    t.perPixel = t.interpolation > 0 || t.pow > 0;
+    if (t.perPixel) {
+        t.reason += fmt::format("; per pixel, from the reference's sensitivities and never above that: τ_i = {:.3g}",
+                                perPixelBase);
+        if (t.interpolation > 0)
+            t.reason += fmt::format(
+                " + 3{} × 2^-24 × the pixel's own interpolation sensitivity (its primitive's attribute-plane "
+                "magnitude{})",
+                policy.interpolationRoundingScale != 1.0 ? fmt::format(" × {:g}", policy.interpolationRoundingScale)
+                                                         : std::string(),
+                phong ? ", through the lighting equation's slopes at the pixel's own n·ĥ: s·x^(s−1)" : "");
+        if (t.pow > 0) t.reason += " + 2e-7 × Σ s_cm·s_cl·max(s, 1)·x^s at the pixel's own x";
+    }
+    return t;
 }
 
 }  // namespace glint::suite

@@ -3,6 +3,8 @@
 #include "glint/suite/compare.h"
 
 #include "glint/reference/lighting.h"
+#include "glint/reference/render.h"
+#include "glint/suite/scene_loader.h"
 
 #include <catch2/catch.hpp>
 
@@ -82,7 +84,7 @@ TEST_CASE("suite.compare.one_pixel_shift_fails", "[unit]") {
     CHECK(r.worst->excess > 0.0f);
 }
 
-TEST_CASE("suite.compare.tint_of_2_over_255_fails_on_rgba8_and_float", "[unit]") {
+TEST_CASE("suite.compare.tint_of_1_over_255_fails_on_rgba8_and_2_over_255_on_float", "[unit]") {
     // Reference values on the 8-bit grid, as an rgba8 reference would hold them.
     Image levels = solid(8, 8, glm::vec4(0));
     for (int y = 0; y < 8; ++y)
@@ -98,15 +100,32 @@ TEST_CASE("suite.compare.tint_of_2_over_255_fails_on_rgba8_and_float", "[unit]")
     SceneDesc rgba8Scene;
     rgba8Scene.framebuffer = FramebufferFormat::rgba8;
     const PixelTolerance rgba8 = deriveTolerance(rgba8Scene, *Policy::profile("mesa-llvmpipe"));
-    REQUIRE(rgba8.abs == 1.0f / 255.0f);
-    SECTION("rgba8: +2 LSB fails, +1 LSB (exactly τ) passes") {
-        const CompareResult two = compare(ref, tinted(2), rgba8);
-        INFO(describe(two));
-        CHECK(two.verdict == Verdict::fail);
-        CHECK(two.failing.interior == 64);
+    REQUIRE(rgba8.framebuffer == FramebufferFormat::rgba8);
+    REQUIRE(rgba8.abs < 1e-4f);  // GL's float error, not a level
+    SECTION("rgba8: the reference's own level passes, +1 LSB fails") {
         const CompareResult one = compare(ref, tinted(1), rgba8);
         INFO(describe(one));
-        CHECK(one.verdict == Verdict::pass);
+        CHECK(one.verdict == Verdict::fail);
+        CHECK(one.failing.interior == 64);
+        const CompareResult same = compare(ref, tinted(0), rgba8);
+        INFO(describe(same));
+        CHECK(same.verdict == Verdict::pass);
+    }
+    SECTION("rgba8: an unrounded reference within τ of a half level forgives either neighbour") {
+        RefImage halfway = ref;
+        halfway.unrounded = levels.pixels;
+        for (glm::vec4& p : halfway.unrounded) p.r += 0.5f / 255.0f;  // k + ½: GL may store k or k + 1
+        const CompareResult low = compare(halfway, tinted(0), rgba8), high = compare(halfway, tinted(1), rgba8);
+        INFO(describe(low));
+        INFO(describe(high));
+        CHECK(low.verdict == Verdict::pass);
+        CHECK(high.verdict == Verdict::pass);
+        CHECK(compare(halfway, tinted(2), rgba8).verdict == Verdict::fail);
+        CHECK(compare(halfway, tinted(-1), rgba8).verdict == Verdict::fail);
+        // k + ½ − 4τ: now only k is GL's nearest level within its error.
+        for (glm::vec4& p : halfway.unrounded) p.r -= 4 * rgba8.abs;
+        CHECK(compare(halfway, tinted(0), rgba8).verdict == Verdict::pass);
+        CHECK(compare(halfway, tinted(1), rgba8).verdict == Verdict::fail);
     }
     SECTION("float32: +2/255 fails against the derived τ") {
         const PixelTolerance f = typicalFloatTolerance(8);
@@ -306,9 +325,11 @@ TEST_CASE("suite.compare.tolerance_budget_follows_the_features", "[unit]") {
 
     scene.framebuffer = FramebufferFormat::rgba8;
     const PixelTolerance eight = deriveTolerance(scene, llvmpipe);
-    CHECK(eight.abs == 1.0f / 255.0f);
+    scene.framebuffer = FramebufferFormat::float32;
+    CHECK(eight.abs == deriveTolerance(scene, llvmpipe).abs);  // GL's float error in both
+    scene.framebuffer = FramebufferFormat::rgba8;
     CHECK(eight.framebuffer == FramebufferFormat::rgba8);
-    CHECK_THAT(eight.reason, Catch::Contains("1 LSB"));
+    CHECK_THAT(eight.reason, Catch::Contains("unrounded reference") && Catch::Contains("§2.14.9"));
 
     scene.tolerance = Tolerance{3e-3, "grazing light: the rgba8 rounding boundary is crossed by design"};
     const PixelTolerance over = deriveTolerance(scene, llvmpipe);
@@ -382,5 +403,84 @@ TEST_CASE("suite.compare.tolerance_counts_only_terms_that_can_be_non_zero", "[un
         INFO(s128.reason);
         CHECK(s128.abs == s16.abs);
         CHECK(s16.abs < base.abs);
+    }
+}
+
+namespace {
+
+SceneDesc litRgba8Scene() {
+    SceneDesc scene = loadScene(std::string(GLINT_SOURCE_DIR) + "/scenes/shading/gouraud_sphere.toml");
+    scene.framebuffer = FramebufferFormat::rgba8;
+    return scene;
+}
+
+}  // namespace
+
+// A driver uniformly +1 LSB in red fails against the unrounded reference on the lit pixels it can
+// move (red below 255), except where the reference's value lies within 255·τ of a half level (a
+// rounding decision GL's budgeted error may flip: ~2·255·τ ≈ 1 % of them), while GL's exact
+// levels (the reference's own rounding) pass.
+TEST_CASE("suite.compare.rgba8_plus_one_lsb_in_red_fails", "[unit]") {
+    const SceneDesc scene = litRgba8Scene();
+    const Policy policy = Policy::conformant(*Policy::profile("mesa-llvmpipe"));
+    const RefImage ref = render(scene, policy);
+    const PixelTolerance tol = deriveTolerance(scene, policy);
+    INFO(tol.reason);
+    REQUIRE(ref.unrounded.size() == ref.color.pixels.size());
+    CHECK(compare(ref, ref.color, tol).verdict == Verdict::pass);
+    Image plusOne = ref.color;
+    std::size_t movable = 0;
+    for (std::size_t i = 0; i < plusOne.pixels.size(); ++i) {
+        float& r = plusOne.pixels[i].r;
+        if (ref.coverage[i] == Coverage::interior && r < 1.0f) ++movable;
+        r = std::min(255.0f, std::round(r * 255.0f) + 1.0f) / 255.0f;
+    }
+    const CompareResult r = compare(ref, plusOne, tol);
+    INFO(describe(r));
+    CHECK(r.verdict == Verdict::fail);
+    REQUIRE(movable > 100);
+    CHECK(r.failing.interior <= movable);
+    CHECK(r.failing.interior >= movable * 98 / 100);
+}
+
+// A driver whose diffuse is 1 − 1/256 of the spec's (a third of a level at most on this sphere)
+// fails in rgba8; the reference rendered so stands in for the driver.
+TEST_CASE("suite.compare.rgba8_diffuse_scaled_by_1_minus_1_over_256_fails", "[unit]") {
+    const SceneDesc scene = litRgba8Scene();
+    const Policy policy = Policy::conformant(*Policy::profile("mesa-llvmpipe"));
+    SceneDesc dimmer = scene;
+    for (LightDesc& l : dimmer.lights)
+        for (int c = 0; c < 3; ++c) l.light.diffuse[c] *= 1.0 - 1.0 / 256.0;
+    const RefImage ref = render(scene, policy);
+    const CompareResult r = compare(ref, render(dimmer, policy).color, deriveTolerance(scene, policy));
+    INFO(describe(r));
+    CHECK(r.verdict == Verdict::fail);
+    CHECK(r.failing.interior > 0);
+}
+
+// The per-pixel τ of a Phong highlight: GL at shininess 1.002·s against the reference at s moves
+// the colour by up to 0.002/e·s_cm·s_cl (where x^s = 1/e), which the pixel's own slope s·x^(s−1)
+// leaves outside τ; the global (1 + s) factor forgave it.
+TEST_CASE("suite.compare.phong_shininess_changed_by_0_2_percent_fails", "[unit]") {
+    const SceneDesc scene = loadScene(std::string(GLINT_SOURCE_DIR) + "/scenes/shading/phong_sphere.toml");
+    for (const char* profile : {"mesa-llvmpipe", "mesa-softpipe"}) {
+        const Policy policy = Policy::conformant(*Policy::profile(profile));
+        SceneDesc sharper = scene;
+        sharper.frontMaterial.shininess = Exponent(scene.frontMaterial.shininess.value() * 1.002);
+        sharper.backMaterial.shininess = Exponent(scene.backMaterial.shininess.value() * 1.002);
+        const RefImage ref = render(scene, policy);
+        const Image gl = render(sharper, policy).color;
+        const PixelTolerance tol = deriveTolerance(scene, policy);
+        INFO(profile << ": " << tol.reason);
+        REQUIRE(tol.perPixel);
+        const CompareResult r = compare(ref, gl, tol);
+        INFO(describe(r));
+        CHECK(r.verdict == Verdict::fail);
+        PixelTolerance global = tol;
+        global.perPixel = false;
+        const CompareResult before = compare(ref, gl, global);
+        INFO("global τ: " << describe(before));
+        CHECK(before.verdict == Verdict::pass);  // what the (1 + s) factor forgave
+        CHECK(compare(ref, ref.color, tol).verdict == Verdict::pass);
     }
 }

@@ -7,6 +7,7 @@
 
 #include <catch2/catch.hpp>
 #include <glm/gtc/matrix_transform.hpp>
+#include <cmath>
 
 using namespace glint;
 using namespace glint::suite;
@@ -117,6 +118,45 @@ TEST_CASE("suite.osmesa.unlit_full_viewport_quad_is_its_colour_everywhere", "[un
     }
 }
 
+namespace {
+
+// The level GL stores for an unlit full-viewport quad of grey c, in an rgba8 framebuffer.
+int storedLevel(Backend& gl, double c) {
+    SceneDesc s;
+    s.width = s.height = 4;
+    s.lighting = false;
+    s.framebuffer = FramebufferFormat::rgba8;
+    ExpandedScene e;
+    e.projection = glm::ortho(-1.0, 1.0, -1.0, 1.0, -10.0, 10.0);
+    DrawBatch b;
+    b.primitive = Primitive::quads;
+    for (glm::dvec3 v : {glm::dvec3(-1, -1, 0), {1, -1, 0}, {1, 1, 0}, {-1, 1, 0}})
+        b.vertices.push_back(Vertex{v, {0, 0, 1}, Color(c, c, c, 1)});
+    e.batches.push_back(b);
+    return int(std::lround(gl.render(s, e).color.pixels[5].r * 255.0f));
+}
+
+// GL 2.1 §2.14.9: the conversion to fixed point rounds to nearest. suite/compare.cpp allows GL's
+// level ½ + 2^-16 levels from 255·c (the drivers' float arithmetic before rounding); a colour
+// 2^-12 levels either side of a half level must then land on its own side.
+void checkConversionRoundsToNearest(Backend& gl) {
+    for (int k : {0, 1, 51, 100, 127, 128, 200, 253}) {
+        for (double d : {-0x1p-12, 0x1p-12}) {
+            const double c = (double(k) + 0.5 + d) / 255.0;
+            const int want = d < 0 ? k : k + 1;
+            INFO("c = (" << k << " + 0.5 + " << d << ")/255");
+            CHECK(storedLevel(gl, c) == want);
+        }
+    }
+}
+
+}  // namespace
+
+TEST_CASE("suite.osmesa.rgba8_conversion_rounds_to_nearest", "[unit]") {
+    auto gl = llvmpipe();
+    checkConversionRoundsToNearest(*gl);
+}
+
 TEST_CASE("suite.osmesa.gl_error_raises_backend_error_naming_code_and_site", "[unit]") {
     // A real GL_INVALID_ENUM from the driver, raised during state setup (support/gl_error_injection.h).
     auto gl = test::makeGlErrorInjectingBackend("osmesa", "");
@@ -182,6 +222,11 @@ TEST_CASE("suite.osmesa_softpipe.context_is_softpipe_and_lights_the_point", "[.]
     requireOnlyPixel(out.color, 1, 1, kLitPoint, 2e-5f, glm::vec4(0, 0, 0, 1));
     const PointScene phong = litPoint(ShadeModel::phong);
     requireOnlyPixel(gl->render(phong.scene, phong.expanded).color, 1, 1, kLitPoint, 2e-5f, glm::vec4(0, 0, 0, 1));
+}
+
+TEST_CASE("suite.osmesa_softpipe.rgba8_conversion_rounds_to_nearest", "[.][softpipe][unit]") {
+    auto gl = softpipe();
+    checkConversionRoundsToNearest(*gl);
 }
 
 TEST_CASE("suite.osmesa_softpipe.fill_convention_of_softpipe", "[.][softpipe][unit]") {

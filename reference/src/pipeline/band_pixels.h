@@ -3,6 +3,8 @@
 // Laid out so that the common pixel, with one candidate, touches one cache line.
 #pragma once
 
+#include "glint/reference/render.h"
+
 #include <glm/glm.hpp>
 
 #include <algorithm>
@@ -56,8 +58,16 @@ public:
     void reset(std::size_t n) {
         pixels_.resize(n);
         std::fill(pixels_.begin(), pixels_.end(), PixelState{});
+        sensitivity_.assign(n, PixelSensitivity{});
         extras_.clear();
     }
+    // The largest sensitivity of the fragments drawn at pixel i (render.h: PixelSensitivity).
+    void addSensitivity(std::size_t i, const PixelSensitivity& s) {
+        PixelSensitivity& t = sensitivity_[i];
+        t.interpolation = std::max(t.interpolation, s.interpolation);
+        t.pow = std::max(t.pow, s.pow);
+    }
+    [[nodiscard]] const PixelSensitivity& sensitivity(std::size_t i) const { return sensitivity_[i]; }
     [[nodiscard]] PixelState& operator[](std::size_t i) { return pixels_[i]; }
     [[nodiscard]] const PixelState& operator[](std::size_t i) const { return pixels_[i]; }
     [[nodiscard]] PixelExtra& extra(PixelState& px) {
@@ -102,6 +112,7 @@ public:
     }
 
 private:
+    std::vector<PixelSensitivity> sensitivity_;
     // Out of line: most pixels get one candidate, and push() inlined whole made each fragment a call.
     [[gnu::noinline]] void pushAnother(PixelState& px, const Candidate& c) {
         if (px.first.color == c.color) {

@@ -102,28 +102,32 @@ constexpr std::array<PhongFragmentFn, sizeof...(M)> phongFragmentTable(std::inte
     return {&phongFragmentSpecialized<M>...};
 }
 
+// The fragment's interpolated attributes (smooth and Phong shading).
+[[gnu::always_inline]] inline Attrs interpolateAttrs(const Pipeline& pipeline, const RasterPrimitive& prim,
+                                                     const raster::Fragment& f) {
+    if (prim.polygon >= 0) return scanlineAttrs(pipeline.polygons[std::size_t(prim.polygon)], f.x + 0.5, f.y + 0.5);
+    Attrs a{};
+    std::array<double, 3> mu = f.lambda;
+    const bool perspective =
+        pipeline.shading == Shading::phong || pipeline.policy.colorInterpolation == Interpolation::perspective;
+    if (perspective) {
+        // λ_i/w_i normalized: barycentrics in clip space (§3.5.1, eq. 3.6).
+        double sum = 0;
+        for (std::size_t i = 0; i < 3; ++i) sum += (mu[i] *= prim.invW[i]);
+        for (double& m : mu) m /= sum;
+    }
+    // The specialized pipeline skips the attributes that are zero (or unused) everywhere.
+    for (std::size_t k = 0; k < pipeline.attrsUsed; ++k)
+        a[k] = float(mu[0] * prim.a[0][k] + mu[1] * prim.a[1][k] + mu[2] * prim.a[2][k]);
+    return a;
+}
+
 [[gnu::always_inline]] inline glm::vec4 shadeFragment(const Pipeline& pipeline, const RasterPrimitive& prim,
                                                       const raster::Fragment& f) {
     if (pipeline.shading == Shading::flat || prim.point) {
         if (!(prim.point && pipeline.shading == Shading::phong)) return prim.flatColor;
     }
-    Attrs a{};
-    if (prim.polygon >= 0) {
-        a = scanlineAttrs(pipeline.polygons[std::size_t(prim.polygon)], f.x + 0.5, f.y + 0.5);
-    } else {
-        std::array<double, 3> mu = f.lambda;
-        const bool perspective =
-            pipeline.shading == Shading::phong || pipeline.policy.colorInterpolation == Interpolation::perspective;
-        if (perspective) {
-            // λ_i/w_i normalized: barycentrics in clip space (§3.5.1, eq. 3.6).
-            double sum = 0;
-            for (std::size_t i = 0; i < 3; ++i) sum += (mu[i] *= prim.invW[i]);
-            for (double& m : mu) m /= sum;
-        }
-        // The specialized pipeline skips the attributes that are zero (or unused) everywhere.
-        for (std::size_t k = 0; k < pipeline.attrsUsed; ++k)
-            a[k] = float(mu[0] * prim.a[0][k] + mu[1] * prim.a[1][k] + mu[2] * prim.a[2][k]);
-    }
+    const Attrs a = interpolateAttrs(pipeline, prim, f);
     if (pipeline.shading != Shading::phong) {
         LitColor<float> c;
         // No clamp here: the vertex colours were clamped (CLAMP_VERTEX_COLOR), and a float
@@ -135,6 +139,132 @@ constexpr std::array<PhongFragmentFn, sizeof...(M)> phongFragmentTable(std::inte
         return toVec4(colorSum(c, pipeline.fixedPointFramebuffer()));
     }
     return pipeline.phongFn ? pipeline.phongFn(pipeline, prim, a) : phongFragment(pipeline, prim, a);
+}
+
+// --- Sensitivity of a fragment's colour (render.h: PixelSensitivity) -----------------------------
+
+// The magnitude of the terms of a primitive's attribute planes as GL evaluates them. For f with
+// values f_i at the window vertices, the plane a0 + x·∂f/∂x + y·∂f/∂y anchored at the window
+// origin has a0 = f_0 − x_0·∂f/∂x − y_0·∂f/∂y, so |a0| + |x·∂f/∂x| + |y·∂f/∂y| ≤ max|f_i| +
+// 2·(|∂f/∂x| + |∂f/∂y|)·D, D = max(W, H). Perspective-correct interpolation evaluates the planes of
+// f/w and of 1/w and divides; relative to 1/w ≥ 1/w_max their terms are w_max·(mag(f/w) +
+// max|f|·mag(1/w)).
+struct PlaneMagnitudes {
+    double color = 0, normal = 0, position = 0;
+};
+
+double planeMagnitude(const RasterPrimitive& prim, const std::array<double, 3>& f, double d) {
+    const std::array<raster::WindowVertex, 3>& w = prim.window;
+    const double x1 = w[1].x - w[0].x, y1 = w[1].y - w[0].y, x2 = w[2].x - w[0].x, y2 = w[2].y - w[0].y;
+    const double det = x1 * y2 - x2 * y1;
+    const double f1 = f[1] - f[0], f2 = f[2] - f[0];
+    // A triangle of zero area has no plane; GL draws none of its pixels or a line of them, and its
+    // gradient is as large as its values' spread over a pixel.
+    const double grad = det != 0 ? (std::abs(f1 * y2 - f2 * y1) + std::abs(x1 * f2 - x2 * f1)) / std::abs(det)
+                                 : std::abs(f1) + std::abs(f2);
+    return std::max({std::abs(f[0]), std::abs(f[1]), std::abs(f[2])}) + 2 * grad * d;
+}
+
+// The largest plane magnitude over attributes [begin, end) of `prim`.
+double attributeMagnitude(const Pipeline& pipeline, const RasterPrimitive& prim, std::size_t begin, std::size_t end) {
+    const double d = double(std::max(pipeline.scene.width, pipeline.scene.height));
+    const bool perspective =
+        pipeline.shading == Shading::phong || pipeline.policy.colorInterpolation == Interpolation::perspective;
+    const double wMax = 1.0 / std::min({prim.invW[0], prim.invW[1], prim.invW[2]});
+    const double invWMagnitude = perspective ? planeMagnitude(prim, prim.invW, d) : 0;
+    double m = 0;
+    for (std::size_t k = begin; k < std::min(end, pipeline.attrsUsed); ++k) {
+        std::array<double, 3> f{}, fOverW{};
+        double fMax = 0;
+        for (std::size_t i = 0; i < 3; ++i) {
+            f[i] = double(prim.a[i][k]);
+            fOverW[i] = f[i] * prim.invW[i];
+            fMax = std::max(fMax, std::abs(f[i]));
+        }
+        m = std::max(m, perspective ? wMax * (planeMagnitude(prim, fOverW, d) + fMax * invWMagnitude)
+                                    : planeMagnitude(prim, f, d));
+    }
+    return std::isfinite(m) ? m : std::numeric_limits<double>::max();
+}
+
+PlaneMagnitudes planeMagnitudes(const Pipeline& pipeline, const RasterPrimitive& prim) {
+    PlaneMagnitudes m;
+    if (prim.point || pipeline.shading == Shading::flat) return m;  // nothing is interpolated
+    if (pipeline.shading == Shading::smooth) {
+        m.color = attributeMagnitude(pipeline, prim, 0, kAttrs);
+        return m;
+    }
+    m.position = attributeMagnitude(pipeline, prim, phong::position, phong::position + 3);
+    m.normal = attributeMagnitude(pipeline, prim, phong::normal, phong::normal + 3);
+    if (!pipeline.batches[std::size_t(prim.batch)].prepared)
+        m.color = attributeMagnitude(pipeline, prim, phong::color, phong::color + 4);
+    return m;
+}
+
+double maxProduct(const Color& a, const Color& b) {
+    return std::max({std::abs(a.r * b.r), std::abs(a.g * b.g), std::abs(a.b * b.b)});
+}
+
+// A Phong fragment's sensitivity, by first-order propagation at its own attributes: an error δ in
+// the interpolated normal moves n̂ by δ/‖n‖, one in the position moves VP̂, VP̂_e and ĥ by δ/‖VP‖
+// (the nearest positional light or, for the local viewer, the eye); the colour then moves by the
+// slope of each lit term: d_cm·d_cl for n̂ ⊙ VP̂, s·x^(s−1)·s_cm·s_cl for (n̂ ⊙ ĥ)^s (its own x, not
+// the worst case x = 1), e·c^(e−1) for the spot factor c^e, each times the light's other factors.
+PixelSensitivity phongSensitivity(const Pipeline& pipeline, const RasterPrimitive& prim, const Attrs& a,
+                                  const PlaneMagnitudes& m) {
+    const SceneDesc& scene = pipeline.scene;
+    const Vec3<double> pos(a[phong::position], a[phong::position + 1], a[phong::position + 2]);
+    const Vec3<double> nRaw(a[phong::normal], a[phong::normal + 1], a[phong::normal + 2]);
+    const double nLength = glm::length(nRaw);
+    const Vec3<double> n = (prim.back ? -1.0 : 1.0) * (nLength > 0 ? nRaw / nLength : nRaw);
+    const BatchMaterials& materials = pipeline.batches[std::size_t(prim.batch)];
+    Material material = prim.back ? materials.back : materials.front;
+    if (!materials.prepared) {
+        const Color current(a[phong::color], a[phong::color + 1], a[phong::color + 2], a[phong::color + 3]);
+        material = applyColorMaterial(material, scene.colorMaterial, prim.back ? Face::back : Face::front, current);
+    }
+    const double s = material.shininess.value();
+    const bool local = scene.lightModel.localViewer;
+    const Vec3<double> vpe = vpEye<double>(pos, local);
+    double distance = local ? glm::length(pos) : std::numeric_limits<double>::infinity();
+    double slope = 0, pow = 0;
+    for (const Light& l : pipeline.expanded.lightsEye) {
+        const Vec3<double> vp = vpUnit<double>(l, pos);
+        if (l.isPositional())
+            distance = std::min(distance, glm::length(Vec3<double>(l.positionEye) / l.positionEye.w - pos));
+        const double att = attenuation<double>(l, pos);
+        const double spot = spotFactor<double>(l, vp, pipeline.policy);
+        const double kd = maxProduct(material.diffuse, l.diffuse), ks = maxProduct(material.specular, l.specular);
+        const double nl = glm::dot(n, vp);
+        double x = 0;
+        if (nl > 0) {
+            slope += kd * att * spot;
+            if (ks > 0 && s > 0) {
+                x = std::max(glm::dot(n, halfVector<double>(vp, vpe)), 0.0);
+                // s < 1: x^(s−1) grows without bound as x → 0; GL's x is known to ~2^-10 there.
+                slope += ks * att * spot * s * std::pow(s < 1 ? std::max(x, 0x1p-10) : x, s - 1);
+                pow += ks * att * spot * std::max(s, 1.0) * std::pow(x, s);
+            }
+        }
+        const double e = l.spotExponent.value();
+        if (!l.spotCutoff.isOmni() && spot > 0 && e > 0) {
+            const double c = std::clamp(-glm::dot(vp, glm::normalize(Vec3<double>(l.spotDirectionEye))), 0.0, 1.0);
+            slope += (kd * std::max(nl, 0.0) + ks * std::pow(x, s) + maxProduct(material.ambient, l.ambient)) * att *
+                     e * std::pow(c, e - 1);
+        }
+    }
+    const double geometry = std::max(nLength > 0 ? m.normal / nLength : std::numeric_limits<double>::max(),
+                                     distance > 0 ? m.position / distance : std::numeric_limits<double>::max());
+    PixelSensitivity out;
+    out.interpolation = float(std::min(m.color + geometry * slope, double(std::numeric_limits<float>::max())));
+    out.pow = float(pow);
+    return out;
+}
+
+PixelSensitivity fragmentSensitivity(const Pipeline& pipeline, const RasterPrimitive& prim, const raster::Fragment& f,
+                                     const PlaneMagnitudes& m) {
+    if (pipeline.shading != Shading::phong) return {float(m.color), 0.0f};
+    return phongSensitivity(pipeline, prim, interpolateAttrs(pipeline, prim, f), m);
 }
 
 // --- Depth test and candidates -------------------------------------------------------------------
@@ -217,9 +347,12 @@ void rasterizeBand(const Pipeline& pipeline, const std::vector<std::uint32_t>& b
     const std::size_t width = std::size_t(window.width);
     for (const std::uint32_t i : bin) {
         const RasterPrimitive& prim = pipeline.primitives[i];
+        const bool sensitive = pipeline.shading != Shading::flat || prim.point;
+        const PlaneMagnitudes magnitudes = sensitive ? planeMagnitudes(pipeline, prim) : PlaneMagnitudes{};
         auto emit = [&](const raster::Fragment& f) {
-            processFragment(pipeline, prim, f, pixels,
-                            pixels[std::size_t(f.y - window.yBegin) * width + std::size_t(f.x)]);
+            const std::size_t at = std::size_t(f.y - window.yBegin) * width + std::size_t(f.x);
+            processFragment(pipeline, prim, f, pixels, pixels[at]);
+            if (sensitive) pixels.addSensitivity(at, fragmentSensitivity(pipeline, prim, f, magnitudes));
         };
         if (prim.point) raster::point(prim.window[0], window, emit);
         else raster::triangle(prim.window, grid, window, prim.internalEdge, emit);
@@ -227,14 +360,22 @@ void rasterizeBand(const Pipeline& pipeline, const std::vector<std::uint32_t>& b
 }
 
 void resolveBand(const Pipeline& pipeline, const BandPixels& pixels, std::size_t first, std::size_t count,
-                 glm::vec4 background, RefImage& out, std::vector<glm::vec4>& candidates) {
+                 glm::vec4 background, RefImage& out, std::vector<glm::vec4>& candidates,
+                 std::vector<glm::vec4>& unroundedCandidates) {
     const FramebufferFormat fb = pipeline.scene.framebuffer;
-    std::vector<glm::vec4> distinct;
+    const bool fixedPoint = fb != FramebufferFormat::float32;
+    // The background as the fixed-point conversion sees it: clamped, not rounded.
+    const glm::vec4 backgroundUnrounded = glm::clamp(glm::vec4(pipeline.scene.background), 0.0f, 1.0f);
+    // Distinct values before rounding (rgba8; float: the values themselves), and what each stores.
+    std::vector<glm::vec4> distinct, distinctStored;
     for (std::size_t j = 0; j < count; ++j) {
         const PixelState& px = pixels[j];
         const std::size_t i = first + j;
+        const glm::vec4 ownUnrounded = px.refSet ? glm::clamp(px.refColor, 0.0f, 1.0f) : backgroundUnrounded;
         const glm::vec4 own = px.refSet ? quantize(px.refColor, fb) : background;
         out.color.pixels[i] = own;
+        out.sensitivity[i] = pixels.sensitivity(j);
+        if (fixedPoint) out.unrounded[i] = ownUnrounded;
         out.candidateBegin[i] = std::uint32_t(candidates.size());
         // The common cases first: nothing may cover it, or exactly one fragment must.
         if (pixels.candidateCount(px) == 0 && !px.refSet) {
@@ -242,19 +383,27 @@ void resolveBand(const Pipeline& pipeline, const BandPixels& pixels, std::size_t
             continue;
         }
         if (pixels.candidateCount(px) == 1 && !px.mayShowBackground() && px.refSet &&
-            quantize(px.first.color, fb) == own) {
+            px.first.color == px.refColor) {
             out.coverage[i] = Coverage::interior;
             continue;
         }
-        distinct.assign(1, own);
-        auto add = [&](const glm::vec4& c) {
-            if (std::find(distinct.begin(), distinct.end(), c) == distinct.end()) distinct.push_back(c);
+        const auto key = [&](const glm::vec4& c) { return fixedPoint ? glm::clamp(c, 0.0f, 1.0f) : c; };
+        distinct.assign(1, fixedPoint ? ownUnrounded : own);
+        distinctStored.assign(1, own);
+        auto add = [&](const glm::vec4& unrounded, const glm::vec4& stored) {
+            if (std::find(distinct.begin(), distinct.end(), unrounded) != distinct.end()) return;
+            distinct.push_back(unrounded);
+            distinctStored.push_back(stored);
         };
-        for (std::size_t k = 0; k < pixels.candidateCount(px); ++k) add(quantize(pixels.candidate(px, k).color, fb));
-        if (px.mayShowBackground()) add(background);
+        for (std::size_t k = 0; k < pixels.candidateCount(px); ++k) {
+            const glm::vec4& c = pixels.candidate(px, k).color;
+            add(key(c), quantize(c, fb));
+        }
+        if (px.mayShowBackground()) add(fixedPoint ? backgroundUnrounded : background, background);
         if (distinct.size() > 1) {
             out.coverage[i] = Coverage::ambiguous;
-            candidates.insert(candidates.end(), distinct.begin(), distinct.end());
+            candidates.insert(candidates.end(), distinctStored.begin(), distinctStored.end());
+            if (fixedPoint) unroundedCandidates.insert(unroundedCandidates.end(), distinct.begin(), distinct.end());
         } else {
             out.coverage[i] = px.refSet ? Coverage::interior : Coverage::background;
         }

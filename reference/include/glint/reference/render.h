@@ -24,6 +24,21 @@ enum class Coverage : std::uint8_t {
     ambiguous,   // the centre is within the snapping error of an edge: see candidates
 };
 
+// How sensitive a pixel's colour is to the two errors GL's arithmetic makes that vary from pixel
+// to pixel, for the comparator's τ (suite/compare.cpp), as first-order propagation at the pixel's
+// own values; the maximum over every fragment drawn at the pixel.
+struct PixelSensitivity {
+    // Attribute interpolation: a bound on the colour's error in units of one float rounding of
+    // each term of GL's attribute planes (a0 + x·∂a/∂x + y·∂a/∂y, at the window origin): the
+    // planes' magnitudes at the fragment, Gouraud's colours directly, Phong's normal and position
+    // through the slope of the lighting equation in them (diffuse, and s·x^(s−1) of the specular
+    // term at the fragment's own x = n·ĥ).
+    float interpolation = 0;
+    // Phong fragments: Σ over lights of (specular colour) · max(s, 1) · x^s, what an error ε in the
+    // exponent of exp2(s·log2 x) moves the colour by, per unit of ε.
+    float pow = 0;
+};
+
 struct RefImage {
     Image color;                          // the reference's own choice for every pixel
     std::vector<Coverage> coverage;       // width × height
@@ -31,6 +46,16 @@ struct RefImage {
     // the pixel's own colour is always among them.
     std::vector<std::uint32_t> candidateBegin;
     std::vector<glm::vec4> candidates;
+    // A fixed-point (rgba8) frame only: the same values before the conversion to fixed point
+    // (clamped to [0, 1], not rounded), `unrounded` per pixel and `unroundedCandidates` parallel to
+    // `candidates`. The comparator judges GL's level against these, so that the reference's own
+    // rounding forgives nothing (suite/compare.cpp). Empty for a float frame, whose `color` and
+    // `candidates` are unrounded. An rgba8 pixel whose fragments round to one level but differ
+    // before rounding is ambiguous.
+    std::vector<glm::vec4> unrounded;
+    std::vector<glm::vec4> unroundedCandidates;
+    // Per pixel (width × height); empty from a RefImage made by hand: then τ is global.
+    std::vector<PixelSensitivity> sensitivity;
 };
 
 inline constexpr int kMaxRenderThreads = 64;

@@ -29,11 +29,15 @@ namespace glint::suite {
 // τ and the sentence that explains it (printed in every report). Not glint::Tolerance (scene.h),
 // which is a scene's override as written in its file.
 struct PixelTolerance {
-    float abs = 0;
+    float abs = 0;  // τ for every pixel when the reference has no per-pixel sensitivity
     std::string reason;
     // The format GL stored into. Background is compared with the reference background as this
     // format stores it: rgba8 holds round(255·c)/255, float32 holds c.
     FramebufferFormat framebuffer = FramebufferFormat::float32;
+    // Per pixel, from the reference's RefImage::sensitivity where it has one:
+    //   τ_i = base + interpolation · sensitivity_i.interpolation + pow · sensitivity_i.pow.
+    bool perPixel = false;
+    float base = 0, interpolation = 0, pow = 0;
 };
 
 enum class Verdict { pass, fail, sizeMismatch };
@@ -56,6 +60,7 @@ struct WorstPixel {
     // stored background twice). Ambiguous: the interval around the nearest candidate.
     glm::vec4 allowedLow{0.0f}, allowedHigh{0.0f};
     std::vector<glm::vec4> candidates;  // ambiguous only: every value the pixel may take (±τ)
+    float tau = 0;     // the pixel's own τ
     float error = 0;   // max over channels of |gl − ref| (ambiguous: − the nearest candidate)
     float excess = 0;  // beyond the allowance (τ + ulp(ref), or 0 for background): > 0 fails
 };
@@ -67,8 +72,8 @@ struct CompareResult {
     CoverageCounts failing;  // per class, the pixels that broke their rule
     std::optional<WorstPixel> worst;  // absent only for a size mismatch or an empty image
     float maxError = 0;  // the largest per-pixel error (to the nearest candidate when ambiguous)
-    float tolerance = 0;
-    std::string reason;  // the tolerance's sentence
+    float tolerance = 0;  // the largest τ any pixel was given
+    std::string reason;   // the tolerance's sentence
 };
 
 // Throws std::invalid_argument when `ref` is malformed (coverage or candidate arrays of the wrong
