@@ -484,3 +484,18 @@ TEST_CASE("suite.compare.phong_shininess_changed_by_0_2_percent_fails", "[unit]"
         CHECK(compare(ref, ref.color, tol).verdict == Verdict::pass);
     }
 }
+
+// hard/near_zero_w: a vertex at w = 1e-9 clipped at the near plane leaves an interior to compare,
+// so a GL image of background only fails (the clipper's error is bounded in clip space).
+TEST_CASE("suite.compare.near_zero_w_all_background_fails", "[unit]") {
+    for (const char* name : {"near_zero_w", "near_zero_w_1e-30"}) {
+        const SceneDesc scene = loadScene(std::string(GLINT_SOURCE_DIR) + "/scenes/hard/" + name + ".toml");
+        const Policy policy = Policy::conformant(*Policy::profile("mesa-llvmpipe"));
+        const RefImage ref = render(scene, policy);
+        const Image background = solid(scene.width, scene.height, glm::vec4(scene.background));
+        const CompareResult r = compare(ref, background, deriveTolerance(scene, policy));
+        INFO(name << ": " << describe(r));
+        CHECK(r.verdict == Verdict::fail);
+        CHECK(r.failing.interior > 100);
+    }
+}

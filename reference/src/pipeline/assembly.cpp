@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <stdexcept>
 #include <utility>
 
@@ -93,19 +94,44 @@ ClipVertex lerp(const ClipVertex& a, const ClipVertex& b, double t) {
 // Sutherland–Hodgman against the near and far planes (−w ≤ z ≤ w) and a guard band on x and y
 // far outside the viewport (|x|, |y| ≤ g·w), which only keeps window coordinates small enough for
 // int64 edge functions and changes no pixel. Attributes are interpolated linearly in clip space,
-// which is exact for perspective-correct interpolation afterwards (§2.14.8). A vertex the clipper
-// creates is never exact: to its parents' bound it adds the snapping error and GL's float rounding
-// of t and of the interpolated clip coordinates, 32ε relative to the window coordinates' magnitude
-// (with the viewport size, since x_w = (x/w + 1)·W/2 loses ε·W/2 near the centre).
+// which is exact for perspective-correct interpolation afterwards (§2.14.8).
+//
+// A vertex the clipper creates is never exact, and its error comes from clip space, not from its
+// parents' window positions (a parent at w → 0 has a window error of order ε/w, which says nothing
+// about a point on the near plane). GL computes, in float, d = plane ⊙ c for both parents,
+// t = d_a/(d_a − d_b) and c = c_a + t·(c_b − c_a). With δ the parents' clip-coordinate bounds
+// (ClipVertex::clipErr) and |p|₁ the plane's coefficient sum:
+//   δd ≤ |p|₁·δ + 2ε·|p|₁·max|c|,  δt ≤ (|d_b|·δd_a + |d_a|·δd_b)/(d_a − d_b)² + 2ε·t,
+//   δc ≤ δ_a + t·(δ_a + δ_b) + max|c_b − c_a|·δt + 3ε·(max|c_a| + t·max|c_b − c_a|),
+// each doubled for GL's freedom in the evaluation order (and clipping against the planes in
+// another order, which gives other intermediate vertices on the same polygon). The window error
+// follows from δc as for an input vertex (vertex_stage.cpp): δ(x/w) ≤ (δc + |x/w|·δc)/w + ε|x/w|,
+// times W/2, plus ε·(|x_w| + W) from the viewport and the snapping error.
 // Clips `poly` in place (`scratch` is working space); an empty result: nothing is left.
 void clipPolygon(std::vector<ClipVertex>& poly, std::vector<ClipVertex>& scratch, double guard, int width,
                  int height, int subpixelBits) {
-    auto created = [&](const ClipVertex& a, const ClipVertex& b, double t) {
+    auto maxAbs = [](const glm::dvec4& v) { return std::max({std::abs(v.x), std::abs(v.y), std::abs(v.z), std::abs(v.w)}); };
+    auto created = [&](const ClipVertex& a, const ClipVertex& b, const glm::dvec4& plane, double da, double db) {
+        const double t = da / (da - db);
         ClipVertex r = lerp(a, b, t);
-        const double xw = (r.clip.x / r.clip.w + 1) * width / 2, yw = (r.clip.y / r.clip.w + 1) * height / 2;
-        r.err = std::max(a.err, b.err) + raster::snapError(subpixelBits) +
-                32 * kFloatEps * (std::abs(xw) + std::abs(yw) + width + height);
-        r.zErr = std::max(a.zErr, b.zErr) + 32 * kFloatEps;
+        const double p1 = std::abs(plane.x) + std::abs(plane.y) + std::abs(plane.z) + std::abs(plane.w);
+        const double dErrA = p1 * a.clipErr + 2 * kFloatEps * p1 * maxAbs(a.clip);
+        const double dErrB = p1 * b.clipErr + 2 * kFloatEps * p1 * maxAbs(b.clip);
+        const double tErr = (std::abs(db) * dErrA + std::abs(da) * dErrB) / ((da - db) * (da - db)) + 2 * kFloatEps * t;
+        const double span = maxAbs(b.clip - a.clip);
+        r.clipErr = 2 * (a.clipErr + t * (a.clipErr + b.clipErr) + span * tErr +
+                         3 * kFloatEps * (maxAbs(a.clip) + t * span));
+        const double w = std::abs(r.clip.w);
+        auto axis = [&](double c, double size) {
+            const double ndc = c / r.clip.w;
+            const double ndcErr = (r.clipErr + std::abs(ndc) * r.clipErr) / w + kFloatEps * std::abs(ndc);
+            return size / 2 * ndcErr + kFloatEps * (std::abs((ndc + 1) * size / 2) + size);
+        };
+        r.err = raster::snapError(subpixelBits) + std::hypot(axis(r.clip.x, width), axis(r.clip.y, height));
+        // Depth as vertex_stage.cpp bounds it: the transform, float interpolation across the
+        // primitive and a 24-bit depth buffer's rounding.
+        r.zErr = axis(r.clip.z, 1.0) + 4 * kFloatEps + 0x1p-24;
+        if (!std::isfinite(r.err)) r.err = std::numeric_limits<double>::infinity();
         return r;
     };
     const std::array<glm::dvec4, 6> planes = {glm::dvec4(0, 0, 1, 1),     glm::dvec4(0, 0, -1, 1),
@@ -121,7 +147,7 @@ void clipPolygon(std::vector<ClipVertex>& poly, std::vector<ClipVertex>& scratch
             const ClipVertex& b = poly[(i + 1) % poly.size()];
             const double da = glm::dot(plane, a.clip), db = glm::dot(plane, b.clip);
             if (da >= 0) scratch.push_back(a);
-            if ((da >= 0) != (db >= 0)) scratch.push_back(created(a, b, da / (da - db)));
+            if ((da >= 0) != (db >= 0)) scratch.push_back(created(a, b, plane, da, db));
         }
         std::swap(poly, scratch);
         if (poly.size() < 3) {

@@ -51,8 +51,9 @@ constexpr std::uint32_t kMaxVertexId = 0x7fffffffu;
 struct ClipVertex {
     glm::dvec4 clip{0.0};
     Attrs a{};
-    double err = 0;   // window position error bound (pixels); 0: exact
-    double zErr = 0;  // window depth error bound
+    double err = 0;      // window position error bound (pixels); 0: exact
+    double zErr = 0;     // window depth error bound
+    double clipErr = 0;  // bound on each clip coordinate's error (what the clipper propagates)
     std::uint32_t id = kCreated;
 };
 

@@ -14,6 +14,7 @@
 
 #include "glint/reference/lighting.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstring>
@@ -30,6 +31,7 @@ namespace {
 // P·(MV·v) and (P·MV)·v, reproduces the double result exactly and the result is on the grid.
 struct VertexErrors {
     double position = 0, depth = 0;
+    double clip = 0;  // γ·Σ_j |m_ij v_j|, the largest over the four clip coordinates
 };
 
 // The bound for every vertex of one batch: the matrices it needs are the batch's.
@@ -54,6 +56,7 @@ public:
             return size / 2 * ndcErr + kFloatEps * (std::abs(win) + size);
         };
         VertexErrors e;
+        e.clip = gamma * std::max({sum[0], sum[1], sum[2], sum[3]});
         const double errX = axis(0, width_), errY = axis(1, height_);
         // Depth: the transform bound, float interpolation across the primitive (4ε) and a 24-bit
         // depth buffer's rounding (2^−25, doubled for a comparison between two rounded values).
@@ -98,6 +101,7 @@ ShadedVertex shadeVertex(const Pipeline& pipeline, const DrawBatch& batch, const
     const VertexErrors e = setup.errors(input.position, out.vertex.clip);
     out.vertex.err = e.position;
     out.vertex.zErr = e.depth;
+    out.vertex.clipErr = e.clip;
     const Vec3<float> vEye(float(eye.x / eye.w), float(eye.y / eye.w), float(eye.z / eye.w));
     const Vec3<float> n = normalEye<float>(setup.normalMatrix, setup.rescale, vec3Of<float>(input.normal), setup.normals);
     const Vec4<float> color = vec4Of<float>(input.color);

@@ -219,18 +219,18 @@ TEST_CASE("stability.raster.near_zero_w", "[stability]") {
     record("stability.raster.near_zero_w", Measure{double(wrong), 0.0}, std::nullopt);
 }
 
-// The same scene's tolerance: no pixel more than 1 px outside the clipped outline should be left
-// to GL's choice (the vertices the clipper creates lie on the near plane, w = 0.1, where float
-// clip coordinates are good to ~1e-6 px). Fails on the current reference: clipPolygon in
-// render.cpp gives a created vertex max(a.err, b.err) + …, the window-space error of its parents,
-// and the parent at w = 1e-9 has a window error of order ε·16/w ≈ 2e3 px, so the whole image is
-// "ambiguous" and any GL output there would be accepted. The created vertex's error should come
-// from the parents' clip-space errors divided by its own w instead (render.cpp is not this
-// catalogue's to change; reported to its owner).
-TEST_CASE("stability.raster.near_zero_w_tolerance", "[stability][!mayfail]") {
-    const NearZeroW r = nearZeroW(1e-9);
-    INFO(r.ambiguousFar << " pixels more than 1 px outside the outline are ambiguous");
-    CHECK(r.ambiguousFar == 0);
+// The same scene's tolerance: no pixel more than 1 px outside the clipped outline may be left to
+// GL's choice (the vertices the clipper creates lie on the near plane, w = 0.1, where float clip
+// coordinates are good to ~1e-6 px). The clipper once gave a created vertex its parents' window
+// error, and the parent at w = 1e-9 has one of order ε·16/w ≈ 2e3 px, so the whole image was
+// "ambiguous" and any GL output there was accepted; it now propagates the parents' clip-space
+// errors through t (assembly.cpp: clipPolygon).
+TEST_CASE("stability.raster.near_zero_w_tolerance", "[stability]") {
+    for (double w : {1e-9, 1e-30}) {
+        const NearZeroW r = nearZeroW(w);
+        INFO("w = " << w << ": " << r.ambiguousFar << " pixels more than 1 px outside the outline are ambiguous");
+        CHECK(r.ambiguousFar == 0);
+    }
 }
 
 // Perspective-correct colour across w = 1e-3 … 1e3: A = 1e-3·(−0.5, −0.5, −1), B = 1e3·(0.5, −0.5,
