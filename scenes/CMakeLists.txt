@@ -3,6 +3,8 @@
 # the backend's driver environment itself before that). Labels: `conformance` and the backend's
 # name for the Mesa backends (osmesa, osmesa-softpipe, egl-llvmpipe), `swiftshader` alone for
 # zink-swiftshader, so `ctest -L conformance` leaves it out and `ctest -L swiftshader` runs it.
+# The llvmpipe float entries (conformance.osmesa.float.*) check every draw path (`--draw all`:
+# glBegin/glEnd, glDrawArrays, glDrawElements, buffer objects), each against the same reference.
 # A backend whose driver is missing makes `glint check` exit 3 with the reason ("backend
 # unavailable: …"): ctest counts that as a skip and shows the output, never as a pass. A context
 # lost in the middle of a run is that scene's BACKEND-ERROR, exit 1, a failure.
@@ -22,9 +24,13 @@ foreach(scene IN LISTS glint_scenes)
   foreach(backend IN LISTS glint_backends)
     foreach(fb float rgba8)
       set(test conformance.${backend}.${fb}.${name})
+      set(draw "")
+      if(backend STREQUAL "osmesa" AND fb STREQUAL "float")
+        set(draw --draw all)
+      endif()
       add_test(NAME ${test}
                COMMAND glint check ${CMAKE_CURRENT_SOURCE_DIR}/${scene} --backend ${backend}
-                       --framebuffer ${fb})
+                       --framebuffer ${fb} ${draw})
       # One llvmpipe thread per entry: ctest runs entries in parallel already.
       set_tests_properties(${test} PROPERTIES
         LABELS "${glint_labels_${backend}}"

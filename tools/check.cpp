@@ -46,7 +46,19 @@ struct CheckArgs {
                 goldenDir = suite::defaultGoldenDir().string();
     std::vector<std::string> expectationFiles;  // --expectations, beside the backend's own file
     std::string perturbScene;                   // test hook, hidden: see PerturbedBackend
+    std::string draw = "immediate";             // --draw: a DrawPath, or all four
 };
+
+// --draw: the paths each scene is drawn by on GL, each its own check against the same reference.
+// A path other than immediate shows in the backend's label ("osmesa/vbo").
+std::vector<std::pair<DrawPath, std::string>> drawPaths(const std::string& draw) {
+    const std::vector<std::pair<DrawPath, std::string>> all{
+        {DrawPath::immediate, "immediate"}, {DrawPath::arrays, "arrays"}, {DrawPath::elements, "elements"}, {DrawPath::vbo, "vbo"}};
+    if (draw == "all") return all;
+    for (const auto& p : all)
+        if (p.second == draw) return {p};
+    return {};
+}
 
 // Test hook for the report test (--perturb-gl KEY, hidden from --help): adds 2/255 to the red
 // channel of the central quarter of one scene's GL image, so that a run has a real failure that
@@ -129,6 +141,7 @@ std::string invocation(const CheckArgs& a) {
     if (!a.junitFile.empty()) s += " --junit " + suite::shellQuote(a.junitFile);
     for (const std::string& f : a.expectationFiles) s += " --expectations " + suite::shellQuote(f);
     if (!a.perturbScene.empty()) s += " --perturb-gl " + suite::shellQuote(a.perturbScene);
+    if (a.draw != "immediate") s += " --draw " + a.draw;
     return s;
 }
 
@@ -188,23 +201,27 @@ int runCheck(const CheckArgs& args) {
         SceneDesc scene = asWritten;
         if (args.framebuffer == "float") scene.framebuffer = FramebufferFormat::float32;
         if (args.framebuffer == "rgba8") scene.framebuffer = FramebufferFormat::rgba8;
-        // A backend lost mid-run is this scene's BACKEND-ERROR (checkScene); the run goes on.
-        const suite::SceneCheck c = suite::checkScene(scene, *backend, implementation, expectations);
-        const bool ok = suite::isSuccess(c.outcome);
-        suite::ReportEntry e = suite::makeReportEntry(scene, args.backend, c);
-        if (!ok && c.outcome != suite::Outcome::backendError) e.golden = suite::judgeGolden(asWritten, args.goldenDir);
-        const std::string reportRef = indexFile.empty() ? std::string() : indexFile + "#" + suite::reportAnchor(e);
-        const std::string line = sceneLine(path, args.backend, scene, c, reportRef);
-        // Quiet on success: a pass is its one line; anything else keeps its evidence lines.
-        progress.clear();
-        if (!ok) failed.push_back(line.substr(0, line.find('\n')));
-        fmt::print("{}\n", c.outcome == suite::Outcome::pass ? line.substr(0, line.find('\n')) : line);
-        if (e.golden.side != suite::MovedSide::notJudged)
-            fmt::print("    which side moved: {}: {}\n", toString(e.golden.side), e.golden.detail);
-        ++(ok ? passes : failures);
-        if (!reporting) continue;
-        if (!args.reportDir.empty()) suite::writeReportImages(args.reportDir, c, e);
-        report.entries.push_back(std::move(e));
+        for (const auto& [drawPath, pathName] : drawPaths(args.draw)) {
+            scene.drawPath = drawPath;
+            const std::string backendLabel = drawPath == DrawPath::immediate ? args.backend : args.backend + "/" + pathName;
+            // A backend lost mid-run is this scene's BACKEND-ERROR (checkScene); the run goes on.
+            const suite::SceneCheck c = suite::checkScene(scene, *backend, implementation, expectations);
+            const bool ok = suite::isSuccess(c.outcome);
+            suite::ReportEntry e = suite::makeReportEntry(scene, backendLabel, c);
+            if (!ok && c.outcome != suite::Outcome::backendError) e.golden = suite::judgeGolden(asWritten, args.goldenDir);
+            const std::string reportRef = indexFile.empty() ? std::string() : indexFile + "#" + suite::reportAnchor(e);
+            const std::string line = sceneLine(path, backendLabel, scene, c, reportRef);
+            // Quiet on success: a pass is its one line; anything else keeps its evidence lines.
+            progress.clear();
+            if (!ok) failed.push_back(line.substr(0, line.find('\n')));
+            fmt::print("{}\n", c.outcome == suite::Outcome::pass ? line.substr(0, line.find('\n')) : line);
+            if (e.golden.side != suite::MovedSide::notJudged)
+                fmt::print("    which side moved: {}: {}\n", toString(e.golden.side), e.golden.detail);
+            ++(ok ? passes : failures);
+            if (!reporting) continue;
+            if (!args.reportDir.empty()) suite::writeReportImages(args.reportDir, c, e);
+            report.entries.push_back(std::move(e));
+        }
     }
     report.totalMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     if (!args.reportDir.empty()) suite::writeHtmlReport(args.reportDir, report);
@@ -246,6 +263,11 @@ void addCheckCommand(CLI::App& app, int& exitCode) {
                     "add the entries of FILE (repeatable) to the backend's suite/expectations/<backend>.toml: "
                     "[[deviation]], [[fail]] (XFAIL; XPASS-stale fails the run), [[flake]] (FLAKE), [[skip]] (SKIP)")
         ->allow_extra_args(false);
+    cmd->add_option("--draw", args->draw,
+                    "how GL is handed the geometry: immediate (glBegin/glEnd, the default) | arrays (glDrawArrays) | "
+                    "elements (glDrawElements on shared vertices) | vbo (buffer objects, glDrawRangeElements) | all, "
+                    "each path its own check against the same reference")
+        ->check(CLI::IsMember({"immediate", "arrays", "elements", "vbo", "all"}));
     cmd->add_option("--perturb-gl", args->perturbScene, "test hook: tint one scene's GL image")->group("");
     cmd->callback([args, &exitCode] { exitCode = runCheck(*args); });
 }

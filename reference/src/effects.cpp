@@ -79,9 +79,11 @@ EffectSet deriveEffects(const SceneDesc& s) {
     const bool twoSide = s.lightModel.twoSide;
     std::vector<LitFace> faces;
     auto addObject = [&](const ObjectDesc& o) {
-        const FaceMaterials m = faceMaterials(s, o);
-        faces.push_back(litFace(m.front, s.colorMaterial, Face::front));
-        if (twoSide) faces.push_back(litFace(m.back, s.colorMaterial, Face::back));
+        // With material changes between vertices, each state some vertex is lit with.
+        for (const FaceMaterials& m : vertexMaterials(s, o)) {
+            faces.push_back(litFace(m.front, s.colorMaterial, Face::front));
+            if (twoSide) faces.push_back(litFace(m.back, s.colorMaterial, Face::back));
+        }
     };
     for (const ObjectDesc& o : s.objects) addObject(o);
     if (s.objects.empty()) addObject(ObjectDesc{});

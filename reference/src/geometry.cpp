@@ -186,6 +186,22 @@ const char* primitiveName(Primitive p) {
     return "?";
 }
 
+// For each vertex of the object, which state of vertexMaterials() lights it: the number of
+// material changes at or before it.
+std::vector<std::uint32_t> materialIndexOf(const ObjectDesc& obj) {
+    std::vector<std::uint32_t> out(obj.vertices.size(), 0);
+    std::uint32_t state = 0;
+    std::size_t next = 0;
+    for (std::size_t i = 0; i < out.size(); ++i) {
+        while (next < obj.materialChanges.size() && obj.materialChanges[next].vertex <= i) {
+            ++next;
+            state = std::uint32_t(next);
+        }
+        out[i] = state;
+    }
+    return out;
+}
+
 // Explicit geometry: vertices with normals given or computed per `normalSource`.
 void explicitGeometry(const ObjectDesc& obj, ProvokingVertex pv, DrawBatch& batch) {
     const std::size_t n = obj.vertices.size();
@@ -194,7 +210,11 @@ void explicitGeometry(const ObjectDesc& obj, ProvokingVertex pv, DrawBatch& batc
                                     std::to_string(n) + " vertices");
     const Color objectColor = obj.color.value_or(Color(1.0));
     auto colorOf = [&](std::size_t i) { return obj.colors.empty() ? objectColor : obj.colors[i]; };
+    const std::vector<std::uint32_t> materialOf =
+        obj.materialChanges.empty() ? std::vector<std::uint32_t>{} : materialIndexOf(obj);
+    // Each vertex as it is emitted, with the material state it is lit with.
     auto vertex = [&](std::size_t i, const glm::dvec3& normal) {
+        if (!materialOf.empty()) batch.materialOf.push_back(materialOf[i]);
         return Vertex{obj.vertices[i], normal, colorOf(i)};
     };
     batch.primitive = obj.primitive;
@@ -291,20 +311,55 @@ glm::dmat4 transformMatrix(const std::vector<TransformOp>& ops) {
     return m;
 }
 
-Light lightToEye(const LightDesc& desc, const glm::dmat4& view) {
+glm::dmat4 lightModelview(const LightDesc& desc, const glm::dmat4& view, const std::vector<ObjectDesc>& objects) {
+    switch (desc.space) {
+        case LightSpace::eye: return glm::dmat4(1.0);
+        case LightSpace::world: return view;
+        case LightSpace::object:
+            if (desc.object >= objects.size())
+                throw std::invalid_argument("light: attached to object " + std::to_string(desc.object) + " of " +
+                                            std::to_string(objects.size()));
+            return view * transformMatrix(objects[desc.object].transform);
+    }
+    throw std::invalid_argument("light: unknown space");
+}
+
+Light lightUnder(const LightDesc& desc, const glm::dmat4& modelview) {
     // GL 2.1 §2.14.2: the position is transformed by the modelview matrix, the spot direction by
-    // its upper left 3×3.
-    const glm::dmat4 m = desc.space == LightSpace::eye ? glm::dmat4(1.0) : view;
+    // its upper left 3×3 (not the inverse transpose: a non-uniform scale skews it, as in GL).
     Light light = desc.light;
-    light.positionEye = m * desc.position;
-    light.spotDirectionEye = glm::dmat3(m) * desc.spotDirection;
+    light.positionEye = modelview * desc.position;
+    light.spotDirectionEye = glm::dmat3(modelview) * desc.spotDirection;
     return light;
+}
+
+Light lightToEye(const LightDesc& desc, const glm::dmat4& view, const std::vector<ObjectDesc>& objects) {
+    return lightUnder(desc, lightModelview(desc, view, objects));
 }
 
 FaceMaterials faceMaterials(const SceneDesc& scene, const ObjectDesc& object) {
     return {object.frontMaterial.value_or(scene.frontMaterial),
             object.backMaterial ? *object.backMaterial
                                 : (object.frontMaterial ? *object.frontMaterial : scene.backMaterial)};
+}
+
+std::vector<FaceMaterials> vertexMaterials(const SceneDesc& scene, const ObjectDesc& object) {
+    std::vector<FaceMaterials> out{faceMaterials(scene, object)};
+    for (const MaterialChange& c : object.materialChanges) {
+        FaceMaterials next = out.back();
+        // glMaterial(face, …): the faces it names take each value given.
+        const auto apply = [&](Material& m) {
+            if (c.ambient) m.ambient = *c.ambient;
+            if (c.diffuse) m.diffuse = *c.diffuse;
+            if (c.specular) m.specular = *c.specular;
+            if (c.emission) m.emission = *c.emission;
+            if (c.shininess) m.shininess = *c.shininess;
+        };
+        if (c.face != Face::back) apply(next.front);
+        if (c.face != Face::front) apply(next.back);
+        out.push_back(next);
+    }
+    return out;
 }
 
 ExpandedScene expandScene(const SceneDesc& scene) {
@@ -314,7 +369,10 @@ ExpandedScene expandScene(const SceneDesc& scene) {
     ExpandedScene out;
     out.projection = projectionMatrix(scene.camera, scene.width, scene.height);
     out.view = viewMatrix(scene.camera);
-    for (const LightDesc& l : scene.lights) out.lightsEye.push_back(lightToEye(l, out.view));
+    for (const LightDesc& l : scene.lights) {
+        out.lightModelviews.push_back(lightModelview(l, out.view, scene.objects));
+        out.lightsEye.push_back(lightUnder(l, out.lightModelviews.back()));
+    }
 
     for (const ObjectDesc& obj : scene.objects) {
         DrawBatch batch;
@@ -324,6 +382,10 @@ ExpandedScene expandScene(const SceneDesc& scene) {
         batch.back = materials.back;
         batch.draw = obj.draw;
         batch.perVertexColor = !obj.colors.empty();
+        if (!obj.materialChanges.empty()) {
+            if (obj.surface) throw std::invalid_argument("object: material changes need explicit vertices");
+            batch.materials = vertexMaterials(scene, obj);
+        }
         if (obj.surface) {
             if (!obj.colors.empty())
                 throw std::invalid_argument("object: per-vertex colours need explicit vertices");

@@ -62,15 +62,21 @@ void specialize(Pipeline& p) {
     }
 }
 
-pipeline::BatchMaterials materialsOf(const Pipeline& p, const DrawBatch& batch) {
+pipeline::BatchMaterials materialsOf(const Pipeline& p, const Material& front, const Material& back) {
     pipeline::BatchMaterials m;
-    m.front = batch.front;
-    m.back = batch.back;
+    m.front = front;
+    m.back = back;
     if (p.specialized && !p.effects.has(Effect::colorMaterial)) {
         m.prepared = true;
         m.preparedFront = prepareMaterial(p.prepared, m.front);
         m.preparedBack = prepareMaterial(p.prepared, m.back);
     }
+    return m;
+}
+
+pipeline::BatchMaterials materialsOf(const Pipeline& p, const DrawBatch& batch) {
+    pipeline::BatchMaterials m = materialsOf(p, batch.front, batch.back);
+    for (const FaceMaterials& state : batch.materials) m.states.push_back(materialsOf(p, state.front, state.back));
     return m;
 }
 

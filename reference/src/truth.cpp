@@ -91,7 +91,7 @@ LitImage renderTruth(const SceneDesc& scene) {
     const Mat4<LD> eyeFromObject(modelview);
     const Mat3<LD> normalMat = normalMatrix<LD>(modelview);
     std::vector<Light> lights;
-    for (const LightDesc& l : scene.lights) lights.push_back(lightToEye(l, view));
+    for (const LightDesc& l : scene.lights) lights.push_back(lightToEye(l, view, scene.objects));
     const Material material = obj.frontMaterial.value_or(scene.frontMaterial);
     const Policy policy;  // the spec
 

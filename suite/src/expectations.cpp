@@ -76,6 +76,7 @@ bool Expectation::covers(const SceneDesc& s, const std::string& backendName) con
     if (!pathNames(s.path, scene)) return false;
     if (framebuffer && *framebuffer != s.framebuffer) return false;
     if (!backend.empty() && backend != backendName) return false;
+    if (drawPath && *drawPath != s.drawPath) return false;
     if (draw && std::none_of(s.objects.begin(), s.objects.end(), [&](const ObjectDesc& o) { return o.draw == *draw; }))
         return false;
     return true;
@@ -114,7 +115,8 @@ Expectations loadExpectations(const std::string& path, const fs::path& scenesDir
             fail(path, node.source(), fmt::format("{}: expected an array of tables ([[{}]])", key.str(), key.str()));
     }
     const auto policies = Policy::profileNames();
-    const std::vector<std::string> framebuffers{"float", "rgba8"}, draws{"triangles", "points"};
+    const std::vector<std::string> framebuffers{"float", "rgba8"}, draws{"triangles", "points"},
+        drawPaths{"immediate", "arrays", "elements", "vbo"};
     const std::vector<std::string> backends = backendNames();
     for (const auto& [key, node] : root) {
         const ExpectationKind kind = *kindNamed(key.str());
@@ -126,10 +128,11 @@ Expectations loadExpectations(const std::string& path, const fs::path& scenesDir
             for (const auto& [k, v] : t) {
                 const std::string_view name = k.str();
                 const bool common =
-                    name == "scene" || name == "reason" || name == "framebuffer" || name == "draw" || name == "backend";
+                    name == "scene" || name == "reason" || name == "framebuffer" || name == "draw" || name == "backend" ||
+                                    name == "draw_path";
                 if (common || (deviation && (name == "policy" || name == "source"))) continue;
                 fail(path, k.source(),
-                     fmt::format("{}.{}: unknown key, expected scene, reason{}, framebuffer, draw or backend", ctx,
+                     fmt::format("{}.{}: unknown key, expected scene, reason{}, framebuffer, draw, draw_path or backend", ctx,
                                  name, deviation ? ", policy, source" : ""));
             }
             Expectation x;
@@ -149,6 +152,8 @@ Expectations loadExpectations(const std::string& path, const fs::path& scenesDir
             if (const auto d = optionalChoice(t, "draw", draws, path, ctx))
                 x.draw = *d == "points" ? DrawMode::points : DrawMode::triangles;
             if (const auto b = optionalChoice(t, "backend", backends, path, ctx)) x.backend = *b;
+            if (const auto d = optionalChoice(t, "draw_path", drawPaths, path, ctx))
+                x.drawPath = DrawPath(std::find(drawPaths.begin(), drawPaths.end(), *d) - drawPaths.begin());
             // An entry for a scene that does not exist would never apply: a typo, or a scene renamed.
             std::error_code ec;
             if (!fs::is_regular_file(scenesDir / x.scene, ec))

@@ -1,14 +1,16 @@
 // The GL calls of a scene, the same on every context (gl_context.h): state in scene order, then
-// each batch between glBegin and glEnd, then glFinish and the colour buffer read back.
+// each batch by the scene's draw path (DrawPath: glBegin … glEnd, client arrays, glDrawElements on
+// the batch's distinct vertices, or buffer objects), then glFinish and the colour buffer read back.
 //
 // Choices the brief leaves open, and why:
 // - The projection is loaded with glLoadMatrixd(ExpandedScene::projection) instead of
 //   re-issuing glOrtho/glFrustum: both sides then start from the very same double matrix, and GL
 //   rounds it to float exactly once, as it would the matrix glOrtho builds.
-// - Lights are set under the identity modelview with the eye-space values of
-//   ExpandedScene::lightsEye. glLightfv stores position and spot direction transformed by the
-//   modelview in force (GL 2.1 §2.14.2), so this stores the same values as setting the scene's
-//   values under the view, up to the float rounding of that one transform.
+// - Lights are set as an application sets them: the scene's own position and spot direction,
+//   under the modelview the scene implies (ExpandedScene::lightModelviews: the identity for
+//   `space = "eye"`, the view for "world", view × the object's transform for "object"), and GL
+//   transforms them (GL 2.1 §2.14.2). The reference transforms the same values in double
+//   (lightsEye), so a driver that skips or botches this transform is seen.
 // - Phong shading runs a GLSL program that reads the same state (phong_program.h).
 #include "gl_common.h"
 #include "phong_program.h"
@@ -16,6 +18,8 @@
 #include <glm/gtc/type_ptr.hpp>
 
 #include <array>
+#include <map>
+#include <vector>
 
 namespace glint::suite {
 
@@ -91,6 +95,41 @@ std::array<GLfloat, 4> f4(const glm::dvec4& v) {
     return {GLfloat(v.x), GLfloat(v.y), GLfloat(v.z), GLfloat(v.w)};
 }
 
+// A batch's vertices as the three arrays glVertexPointer, glNormalPointer and glColorPointer read
+// (GL_DOUBLE: GL converts them as it converts glVertex3d's arguments), and the indices that
+// draw them. `shared`: each distinct vertex (position, normal, colour and material state all
+// equal) once, and an index per vertex of the batch, as an application's indexed mesh shares its
+// corners; otherwise the vertices in order and no indices. `materialOf`: the material state of
+// each array element (DrawBatch::materialOf), empty without material changes.
+struct VertexArrays {
+    std::vector<GLdouble> positions, normals, colors;
+    std::vector<GLuint> indices;
+    std::vector<std::uint32_t> materialOf;
+    [[nodiscard]] std::size_t vertexCount() const { return positions.size() / 3; }
+
+    VertexArrays(const DrawBatch& batch, bool shared) {
+        std::map<std::array<double, 11>, GLuint> seen;
+        for (std::size_t i = 0; i < batch.vertices.size(); ++i) {
+            const Vertex& v = batch.vertices[i];
+            const std::uint32_t material = batch.materialOf.empty() ? 0 : batch.materialOf[i];
+            const std::array<double, 11> key{v.position.x, v.position.y, v.position.z, v.normal.x,
+                                             v.normal.y,   v.normal.z,   v.color.r,    v.color.g,
+                                             v.color.b,    v.color.a,    double(material)};
+            if (shared) {
+                const auto [it, added] = seen.try_emplace(key, GLuint(seen.size()));
+                indices.push_back(it->second);
+                if (!added) continue;
+            }
+            positions.insert(positions.end(), key.begin(), key.begin() + 3);
+            normals.insert(normals.end(), key.begin() + 3, key.begin() + 6);
+            colors.insert(colors.end(), key.begin() + 6, key.begin() + 10);
+            if (!batch.materialOf.empty()) materialOf.push_back(material);
+        }
+    }
+};
+
+template <class T> GLsizeiptr bytes(const std::vector<T>& v) { return GLsizeiptr(v.size() * sizeof(T)); }
+
 class GlSceneBackend final : public Backend {
 public:
     explicit GlSceneBackend(std::unique_ptr<GlContext> context)
@@ -99,6 +138,7 @@ public:
     }
     ~GlSceneBackend() override {
         if (program_) gl_.DeleteProgram(program_);
+        if (buffers_[0]) gl_.DeleteBuffers(2, buffers_.data());
     }
     GlSceneBackend(const GlSceneBackend&) = delete;
     GlSceneBackend& operator=(const GlSceneBackend&) = delete;
@@ -117,8 +157,8 @@ public:
         setState(scene, expanded);
         checkGl(gl_, "state setup (viewport, clear, enables, projection, light model, lights, colour material)");
         for (std::size_t b = 0; b < expanded.batches.size(); ++b) {
-            drawBatch(expanded.batches[b]);
-            checkGl(gl_, fmt::format("batch {} (glMaterial, glLoadMatrixd, glBegin … glEnd)", b));
+            drawBatch(expanded.batches[b], scene.drawPath);
+            checkGl(gl_, fmt::format("batch {} (glMaterial, glLoadMatrixd, {})", b, pathCalls(scene.drawPath)));
         }
         gl_.Finish();
         checkGl(gl_, "glFinish");
@@ -142,6 +182,19 @@ private:
         for (GLenum cap : {GL_LIGHTING, GL_NORMALIZE, GL_RESCALE_NORMAL, GL_DEPTH_TEST, GL_CULL_FACE,
                            GL_COLOR_MATERIAL, GL_BLEND, GL_DITHER})
             gl_.Disable(cap);
+        for (GLenum array : {GL_VERTEX_ARRAY, GL_NORMAL_ARRAY, GL_COLOR_ARRAY}) gl_.DisableClientState(array);
+        gl_.BindBuffer(GL_ARRAY_BUFFER, 0);
+        gl_.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, 0);
+    }
+
+    static const char* pathCalls(DrawPath path) {
+        switch (path) {
+            case DrawPath::immediate: return "glBegin … glEnd";
+            case DrawPath::arrays: return "client arrays, glDrawArrays";
+            case DrawPath::elements: return "client arrays, glDrawElements";
+            case DrawPath::vbo: return "buffer objects, glDrawRangeElements";
+        }
+        return "?";
     }
 
     void setState(const SceneDesc& scene, const ExpandedScene& expanded) {
@@ -188,13 +241,16 @@ private:
                                                           : GL_SINGLE_COLOR);
         if (expanded.lightsEye.size() > std::size_t(kMaxLights))
             throw std::invalid_argument(fmt::format("{} lights, GL has {}", expanded.lightsEye.size(), kMaxLights));
-        // Under the identity modelview: lightsEye already holds what glLightfv stores.
+        if (expanded.lightModelviews.size() != scene.lights.size() || expanded.lightsEye.size() != scene.lights.size())
+            throw std::invalid_argument("the expanded scene is not this scene's: its lights differ");
         for (std::size_t i = 0; i < expanded.lightsEye.size(); ++i) {
             const auto id = GLenum(GL_LIGHT0 + GLenum(i));
             // A reused context may hold an earlier scene's light i: every parameter is set.
-            setLight(id, expanded.lightsEye[i]);
+            gl_.LoadMatrixd(glm::value_ptr(expanded.lightModelviews[i]));
+            setLight(id, scene.lights[i]);
             gl_.Enable(id);
         }
+        gl_.LoadIdentity();
         gl_.ColorMaterial(glFace(scene.colorMaterial.face), glColorMaterialMode(scene.colorMaterial.mode));
         if (scene.colorMaterial.enabled) gl_.Enable(GL_COLOR_MATERIAL);
         gl_.PointSize(1.0f);
@@ -213,13 +269,15 @@ private:
         gl_.Materialf(face, GL_SHININESS, GLfloat(m.shininess.value()));
     }
 
-    void setLight(GLenum id, const Light& light) const {
+    // Under the modelview in force, which GL applies to GL_POSITION and GL_SPOT_DIRECTION.
+    void setLight(GLenum id, const LightDesc& desc) const {
+        const Light& light = desc.light;
         gl_.Lightfv(id, GL_AMBIENT, f4(light.ambient).data());
         gl_.Lightfv(id, GL_DIFFUSE, f4(light.diffuse).data());
         gl_.Lightfv(id, GL_SPECULAR, f4(light.specular).data());
-        gl_.Lightfv(id, GL_POSITION, f4(light.positionEye).data());
-        const std::array<GLfloat, 3> dir{GLfloat(light.spotDirectionEye.x), GLfloat(light.spotDirectionEye.y),
-                                         GLfloat(light.spotDirectionEye.z)};
+        gl_.Lightfv(id, GL_POSITION, f4(desc.position).data());
+        const std::array<GLfloat, 3> dir{GLfloat(desc.spotDirection.x), GLfloat(desc.spotDirection.y),
+                                         GLfloat(desc.spotDirection.z)};
         gl_.Lightfv(id, GL_SPOT_DIRECTION, dir.data());
         gl_.Lightf(id, GL_SPOT_EXPONENT, GLfloat(light.spotExponent.value()));
         gl_.Lightf(id, GL_SPOT_CUTOFF, GLfloat(light.spotCutoff.degrees()));
@@ -228,19 +286,80 @@ private:
         gl_.Lightf(id, GL_QUADRATIC_ATTENUATION, GLfloat(light.attenuation.quadratic()));
     }
 
-    void drawBatch(const DrawBatch& batch) const {
+    void drawBatch(const DrawBatch& batch, DrawPath path) {
+        if (!batch.materialOf.empty() && batch.materials.empty())
+            throw std::invalid_argument("batch: material states without their materials");
         // Always both faces: a face the scene does not distinguish still has the scene's material.
         setMaterial(GL_FRONT, batch.front);
         setMaterial(GL_BACK, batch.back);
         gl_.MatrixMode(GL_MODELVIEW);
         gl_.LoadMatrixd(glm::value_ptr(batch.modelview));
         const bool points = batch.draw == DrawMode::points || batch.primitive == Primitive::points;
+        const GLenum mode = points ? GL_POINTS : glPrimitive(batch.primitive);
+        // One colour for the batch: the current colour, which every path reads when no colour
+        // array is enabled.
         if (!batch.perVertexColor && !batch.vertices.empty()) {
             const Color& c = batch.vertices.front().color;
             gl_.Color4d(c.r, c.g, c.b, c.a);
         }
-        gl_.Begin(points ? GL_POINTS : glPrimitive(batch.primitive));
-        for (const Vertex& v : batch.vertices) {
+        if (batch.vertices.empty()) return;
+        if (path == DrawPath::immediate) return drawImmediate(batch, mode);
+        const bool shared = path != DrawPath::arrays;
+        const VertexArrays arrays(batch, shared);
+        std::array<GLsizeiptr, 3> offsets{};
+        if (path == DrawPath::vbo) {
+            if (!buffers_[0]) gl_.GenBuffers(2, buffers_.data());
+            // One array buffer holding positions, then normals, then colours.
+            const GLsizeiptr p = bytes(arrays.positions), n = bytes(arrays.normals), c = bytes(arrays.colors);
+            gl_.BindBuffer(GL_ARRAY_BUFFER, buffers_[0]);
+            gl_.BufferData(GL_ARRAY_BUFFER, p + n + c, nullptr, GL_STREAM_DRAW);
+            gl_.BufferSubData(GL_ARRAY_BUFFER, 0, p, arrays.positions.data());
+            gl_.BufferSubData(GL_ARRAY_BUFFER, p, n, arrays.normals.data());
+            gl_.BufferSubData(GL_ARRAY_BUFFER, p + n, c, arrays.colors.data());
+            offsets = {0, p, p + n};
+        }
+        enableArrays(arrays, batch.perVertexColor, path == DrawPath::vbo ? &offsets : nullptr);
+        if (!batch.materialOf.empty()) {
+            // glMaterial between vertices cannot be part of one glDraw* call: the elements are
+            // sourced one by one with glArrayElement inside glBegin … glEnd, as display lists and
+            // applications that change materials per vertex do.
+            gl_.Begin(mode);
+            std::uint32_t current = 0;
+            for (std::size_t k = 0; k < batch.vertices.size(); ++k) {
+                const GLuint element = shared ? arrays.indices[k] : GLuint(k);
+                changeMaterial(batch, arrays.materialOf[element], current);
+                gl_.ArrayElement(GLint(element));
+            }
+            gl_.End();
+        } else if (path == DrawPath::arrays) {
+            gl_.DrawArrays(mode, 0, GLsizei(arrays.vertexCount()));
+        } else if (path == DrawPath::elements) {
+            gl_.DrawElements(mode, GLsizei(arrays.indices.size()), GL_UNSIGNED_INT, arrays.indices.data());
+        } else {
+            gl_.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, buffers_[1]);
+            gl_.BufferData(GL_ELEMENT_ARRAY_BUFFER, bytes(arrays.indices), arrays.indices.data(), GL_STREAM_DRAW);
+            gl_.DrawRangeElements(mode, 0, GLuint(arrays.vertexCount() - 1), GLsizei(arrays.indices.size()),
+                                  GL_UNSIGNED_INT, nullptr);
+        }
+        disableArrays();
+        gl_.BindBuffer(GL_ARRAY_BUFFER, 0);
+        gl_.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, 0);
+    }
+
+    // glMaterial for both faces inside glBegin … glEnd when the vertex's state is not the current.
+    void changeMaterial(const DrawBatch& batch, std::uint32_t state, std::uint32_t& current) const {
+        if (state == current) return;
+        setMaterial(GL_FRONT, batch.materials[state].front);
+        setMaterial(GL_BACK, batch.materials[state].back);
+        current = state;
+    }
+
+    void drawImmediate(const DrawBatch& batch, GLenum mode) const {
+        gl_.Begin(mode);
+        std::uint32_t current = 0;
+        for (std::size_t k = 0; k < batch.vertices.size(); ++k) {
+            const Vertex& v = batch.vertices[k];
+            if (!batch.materialOf.empty()) changeMaterial(batch, batch.materialOf[k], current);
             if (batch.perVertexColor) gl_.Color4d(v.color.r, v.color.g, v.color.b, v.color.a);
             gl_.Normal3d(v.normal.x, v.normal.y, v.normal.z);
             gl_.Vertex3d(v.position.x, v.position.y, v.position.z);
@@ -248,10 +367,31 @@ private:
         gl_.End();
     }
 
+    // Points the vertex, normal and (per-vertex colours only) colour arrays at `arrays`, or, with
+    // `offsets`, at those offsets into the bound array buffer.
+    void enableArrays(const VertexArrays& arrays, bool colors, const std::array<GLsizeiptr, 3>* offsets) const {
+        const auto at = [&](const std::vector<GLdouble>& v, std::size_t k) -> const void* {
+            return offsets ? reinterpret_cast<const void*>((*offsets)[k]) : v.data();
+        };
+        gl_.EnableClientState(GL_VERTEX_ARRAY);
+        gl_.VertexPointer(3, GL_DOUBLE, 0, at(arrays.positions, 0));
+        gl_.EnableClientState(GL_NORMAL_ARRAY);
+        gl_.NormalPointer(GL_DOUBLE, 0, at(arrays.normals, 1));
+        if (colors) {
+            gl_.EnableClientState(GL_COLOR_ARRAY);
+            gl_.ColorPointer(4, GL_DOUBLE, 0, at(arrays.colors, 2));
+        }
+    }
+
+    void disableArrays() const {
+        for (GLenum array : {GL_VERTEX_ARRAY, GL_NORMAL_ARRAY, GL_COLOR_ARRAY}) gl_.DisableClientState(array);
+    }
+
     std::unique_ptr<GlContext> context_;
     const GlApi& gl_;
     GLint subpixelBits_ = 0;
     GLuint program_ = 0;
+    std::array<GLuint, 2> buffers_{};  // the vbo path's array and element buffers
 };
 
 }  // namespace

@@ -65,6 +65,7 @@ TEST_CASE("suite.osmesa.phong_quad_with_constant_normal_is_uniform", "[unit]") {
     ExpandedScene e;
     e.projection = glm::ortho(-1.0, 1.0, -1.0, 1.0, -10.0, 10.0);
     e.lightsEye = {Light::defaults(0)};
+    e.lightModelviews = {glm::dmat4(1.0)};  // the light is set in eye space
     DrawBatch b;
     b.primitive = Primitive::quads;
     for (glm::dvec3 v : {glm::dvec3(-1, -1, 0), {1, -1, 0}, {1, 1, 0}, {-1, 1, 0}})

@@ -601,7 +601,9 @@ TEST_CASE("suite.scene_loader.readme_example_loads", "[unit]") {
     REQUIRE_FALSE(example.empty());
     glint::SceneDesc s;
     REQUIRE_NOTHROW(s = parseScene(example, "README.md"));
-    CHECK(s.objects.size() == 2);
+    CHECK(s.objects.size() == 1);
     CHECK(s.lights.size() == 1);
     CHECK(s.lights[0].light.spotExponent.value() == 10);
+    // A real spot: with cutoff 180 GL would ignore the exponent (spot/exponent_ignored_at_180).
+    CHECK_FALSE(s.lights[0].light.spotCutoff.isOmni());
 }

@@ -62,6 +62,9 @@ struct BatchMaterials {
     // The specialized pipeline without colour material: the materials' precomputed quantities.
     bool prepared = false;
     PreparedMaterial<float> preparedFront, preparedBack;
+    // A batch with material changes between vertices (DrawBatch::materials): each state's
+    // materials, prepared alike; empty for a batch with one material.
+    std::vector<BatchMaterials> states;
 };
 
 // A polygon kept whole for the scanline-trapezoid method (Policy::polygonMode).

@@ -112,10 +112,10 @@ ShadedVertex shadeVertex(const Pipeline& pipeline, const DrawBatch& batch, const
     }
     LitColor<float> front, back;
     if (s.lighting) {
-        const Material fm = applyColorMaterial(batch.front, s.colorMaterial, Face::front, input.color);
+        const Material fm = applyColorMaterial(materials.front, s.colorMaterial, Face::front, input.color);
         front = pipeline.light(vEye, n, fm, materials.prepared ? &materials.preparedFront : nullptr);
         if (s.lightModel.twoSide) {
-            const Material bm = applyColorMaterial(batch.back, s.colorMaterial, Face::back, input.color);
+            const Material bm = applyColorMaterial(materials.back, s.colorMaterial, Face::back, input.color);
             back = pipeline.light(vEye, -n, bm, materials.prepared ? &materials.preparedBack : nullptr);
         } else {
             back = front;
@@ -133,15 +133,20 @@ ShadedVertex shadeVertex(const Pipeline& pipeline, const DrawBatch& batch, const
     return out;
 }
 
-void findDistinctVertices(const std::vector<Vertex>& vertices, runtime::Team& team, DistinctVertices& found) {
+// `materialOf`: each vertex's material state (DrawBatch::materialOf), or empty: vertices lit with
+// different materials are distinct even where their attributes agree.
+void findDistinctVertices(const std::vector<Vertex>& vertices, const std::vector<std::uint32_t>& materialOf,
+                          runtime::Team& team, DistinctVertices& found) {
     static_assert(sizeof(Vertex) == 10 * sizeof(double), "Vertex is ten doubles, no padding");
     const std::size_t n = vertices.size();
+    const auto material = [&](std::size_t i) { return materialOf.empty() ? std::uint32_t(0) : materialOf[i]; };
     found.hashes.resize(n);
     // The hashes on all threads; the grouping, which depends on order, on this one.
     team.run(n, team.size(), 4096, [&](std::size_t, std::size_t begin, std::size_t end) {
         for (std::size_t i = begin; i < end; ++i) {
             std::array<std::uint64_t, 10> bits{};
             std::memcpy(bits.data(), &vertices[i], sizeof(Vertex));
+            bits[0] ^= std::uint64_t(material(i)) << 52;  // 0 (no change) leaves the hash as it was
             found.hashes[i] = runtime::hashWords(bits);
         }
     });
@@ -149,7 +154,9 @@ void findDistinctVertices(const std::vector<Vertex>& vertices, runtime::Team& te
     found.distinct.clear();
     runtime::groupByKey(
         n, found.hashes, found.table,
-        [&](std::size_t i, std::size_t j) { return std::memcmp(&vertices[i], &vertices[j], sizeof(Vertex)) == 0; },
+        [&](std::size_t i, std::size_t j) {
+            return material(i) == material(j) && std::memcmp(&vertices[i], &vertices[j], sizeof(Vertex)) == 0;
+        },
         [&](std::size_t i) {
             found.distinctOf[i] = std::uint32_t(found.distinct.size());
             found.distinct.push_back(std::uint32_t(i));
@@ -180,14 +187,17 @@ void shadeVertices(const Pipeline& pipeline, const DrawBatch& batch, const Batch
         normalMatrix<float>(batch.modelview), rescaleFactor<float>(batch.modelview),
         NormalOptions{s.rescaleNormal, s.normalize}, s.framebuffer == FramebufferFormat::rgba8,
         VertexErrorModel(pipeline.expanded.projection, batch.modelview, s.width, s.height, pipeline.policy.subpixelBits)};
-    findDistinctVertices(batch.vertices, *pipeline.team, vertices);
+    findDistinctVertices(batch.vertices, batch.materialOf, *pipeline.team, vertices);
     out.resize(vertices.distinct.size());
     const Viewport viewport{s.width, s.height};
     // Each vertex on its own: the result does not depend on how they are shared out.
     pipeline.team->run(vertices.distinct.size(), pipeline.threads, 1024, [&](std::size_t, std::size_t begin, std::size_t end) {
         for (std::size_t k = begin; k < end; ++k) {
             ShadedVertex& shaded = out[k];
-            shaded = shadeVertex(pipeline, batch, materials, setup, batch.vertices[vertices.distinct[k]]);
+            const std::size_t i = vertices.distinct[k];
+            // A material change between vertices: this vertex's state (materialOf).
+            const BatchMaterials& m = batch.materialOf.empty() ? materials : materials.states[batch.materialOf[i]];
+            shaded = shadeVertex(pipeline, batch, m, setup, batch.vertices[i]);
             shaded.vertex.id = vertices.positionId[k];
             shaded.window = viewport.window(shaded.vertex);
             shaded.z = viewport.depth(shaded.vertex);

@@ -14,9 +14,9 @@ void Parser::lightModel(const Table& t, LightModel& lm) const {
             {{"single", ColorControl::single}, {"separate_specular", ColorControl::separateSpecular}});
 }
 
-LightDesc Parser::light(const Table& t, int index) const {
+LightDesc Parser::light(const Table& t, int index, std::size_t objectCount) const {
     checkKeys(t,
-              {"position", "space", "ambient", "diffuse", "specular", "spot_direction", "spot_exponent", "spot_cutoff",
+              {"position", "space", "object", "ambient", "diffuse", "specular", "spot_direction", "spot_exponent", "spot_cutoff",
                "attenuation"},
               "[[light]]");
     LightDesc d;
@@ -31,7 +31,20 @@ LightDesc Parser::light(const Table& t, int index) const {
             fail(*n, key, "expected a non-zero direction for a directional light (w = 0), got [0, 0, 0, 0]");
     }
     if (const auto* n = t["space"])
-        d.space = choice<LightSpace>(*n, t.at("space"), {{"eye", LightSpace::eye}, {"world", LightSpace::world}});
+        d.space = choice<LightSpace>(*n, t.at("space"),
+                                     {{"eye", LightSpace::eye}, {"world", LightSpace::world}, {"object", LightSpace::object}});
+    // space = "object": specified under view × that object's transforms, so it moves with it.
+    if (const auto* n = t["object"]) {
+        const std::string key = t.at("object");
+        if (d.space != LightSpace::object) fail(*n, key, "expected `object` only with space = \"object\"");
+        const std::int64_t i = integer(*n, key);
+        if (i < 0 || std::uint64_t(i) >= objectCount)
+            fail(*n, key, fmt::format("expected the index of one of the scene's {} [[object]]s (from 0), got {}",
+                                      objectCount, i));
+        d.object = std::size_t(i);
+    } else if (d.space == LightSpace::object) {
+        fail(t.t.source(), t.path, "expected `object`, the index of the [[object]] the light is attached to, got none");
+    }
     if (const auto* n = t["ambient"]) l.ambient = color(*n, t.at("ambient"));
     if (const auto* n = t["diffuse"]) l.diffuse = color(*n, t.at("diffuse"));
     if (const auto* n = t["specular"]) l.specular = color(*n, t.at("specular"));

@@ -45,7 +45,7 @@ ObjectDesc Parser::object(const Table& t, const SceneDesc& scene) const {
     checkKeys(t,
               {"primitive", "vertices", "normals", "colors", "color", "transform", "surface", "radius", "radii",
                "major_radius", "minor_radius", "exponents", "balls", "threshold", "grid", "segments", "normal", "draw",
-               "material"},
+               "material", "material_changes"},
               "[[object]]");
     ObjectDesc obj;
     const toml::node* vertices = t["vertices"];
@@ -73,7 +73,49 @@ ObjectDesc Parser::object(const Table& t, const SceneDesc& scene) const {
         explicitGeometry(t, obj, scene.lighting);
     else
         obj.surface = surface(t, obj);
+    if (const auto* n = t["material_changes"]) {
+        const std::string key = t.at("material_changes");
+        if (surf) fail(*n, key, "expected `material_changes` only with `vertices`, got it with a `surface`");
+        // The Phong program reads the material as uniform state, one value per draw: a change
+        // between vertices has no per-fragment meaning there.
+        if (scene.shadeModel == ShadeModel::phong && scene.lighting)
+            fail(*n, key, "expected `material_changes` only with shade_model \"flat\" or \"smooth\", got \"phong\"");
+        obj.materialChanges = materialChanges(*n, key, obj.vertices.size());
+    }
     return obj;
+}
+
+std::vector<MaterialChange> Parser::materialChanges(const toml::node& n, const std::string& key,
+                                                    std::size_t vertexCount) const {
+    const toml::array& a = array(n, key, "an array of { vertex = i, <material keys> } tables");
+    std::vector<MaterialChange> out;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+        const std::string k = indexed(key, i);
+        const Table c{table(a[i], k, "a table { vertex = i, <material keys> }"), k};
+        checkKeys(c, {"vertex", "face", "ambient", "diffuse", "specular", "emission", "shininess"}, "a material change");
+        MaterialChange m;
+        const toml::node* v = c["vertex"];
+        if (!v) fail(a[i], k, "expected `vertex`, the index of the vertex the change comes before, got none");
+        const std::int64_t at = integer(*v, c.at("vertex"));
+        if (at < 0 || std::uint64_t(at) >= vertexCount)
+            fail(*v, c.at("vertex"), fmt::format("expected a vertex index in [0, {}], got {}", vertexCount - 1, at));
+        m.vertex = std::size_t(at);
+        if (!out.empty() && m.vertex < out.back().vertex)
+            fail(*v, c.at("vertex"),
+                 fmt::format("expected changes in vertex order (≥ {}, the previous change's), got {}", out.back().vertex, at));
+        if (const auto* f = c["face"])
+            m.face = choice<Face>(*f, c.at("face"),
+                                  {{"front", Face::front}, {"back", Face::back}, {"front_and_back", Face::frontAndBack}});
+        if (const auto* x = c["ambient"]) m.ambient = color(*x, c.at("ambient"));
+        if (const auto* x = c["diffuse"]) m.diffuse = color(*x, c.at("diffuse"));
+        if (const auto* x = c["specular"]) m.specular = color(*x, c.at("specular"));
+        if (const auto* x = c["emission"]) m.emission = color(*x, c.at("emission"));
+        if (const auto* x = c["shininess"]) m.shininess = exponent(*x, c.at("shininess"), "GL_SHININESS");
+        if (!(m.ambient || m.diffuse || m.specular || m.emission || m.shininess))
+            fail(a[i], k, "expected at least one of ambient, diffuse, specular, emission, shininess, got none");
+        out.push_back(m);
+    }
+    return out;
 }
 
 void Parser::explicitGeometry(const Table& t, ObjectDesc& obj, bool lighting) const {

@@ -238,11 +238,14 @@ private:
     // --- tables --------------------------------------------------------------------------------
     void camera(const Table& t, Camera& cam) const;
     void lightModel(const Table& t, LightModel& lm) const;
-    LightDesc light(const Table& t, int index) const;
+    // `objectCount`: the scene's [[object]]s, which a light with space = "object" indexes.
+    LightDesc light(const Table& t, int index, std::size_t objectCount) const;
     void material(const Table& t, Material& front, Material& back) const;
     void materialKeys(const Table& t, Material& m) const;
     void colorMaterial(const Table& t, ColorMaterial& cm) const;
     ObjectDesc object(const Table& t, const SceneDesc& scene) const;
+    // [[object]]'s `material_changes`: glMaterial calls between its vertices.
+    std::vector<MaterialChange> materialChanges(const toml::node& n, const std::string& key, std::size_t vertexCount) const;
     void explicitGeometry(const Table& t, ObjectDesc& obj, bool lighting) const;
     SurfaceDesc surface(const Table& t, ObjectDesc& obj) const;
     std::vector<TransformOp> transform(const toml::node& n, const std::string& key) const;

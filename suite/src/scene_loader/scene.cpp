@@ -71,11 +71,12 @@ SceneDesc Parser::scene(const toml::table& root) {
         lightModel({table(*n, "light_model", "a table ([light_model])"), "light_model"}, s.lightModel);
     if (const auto* n = top["light"]) {
         const toml::array& a = arrayOfTables(*n, "light");
+        const toml::array* objects = top["object"] ? top["object"]->as_array() : nullptr;
         for (std::size_t i = 0; i < a.size(); ++i) {
             if (i == std::size_t(kMaxLights))
                 fail(a[i], indexed("light", i),
                      fmt::format("expected at most {} lights (GL_LIGHT0..GL_LIGHT7), got {}", kMaxLights, a.size()));
-            s.lights.push_back(light({*a[i].as_table(), indexed("light", i)}, int(i)));
+            s.lights.push_back(light({*a[i].as_table(), indexed("light", i)}, int(i), objects ? objects->size() : 0));
         }
     }
     if (const auto* n = top["material"])

@@ -46,6 +46,7 @@ inline PointScene litPoint(ShadeModel shade) {
 
     p.expanded.projection = glm::ortho(0.0, 4.0, 0.0, 4.0, -10.0, 10.0);
     p.expanded.lightsEye = {light};
+    p.expanded.lightModelviews = {glm::dmat4(1.0)};  // set under the identity: eye space
     DrawBatch b;
     b.primitive = Primitive::points;
     b.draw = DrawMode::points;

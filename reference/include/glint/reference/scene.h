@@ -13,6 +13,7 @@
 #include <glm/glm.hpp>
 
 #include <array>
+#include <cstddef>
 #include <optional>
 #include <string>
 #include <vector>
@@ -41,8 +42,9 @@ struct Camera {
 };
 
 enum class LightSpace {
-    eye,    // glLightfv under the identity modelview
-    world,  // glLightfv under the camera's view matrix
+    eye,     // glLightfv under the identity modelview
+    world,   // glLightfv under the camera's view matrix
+    object,  // glLightfv under view × the transform of the object LightDesc::object names
 };
 
 // A light as the scene writes it. `position` and `spotDirection` are in `space`, as glLightfv
@@ -53,6 +55,7 @@ struct LightDesc {
     glm::dvec4 position{0.0, 0.0, 1.0, 0.0};
     glm::dvec3 spotDirection{0.0, 0.0, -1.0};
     LightSpace space = LightSpace::eye;
+    std::size_t object = 0;  // space object: the index of the [[object]] the light is attached to
     // w ≠ 0 in any space: the modelview keeps w.
     [[nodiscard]] bool isPositional() const { return position.w != 0.0; }
 };
@@ -93,6 +96,16 @@ struct SurfaceDesc {
 
 enum class DrawMode { triangles, points };
 
+// glMaterial between two vertices of explicit geometry, inside glBegin … glEnd: from vertex
+// `vertex` on (an index of the object's `vertices`), `face` takes the values given; the others
+// keep theirs. Changes apply in list order.
+struct MaterialChange {
+    std::size_t vertex = 0;
+    Face face = Face::frontAndBack;
+    std::optional<Color> ambient, diffuse, specular, emission;
+    std::optional<Exponent> shininess;
+};
+
 struct ObjectDesc {
     Primitive primitive = Primitive::triangles;
     std::optional<SurfaceDesc> surface;  // present: a built-in surface, tessellated
@@ -104,12 +117,22 @@ struct ObjectDesc {
     std::vector<TransformOp> transform;
     std::optional<Material> frontMaterial;  // per-object glMaterial; else the scene's
     std::optional<Material> backMaterial;
+    std::vector<MaterialChange> materialChanges;  // explicit geometry only, sorted by vertex
     DrawMode draw = DrawMode::triangles;
 };
 
 struct Tolerance {
     double abs = 0;
     std::string reason;
+};
+
+// How a GL backend hands a batch's vertices to GL: a run option (glint check --draw), never a
+// scene key. The reference draws the same vertices whatever the path, so it ignores it.
+enum class DrawPath {
+    immediate,  // glBegin, glColor/glNormal/glVertex per vertex, glEnd
+    arrays,     // client vertex arrays, glDrawArrays
+    elements,   // client vertex arrays over the batch's distinct vertices, glDrawElements
+    vbo,        // the same in buffer objects, glDrawRangeElements from an element buffer
 };
 
 enum class FrontFace { ccw, cw };
@@ -120,6 +143,7 @@ struct SceneDesc {
     std::string description;
     int width = 64, height = 64;
     FramebufferFormat framebuffer = FramebufferFormat::float32;
+    DrawPath drawPath = DrawPath::immediate;  // set by the run, not the scene file
     Color background{0, 0, 0, 1};
     ShadeModel shadeModel = ShadeModel::smooth;
     bool lighting = true;     // GL_LIGHTING; off: the current colour passes through

@@ -42,6 +42,7 @@ struct Expectation {
     ExpectationKind kind = ExpectationKind::deviation;
     std::optional<FramebufferFormat> framebuffer;  // only checks with this framebuffer
     std::optional<DrawMode> draw;                  // only scenes with an object drawn this way
+    std::optional<DrawPath> drawPath;              // only checks drawn by this path (glint check --draw)
     std::string backend;                           // only this backend; empty: any
     std::string where;                             // "file:line" of the entry
 

@@ -24,15 +24,18 @@ namespace glint::suite {
 
 class Backend;
 
-// The GL 1.1 functions a scene needs (their pointer types spelled by decltype: glext.h names only
-// the later ones), then the GL 2.0 program API (the Phong program) and the framebuffer-object API
-// (the EGL context's colour and depth buffers). glProvokingVertex may be missing (GL 3.2 /
+// The GL 1.1 functions a scene needs, vertex arrays included (their pointer types spelled by
+// decltype: glext.h names only the later ones), then the GL 2.0 program API (the Phong program),
+// the framebuffer-object API (the EGL context's colour and depth buffers) and glDrawRangeElements
+// and buffer objects (the elements and vbo draw paths). glProvokingVertex may be missing (GL 3.2 /
 // ARB_provoking_vertex): then it stays null.
 #define GLINT_GL11_FUNCTIONS(X)                                                                                 \
     X(GetError) X(GetString) X(GetIntegerv) X(Enable) X(Disable) X(Viewport) X(ClearColor) X(ClearDepth)       \
     X(Clear) X(ShadeModel) X(DepthFunc) X(FrontFace) X(CullFace) X(MatrixMode) X(LoadMatrixd) X(LoadIdentity) \
     X(LightModelfv) X(LightModeli) X(Lightfv) X(Lightf) X(ColorMaterial) X(PointSize) X(Materialfv)          \
-    X(Materialf) X(Color4d) X(Normal3d) X(Vertex3d) X(Begin) X(End) X(Finish) X(ReadPixels) X(PixelStorei)
+    X(Materialf) X(Color4d) X(Normal3d) X(Vertex3d) X(Begin) X(End) X(Finish) X(ReadPixels) X(PixelStorei)   \
+    X(EnableClientState) X(DisableClientState) X(VertexPointer) X(NormalPointer) X(ColorPointer) X(DrawArrays)     \
+    X(DrawElements) X(ArrayElement)
 #define GLINT_GL_LATER_FUNCTIONS(X)                                                                             \
     X(CreateShader, PFNGLCREATESHADERPROC) X(ShaderSource, PFNGLSHADERSOURCEPROC)                             \
     X(CompileShader, PFNGLCOMPILESHADERPROC) X(GetShaderiv, PFNGLGETSHADERIVPROC)                             \
@@ -46,7 +49,9 @@ class Backend;
     X(FramebufferRenderbuffer, PFNGLFRAMEBUFFERRENDERBUFFERPROC)                                              \
     X(CheckFramebufferStatus, PFNGLCHECKFRAMEBUFFERSTATUSPROC) X(GenRenderbuffers, PFNGLGENRENDERBUFFERSPROC) \
     X(BindRenderbuffer, PFNGLBINDRENDERBUFFERPROC) X(DeleteRenderbuffers, PFNGLDELETERENDERBUFFERSPROC)       \
-    X(RenderbufferStorage, PFNGLRENDERBUFFERSTORAGEPROC)
+    X(RenderbufferStorage, PFNGLRENDERBUFFERSTORAGEPROC) X(DrawRangeElements, PFNGLDRAWRANGEELEMENTSPROC)      \
+    X(GenBuffers, PFNGLGENBUFFERSPROC) X(BindBuffer, PFNGLBINDBUFFERPROC) X(BufferData, PFNGLBUFFERDATAPROC)      \
+    X(BufferSubData, PFNGLBUFFERSUBDATAPROC) X(DeleteBuffers, PFNGLDELETEBUFFERSPROC)
 #define GLINT_GL_OPTIONAL_FUNCTIONS(X) X(ProvokingVertex, PFNGLPROVOKINGVERTEXPROC)
 
 struct GlApi {
