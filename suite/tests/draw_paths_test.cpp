@@ -4,7 +4,8 @@
 // - a driver that draws one wrong index (glDrawElements, or the element buffer of the vbo path) or
 //   drops the last triangle of glDrawArrays is caught;
 // - a reference that skipped the light's transform (the object's, or the view's) fails the
-//   light_space scenes that GL renders with it.
+//   light_space scenes that GL renders with it;
+// - a reference that dropped the material changes between vertices fails those scenes.
 #include "glint/reference/geometry.h"
 #include "glint/suite/check.h"
 #include "glint/suite/gl_context.h"
@@ -157,5 +158,30 @@ TEST_CASE("suite.lights.a_reference_without_the_light_transform_fails_the_light_
                                         << bad.tolerance << ")");
         CHECK(good.verdict == Verdict::pass);
         CHECK(bad.verdict != Verdict::pass);
+    }
+}
+
+TEST_CASE("suite.material_changes.a_reference_that_ignores_them_fails", "[unit]") {
+    // GL draws each material_changes scene with its glMaterial calls between vertices, on every
+    // path; the reference with the changes dropped (one material per batch) must fail each one,
+    // and the true reference pass (back_face is a known Mesa failure: osmesa.toml).
+    for (const char* name : {"material_changes/diffuse_strip.toml", "material_changes/flat_provoking.toml",
+                             "material_changes/specular_shininess.toml"}) {
+        const SceneDesc scene = loadScene((kScenes / name).string());
+        SceneDesc dropped = scene;
+        for (ObjectDesc& o : dropped.objects) o.materialChanges.clear();
+        const Policy policy = Policy::conformant(implementationPolicy("osmesa"));
+        for (DrawPath path : {DrawPath::immediate, DrawPath::arrays, DrawPath::elements, DrawPath::vbo}) {
+            CAPTURE(name, int(path));
+            SceneDesc drawn = scene;
+            drawn.drawPath = path;
+            const ExpandedScene expanded = expandScene(drawn);
+            const GlImage image = faultyLlvmpipe()->render(drawn, expanded);
+            RefImage right, wrong;
+            render(drawn, expanded, policy, {}, right);
+            render(dropped, expandScene(dropped), policy, {}, wrong);
+            CHECK(compare(right, image.color, deriveTolerance(drawn, policy)).verdict == Verdict::pass);
+            CHECK(compare(wrong, image.color, deriveTolerance(dropped, policy)).verdict != Verdict::pass);
+        }
     }
 }
