@@ -2,6 +2,7 @@
 // failure names its worst pixel, which side moved (reference against its golden, or GL) and, with
 // --report, the report page that shows it. --report DIR writes DIR/index.html with every scene;
 // --json FILE the same data (schema: suite/report/README.md); --junit FILE JUnit XML for CI.
+#include "check_run.h"
 #include "commands.h"
 #include "progress.h"
 
@@ -18,6 +19,7 @@
 #include <ctime>
 #include <filesystem>
 #include <memory>
+#include <thread>
 
 namespace glint::cli {
 namespace fs = std::filesystem;
@@ -39,14 +41,6 @@ std::vector<std::string> collectScenes(const std::vector<std::string>& paths) {
 }
 
 namespace {
-
-struct CheckArgs {
-    std::vector<std::string> paths{"scenes"};
-    std::string backend = "osmesa", framebuffer, reportDir, jsonFile, junitFile,
-                goldenDir = suite::defaultGoldenDir().string();
-    std::vector<std::string> expectationFiles;  // --expectations, beside the backend's own file
-    std::string perturbScene;                   // test hook, hidden: see PerturbedBackend
-};
 
 // Test hook for the report test (--perturb-gl KEY, hidden from --help): adds 2/255 to the red
 // channel of the central quarter of one scene's GL image, so that a run has a real failure that
@@ -110,6 +104,9 @@ std::string sceneLine(const std::string& path, const std::string& backend, const
     return line;
 }
 
+// The framebuffer a scene is checked with, as far as the run alone says (before it is loaded).
+std::string framebufferOverride(const CheckArgs& a) { return a.framebuffer.empty() ? std::string("as written") : a.framebuffer; }
+
 std::string utcNow() {
     const std::time_t t = std::time(nullptr);
     std::tm tm{};
@@ -129,106 +126,197 @@ std::string invocation(const CheckArgs& a) {
     if (!a.junitFile.empty()) s += " --junit " + suite::shellQuote(a.junitFile);
     for (const std::string& f : a.expectationFiles) s += " --expectations " + suite::shellQuote(f);
     if (!a.perturbScene.empty()) s += " --perturb-gl " + suite::shellQuote(a.perturbScene);
+    s += fmt::format(" --jobs {} --timeout {}", a.jobs, a.timeoutSeconds);
     return s;
 }
 
+// Tallies the scenes' outcomes as they come, in scene order, and prints each.
+struct RunTally {
+    int inputErrors = 0, failures = 0, passes = 0;
+    std::vector<std::string> failed;  // the first line of each, repeated at the end
+    std::vector<suite::ReportEntry> entries;
+};
+
 int runCheck(const CheckArgs& args) {
     const auto t0 = std::chrono::steady_clock::now();
-    const std::vector<std::string> scenes = collectScenes(args.paths);
-    if (scenes.empty()) {
-        fmt::print(stderr, "glint check: no scenes found in {}\n", fmt::join(args.paths, ", "));
-        return kInputError;
-    }
+    CheckSetup setup;
+    setup.args = args;
     // The backend's own file, then each --expectations file (which must exist).
-    suite::Expectations expectations;
     try {
-        expectations = suite::loadExpectations(suite::expectationsPath(args.backend));
+        setup.expectations = suite::loadExpectations(suite::expectationsPath(args.backend));
         for (const std::string& file : args.expectationFiles) {
             if (!fs::is_regular_file(file)) {
                 fmt::print(stderr, "glint check: {}: expected an expectations file, got no such file\n", file);
                 return kInputError;
             }
-            expectations.add(suite::loadExpectations(file));
+            setup.expectations.add(suite::loadExpectations(file));
         }
     } catch (const suite::ExpectationsError& e) {
         fmt::print(stderr, "glint check: {}\n", e.what());
         return kInputError;
     }
-    std::unique_ptr<suite::Backend> backend;
-    try {
-        backend = suite::makeBackend(args.backend);
-    } catch (const suite::BackendUnavailable& e) {
-        fmt::print("glint check: backend unavailable: {}\n", e.what());
-        return kBackendUnavailable;
+    setup.implementation = suite::implementationPolicy(args.backend);
+    setup.reporting = !args.reportDir.empty() || !args.jsonFile.empty() || !args.junitFile.empty();
+    setup.indexFile = args.reportDir.empty() ? std::string() : (fs::path(args.reportDir) / "index.html").string();
+    if (args.workerFd >= 0) return runWorker(setup);
+    const std::vector<std::string> scenes = collectScenes(args.paths);
+    if (scenes.empty()) {
+        fmt::print(stderr, "glint check: no scenes found in {}\n", fmt::join(args.paths, ", "));
+        return kInputError;
     }
-    if (!args.perturbScene.empty()) backend = std::make_unique<PerturbedBackend>(std::move(backend), args.perturbScene);
-    const Policy implementation = suite::implementationPolicy(args.backend);
-    const bool reporting = !args.reportDir.empty() || !args.jsonFile.empty() || !args.junitFile.empty();
+
     suite::Report report;
     report.glStack = kGlStack;
     report.invocation = invocation(args);
     report.started = utcNow();
-    const std::string indexFile = args.reportDir.empty() ? std::string() : (fs::path(args.reportDir) / "index.html").string();
-    int inputErrors = 0, failures = 0, passes = 0;
-    std::vector<std::string> failed;  // the first line of each, repeated at the end
+    RunTally tally;
     Progress progress(scenes.size());
-    for (std::size_t i = 0; i < scenes.size(); ++i) {
-        const std::string& path = scenes[i];
-        progress.show(i, suite::sceneKey(path));
-        SceneDesc asWritten;
-        try {
-            asWritten = suite::loadScene(path);
-        } catch (const suite::SceneError& e) {
-            progress.clear();
-            fmt::print("{:<15} {}\n", "INPUT-ERROR", e.what());
-            failed.push_back(fmt::format("{:<15} {}", "INPUT-ERROR", e.what()));
-            ++inputErrors;
-            continue;
-        }
-        SceneDesc scene = asWritten;
-        if (args.framebuffer == "float") scene.framebuffer = FramebufferFormat::float32;
-        if (args.framebuffer == "rgba8") scene.framebuffer = FramebufferFormat::rgba8;
-        // A backend lost mid-run is this scene's BACKEND-ERROR (checkScene); the run goes on.
-        const suite::SceneCheck c = suite::checkScene(scene, *backend, implementation, expectations);
-        const bool ok = suite::isSuccess(c.outcome);
-        suite::ReportEntry e = suite::makeReportEntry(scene, args.backend, c);
-        if (!ok && c.outcome != suite::Outcome::backendError) e.golden = suite::judgeGolden(asWritten, args.goldenDir);
-        const std::string reportRef = indexFile.empty() ? std::string() : indexFile + "#" + suite::reportAnchor(e);
-        const std::string line = sceneLine(path, args.backend, scene, c, reportRef);
-        // Quiet on success: a pass is its one line; anything else keeps its evidence lines.
+    const auto emit = [&](std::size_t i, SceneOutcome&& o) {
         progress.clear();
-        if (!ok) failed.push_back(line.substr(0, line.find('\n')));
-        fmt::print("{}\n", c.outcome == suite::Outcome::pass ? line.substr(0, line.find('\n')) : line);
-        if (e.golden.side != suite::MovedSide::notJudged)
-            fmt::print("    which side moved: {}: {}\n", toString(e.golden.side), e.golden.detail);
-        ++(ok ? passes : failures);
-        if (!reporting) continue;
-        if (!args.reportDir.empty()) suite::writeReportImages(args.reportDir, c, e);
-        report.entries.push_back(std::move(e));
+        if (!o.diagnostics.empty()) fmt::print(stderr, "{}{}", o.diagnostics, o.diagnostics.back() == '\n' ? "" : "\n");
+        fmt::print("{}\n", o.text);
+        std::fflush(stdout);
+        if (o.inputError) ++tally.inputErrors;
+        else ++(suite::isSuccess(o.outcome) ? tally.passes : tally.failures);
+        if (o.inputError || !suite::isSuccess(o.outcome)) tally.failed.push_back(o.text.substr(0, o.text.find('\n')));
+        if (o.entry) tally.entries.push_back(std::move(*o.entry));
+        if (i + 1 < scenes.size()) progress.show(i + 1, suite::sceneKey(scenes[i + 1]));
+    };
+    progress.show(0, suite::sceneKey(scenes[0]));
+    std::string renderer, glVersion;
+    if (args.jobs == 0) {
+        // In this process, unisolated: for a debugger, or a platform without workers.
+        std::unique_ptr<suite::Backend> backend;
+        try {
+            backend = makeCheckBackend(args);
+        } catch (const suite::BackendUnavailable& e) {
+            progress.clear();
+            fmt::print("glint check: backend unavailable: {}\n", e.what());
+            return kBackendUnavailable;
+        }
+        // A backend lost mid-run is this scene's BACKEND-ERROR (checkScene); the run goes on.
+        for (std::size_t i = 0; i < scenes.size(); ++i) emit(i, checkOneScene(scenes[i], setup, *backend));
+        renderer = backend->renderer();
+        glVersion = backend->glVersion();
+    } else {
+        const WorkerRun run = checkInWorkers(scenes, setup, emit);
+        progress.clear();
+        if (run.exitCode != 0) return run.exitCode;
+        renderer = run.renderer;
+        glVersion = run.glVersion;
     }
+    report.entries = std::move(tally.entries);
     report.totalMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     if (!args.reportDir.empty()) suite::writeHtmlReport(args.reportDir, report);
     if (!args.jsonFile.empty()) suite::writeJsonReport(args.jsonFile, report);
     if (!args.junitFile.empty()) suite::writeJunitReport(args.junitFile, report);
     progress.clear();
     // The run's failures once more, together, when they are among other scenes' lines.
-    if (!failed.empty() && scenes.size() > 1) {
+    if (!tally.failed.empty() && scenes.size() > 1) {
         fmt::print("failures:\n");
-        for (const std::string& f : failed) fmt::print("  {}\n", f);
+        for (const std::string& f : tally.failed) fmt::print("  {}\n", f);
     }
-    if (failures || inputErrors || scenes.size() > 1)
-        fmt::print("{} passed, {} failed, {} input errors ({} scenes, backend {}){}\n", passes, failures, inputErrors,
-                   scenes.size(), args.backend, indexFile.empty() ? "" : "; report " + indexFile);
-    if (failures || inputErrors || scenes.size() > 1)
-        fmt::print("GL_RENDERER {} | GL_VERSION {}\n", backend->renderer(), backend->glVersion());
-    if (inputErrors) return kInputError;
-    return failures ? kFail : kPass;
+    const bool summary = tally.failures || tally.inputErrors || scenes.size() > 1;
+    if (summary)
+        fmt::print("{} passed, {} failed, {} input errors ({} scenes, backend {}){}\n", tally.passes, tally.failures,
+                   tally.inputErrors, scenes.size(), args.backend, setup.indexFile.empty() ? "" : "; report " + setup.indexFile);
+    if (summary) fmt::print("GL_RENDERER {} | GL_VERSION {}\n", renderer, glVersion);
+    if (tally.inputErrors) return kInputError;
+    return tally.failures ? kFail : kPass;
 }
 
 }  // namespace
 
+std::unique_ptr<suite::Backend> makeCheckBackend(const CheckArgs& args) {
+    std::unique_ptr<suite::Backend> backend = suite::makeBackend(args.backend);
+    if (!args.perturbScene.empty()) backend = std::make_unique<PerturbedBackend>(std::move(backend), args.perturbScene);
+    return backend;
+}
+
+SceneOutcome checkOneScene(const std::string& path, const CheckSetup& setup, suite::Backend& backend,
+                           const std::function<void(const suite::ReportEntry&)>& loaded) {
+    const CheckArgs& args = setup.args;
+    SceneOutcome o;
+    SceneDesc asWritten;
+    try {
+        asWritten = suite::loadScene(path);
+    } catch (const suite::SceneError& e) {
+        o.inputError = true;
+        o.text = fmt::format("{:<15} {}", "INPUT-ERROR", e.what());
+        return o;
+    }
+    SceneDesc scene = asWritten;
+    if (args.framebuffer == "float") scene.framebuffer = FramebufferFormat::float32;
+    if (args.framebuffer == "rgba8") scene.framebuffer = FramebufferFormat::rgba8;
+    if (loaded) {
+        suite::SceneCheck early;
+        early.outcome = suite::Outcome::crash;
+        early.policy = Policy::conformant(setup.implementation);
+        early.tolerance = suite::deriveTolerance(scene, early.policy);
+        early.expectation = setup.expectations.find(scene, backend.name());
+        loaded(suite::makeReportEntry(scene, args.backend, early));
+    }
+    const suite::SceneCheck c = suite::checkScene(scene, backend, setup.implementation, setup.expectations);
+    o.outcome = c.outcome;
+    const bool ok = suite::isSuccess(c.outcome);
+    suite::ReportEntry e = suite::makeReportEntry(scene, args.backend, c);
+    if (!ok && c.outcome != suite::Outcome::backendError) e.golden = suite::judgeGolden(asWritten, args.goldenDir);
+    const std::string reportRef = setup.indexFile.empty() ? std::string() : setup.indexFile + "#" + suite::reportAnchor(e);
+    const std::string line = sceneLine(path, args.backend, scene, c, reportRef);
+    // Quiet on success: a pass is its one line; anything else keeps its evidence lines.
+    o.text = c.outcome == suite::Outcome::pass ? line.substr(0, line.find('\n')) : line;
+    if (e.golden.side != suite::MovedSide::notJudged)
+        o.text += fmt::format("\n    which side moved: {}: {}", toString(e.golden.side), e.golden.detail);
+    if (!setup.reporting) return o;
+    if (!args.reportDir.empty()) suite::writeReportImages(args.reportDir, c, e);
+    o.entry = std::move(e);
+    return o;
+}
+
+SceneOutcome lostScene(const std::string& path, const CheckSetup& setup, suite::Outcome lost, const std::string& what,
+                       const std::string& stderrTail, std::optional<suite::ReportEntry> loaded) {
+    SceneOutcome o;
+    const std::string kind = loaded ? loaded->expectationKind : std::string();
+    o.outcome = suite::lostProcessOutcome(lost, kind);
+    const std::string framebuffer = loaded ? loaded->framebuffer : framebufferOverride(setup.args);
+    o.text = fmt::format("{:<15} {} [{} {}]: {}", toString(o.outcome), path, setup.args.backend, framebuffer, what);
+    if (o.outcome != lost) o.text += fmt::format("\n    {} under its expectation ([[{}]] at {}): {}", toString(lost), kind,
+                                                 loaded->expectationWhere, loaded->deviationReason);
+    std::string error = what;
+    if (!stderrTail.empty()) {
+        o.text += "\n    its last lines on stderr:";
+        error += "\nits last lines on stderr:";
+        std::size_t from = 0;
+        while (from < stderrTail.size()) {
+            const std::size_t to = std::min(stderrTail.find('\n', from), stderrTail.size());
+            o.text += "\n    | " + stderrTail.substr(from, to - from);
+            error += "\n" + stderrTail.substr(from, to - from);
+            from = to + 1;
+        }
+    }
+    o.text += fmt::format("\n    reproduce in one process, for a debugger: glint check {} --backend {} --jobs 0",
+                          suite::shellQuote(path), setup.args.backend);
+    if (!setup.reporting) return o;
+    suite::ReportEntry e;
+    if (loaded) {
+        e = std::move(*loaded);
+    } else {
+        e.scenePath = path;
+        e.sceneKey = suite::sceneKey(path);
+        e.backend = setup.args.backend;
+        e.framebuffer = framebuffer;
+        e.command = fmt::format("glint check {} --backend {}", suite::shellQuote(path), setup.args.backend);
+    }
+    e.outcome = o.outcome;
+    e.error = error;
+    o.entry = std::move(e);
+    return o;
+}
+
 void addCheckCommand(CLI::App& app, int& exitCode) {
     auto args = std::make_shared<CheckArgs>();
+    args->goldenDir = suite::defaultGoldenDir().string();
+    args->jobs = int(std::max(1u, std::thread::hardware_concurrency()));
     CLI::App* cmd = app.add_subcommand("check", "Render scenes on the reference and on GL and compare them");
     cmd->add_option("SCENES", args->paths, "scene files or directories (default: scenes)");
     cmd->add_option("--backend", args->backend, "osmesa (llvmpipe, the default) | osmesa-softpipe | egl (your driver) | …")
@@ -246,7 +334,17 @@ void addCheckCommand(CLI::App& app, int& exitCode) {
                     "add the entries of FILE (repeatable) to the backend's suite/expectations/<backend>.toml: "
                     "[[deviation]], [[fail]] (XFAIL; XPASS-stale fails the run), [[flake]] (FLAKE), [[skip]] (SKIP)")
         ->allow_extra_args(false);
+    cmd->add_option("--jobs,-j", args->jobs,
+                    "check scenes in N worker processes (default: the number of cores), each keeping one GL context; "
+                    "a worker that dies gives its scene CRASH (with the signal and its last stderr lines) and a fresh "
+                    "worker goes on; output and outcomes are in scene order, the same for every N. "
+                    "0: in this process, unisolated (for a debugger)")
+        ->check(CLI::NonNegativeNumber);
+    cmd->add_option("--timeout", args->timeoutSeconds,
+                    "a scene whose worker gives no result within SECONDS (default 60) is TIMEOUT; its worker is killed")
+        ->check(CLI::PositiveNumber);
     cmd->add_option("--perturb-gl", args->perturbScene, "test hook: tint one scene's GL image")->group("");
+    cmd->add_option("--worker-fd", args->workerFd, "internal: run as a worker of a glint check, results to FD")->group("");
     cmd->callback([args, &exitCode] { exitCode = runCheck(*args); });
 }
 

@@ -52,7 +52,7 @@ Image heatmap(const Image& a, const Image& b, double tolerance) {
             t = 1.0;
         scalar.pixels[i] = glm::vec4(float(t), 0.0f, 0.0f, 1.0f);
     }
-    OIIO::ImageBuf mapped = OIIO::ImageBufAlgo::color_map(view(scalar), 0, "turbo");
+    OIIO::ImageBuf mapped = OIIO::ImageBufAlgo::color_map(view(scalar), 0, "inferno");
     Image out{a.width, a.height, std::vector<glm::vec4>(a.pixels.size())};
     for (std::size_t i = 0; i < scalar.pixels.size(); ++i) {
         if (scalar.pixels[i].r == 0.0f) {

@@ -27,11 +27,22 @@ const char* toString(Outcome o) {
         case Outcome::xfail: return "XFAIL";
         case Outcome::flake: return "FLAKE";
         case Outcome::skip: return "SKIP";
+        case Outcome::crash: return "CRASH";
+        case Outcome::timeout: return "TIMEOUT";
     }
     return "?";
 }
 
-bool isSuccess(Outcome o) { return o != Outcome::fail && o != Outcome::xpass && o != Outcome::backendError; }
+bool isSuccess(Outcome o) {
+    return o != Outcome::fail && o != Outcome::xpass && o != Outcome::backendError && o != Outcome::crash &&
+           o != Outcome::timeout;
+}
+
+Outcome lostProcessOutcome(Outcome crashOrTimeout, const std::string& expectationKind) {
+    if (expectationKind == toString(ExpectationKind::fail)) return Outcome::xfail;
+    if (expectationKind == toString(ExpectationKind::flake)) return Outcome::flake;
+    return crashOrTimeout;
+}
 
 Policy implementationPolicy(const std::string& backend) {
     if (backend == "osmesa-softpipe") return *Policy::profile("mesa-softpipe");

@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -102,6 +103,8 @@ std::string verdictClass(Outcome o) {
         case Outcome::xfail: return "xfail";
         case Outcome::flake: return "flake";
         case Outcome::skip: return "skip";
+        case Outcome::crash: return "crash";
+        case Outcome::timeout: return "timeout";
         case Outcome::fail: break;
     }
     return "fail";
@@ -112,7 +115,7 @@ body{font:14px/1.4 system-ui,sans-serif;margin:1.5em;color:#222;background:#fafa
 table{border-collapse:collapse}td,th{padding:2px 8px;border-bottom:1px solid #ddd;text-align:left}
 td.n{text-align:right;font-variant-numeric:tabular-nums}
 .v{font-weight:bold}.pass .v,.v.pass{color:#1a7f37}.fail .v,.v.fail{color:#c62828}
-.xfail .v,.v.xfail,.flake .v,.v.flake{color:#8a6d00}.skip .v,.v.skip{color:#777}.xpass .v,.v.xpass{color:#b35c00}.error .v,.v.error{color:#6a1b9a}
+.xfail .v,.v.xfail,.flake .v,.v.flake{color:#8a6d00}.skip .v,.v.skip{color:#777}.xpass .v,.v.xpass{color:#b35c00}.error .v,.v.error,.crash .v,.v.crash,.timeout .v,.v.timeout{color:#6a1b9a}
 section{background:#fff;border:1px solid #ddd;border-radius:6px;padding:0.8em 1em;margin:1em 0}
 section.fail{border-color:#c62828}
 figure{display:inline-block;margin:0 12px 6px 0;vertical-align:top}
@@ -123,6 +126,11 @@ img.legend{width:256px;height:12px;image-rendering:pixelated;display:block}
 .scale span{position:absolute;transform:translateX(-50%)}
 .sw{display:inline-block;width:0.9em;height:0.9em;border:1px solid #999;vertical-align:middle;margin:0 3px}
 pre{background:#f3f3f3;padding:0.6em;overflow:auto;max-height:24em}
+.mark{position:relative;display:inline-block;line-height:0}
+.worst{position:absolute;box-sizing:border-box;outline:2px solid #ff00ff;outline-offset:1px;pointer-events:none}
+.worst::after{content:'';position:absolute;left:50%;top:50%;width:18px;height:18px;margin:-9px 0 0 -9px;border:2px solid #ff00ff;border-radius:50%;box-shadow:0 0 0 1px #fff}
+#failures:target .ok{display:none}
+table.cat td.n{min-width:2.5em}
 code{background:#f3f3f3;padding:1px 4px}
 )";
 
@@ -137,28 +145,57 @@ setInterval(function(){if(!document.getElementById('flicker').checked)return;
  document.querySelectorAll('img.flick').forEach(function(i){
   var gl=i.dataset.showing!=='gl';i.dataset.showing=gl?'gl':'ref';
   i.src=gl?i.dataset.gl:i.dataset.ref;
-  i.nextElementSibling.textContent=gl?'flicker: GL':'flicker: reference';});},600);
+  i.closest('figure').querySelector('figcaption').textContent=gl?'flicker: GL':'flicker: reference';});},600);
+function zoom(){var z=+document.getElementById('zoom').value;
+ document.querySelectorAll('img.px').forEach(function(i){i.style.width=z?(i.naturalWidth*z)+'px':'';});}
+document.getElementById('zoom').addEventListener('change',zoom);
+function exposure(){var ev=+document.getElementById('exposure').value;
+ document.getElementById('ev').textContent=(ev>0?'+':'')+ev;
+ document.querySelectorAll('img.exposable').forEach(function(i){i.style.filter=ev?'brightness('+Math.pow(2,ev)+')':'';});}
+document.getElementById('exposure').addEventListener('input',exposure);
+// Where each worst-pixel marker lands on its image, in the image's pixels (window coordinates,
+// y up), after layout: data-found, which the report test compares with the marker's data-x/y.
+function locate(){document.querySelectorAll('.worst').forEach(function(m){
+ var i=m.parentNode.querySelector('img'),r=i.getBoundingClientRect(),b=m.getBoundingClientRect();
+ if(!r.width||!i.naturalWidth)return;
+ var col=Math.floor((b.left+b.width/2-r.left)/r.width*i.naturalWidth),row=Math.floor((b.top+b.height/2-r.top)/r.height*i.naturalHeight);
+ m.dataset.found=col+','+(i.naturalHeight-1-row);});}
+window.addEventListener('load',locate);
 window.addEventListener('load',function(){var imgs=document.images,bad=0;
  for(var k=0;k<imgs.length;++k)if(!(imgs[k].complete&&imgs[k].naturalWidth>0))++bad;
  document.body.setAttribute('data-loaded',bad?('missing:'+bad):String(imgs.length));});
 )";
 
-std::string figure(const std::string& src, const std::string& caption) {
-    return fmt::format("<figure><img class=px src=\"{}\" alt=\"{}\"><figcaption>{}</figcaption></figure>", escapeMarkup(src),
-                       escapeMarkup(caption), caption);
+// The worst pixel's marker over an image of the entry: a box the size of one of its pixels (in
+// percent, so it follows the zoom) with a ring around it. PNG rows run top-down, y runs up.
+std::string marker(const ReportEntry& e) {
+    const CompareResult& r = e.result;
+    if (r.verdict != Verdict::fail || !r.worst || r.refWidth <= 0 || r.refHeight <= 0) return "";
+    const double w = 100.0 / r.refWidth, h = 100.0 / r.refHeight;
+    return fmt::format("<span class=worst data-x={} data-y={} title=\"worst pixel ({}, {})\" "
+                       "style=\"left:{:.4f}%;top:{:.4f}%;width:{:.4f}%;height:{:.4f}%\"></span>",
+                       r.worst->x, r.worst->y, r.worst->x, r.worst->y, w * r.worst->x, h * (r.refHeight - 1 - r.worst->y), w, h);
+}
+
+// `mark`: marker() or empty; `extra`: more classes of the image.
+std::string figure(const std::string& src, const std::string& caption, const std::string& mark = "",
+                   const std::string& extra = "") {
+    return fmt::format("<figure><span class=mark><img class=\"px{}\" src=\"{}\" alt=\"{}\">{}</span><figcaption>{}</figcaption></figure>",
+                       extra.empty() ? "" : " " + extra, escapeMarkup(src), escapeMarkup(caption), mark, escapeMarkup(caption));
 }
 
 std::string section(const ReportEntry& e) {
     const CompareResult& r = e.result;
     std::string s = fmt::format(
-        "<section id=\"{}\" class={} data-verdict={}>\n<h2>{} <small>[{} {}]</small> <span class=\"v\">{}</span></h2>\n",
-        reportAnchor(e), verdictClass(e.outcome), verdictClass(e.outcome), escapeMarkup(e.sceneKey), escapeMarkup(e.backend),
-        escapeMarkup(e.framebuffer), toString(e.outcome));
+        "<section id=\"{}\" class=\"{}{}\" data-verdict={}>\n<h2>{} <small>[{} {}]</small> <span class=\"v\">{}</span></h2>\n",
+        escapeMarkup(reportAnchor(e)), verdictClass(e.outcome), isSuccess(e.outcome) ? " ok" : "", verdictClass(e.outcome),
+        escapeMarkup(e.sceneKey), escapeMarkup(e.backend), escapeMarkup(e.framebuffer), toString(e.outcome));
     if (!e.description.empty()) s += fmt::format("<p>{}</p>\n", escapeMarkup(e.description));
     if (e.outcome == Outcome::skip) {
         s += "<p>not run: skipped by its expectation</p>\n";
     } else if (!e.error.empty()) {
-        s += fmt::format("<p>backend error: <code>{}</code></p>\n", escapeMarkup(e.error));
+        const bool lost = e.outcome == Outcome::crash || e.outcome == Outcome::timeout;
+        s += fmt::format("<p>{}: <code>{}</code></p>\n", lost ? "worker process lost" : "backend error", escapeMarkup(e.error));
     } else {
         s += fmt::format("<p>max error {:.4g} (τ {:.4g}); pixels: interior {}, ambiguous {}, background {}; failing: interior {}, ambiguous {}, background {}</p>\n",
                          r.maxError, r.tolerance, r.pixels.interior, r.pixels.ambiguous, r.pixels.background,
@@ -181,17 +218,20 @@ std::string section(const ReportEntry& e) {
                          escapeMarkup(e.deviationReason));
     s += "<div>";
     const ReportImages& im = e.images;
-    if (!im.reference.empty()) s += figure(im.reference, "reference");
-    if (!im.gl.empty()) s += figure(im.gl, "GL");
+    const std::string mark = marker(e);
+    // Exposure applies to the colour images of float framebuffers (their PNGs' 8-bit values).
+    const std::string exposable = e.framebuffer == "float" ? "exposable" : "";
+    if (!im.reference.empty()) s += figure(im.reference, "reference", mark, exposable);
+    if (!im.gl.empty()) s += figure(im.gl, "GL", mark, exposable);
     if (!im.difference.empty()) {
-        s += fmt::format("<figure><img class=px src=\"{}\" alt=\"difference\"><img class=legend src=\"legend.png\" alt=\"heat map scale\">"
+        s += fmt::format("<figure><span class=mark><img class=px src=\"{}\" alt=\"difference\">{}</span><img class=legend src=\"legend.png\" alt=\"heat map scale\">"
                          "<div class=scale><span style=\"left:0%\">τ/1000</span><span style=\"left:{:.0f}%\">τ = {:.3g}</span><span style=\"left:100%\">100τ</span></div>"
-                         "<figcaption>|GL − reference|, max over channels, log scale</figcaption></figure>",
-                         escapeMarkup(im.difference), 100 * kHeatmapToleranceMark, r.tolerance);
+                         "<figcaption>|GL − reference|, max over channels, log scale: brighter is further out</figcaption></figure>",
+                         escapeMarkup(im.difference), mark, 100 * kHeatmapToleranceMark, r.tolerance);
     }
     if (!im.reference.empty() && !im.gl.empty())
-        s += fmt::format("<figure><img class=\"px flick\" src=\"{0}\" data-ref=\"{0}\" data-gl=\"{1}\" alt=\"flicker\"><figcaption>flicker: reference</figcaption></figure>",
-                         escapeMarkup(im.reference), escapeMarkup(im.gl));
+        s += fmt::format("<figure><span class=mark><img class=\"px flick{2}\" src=\"{0}\" data-ref=\"{0}\" data-gl=\"{1}\" alt=\"flicker\">{3}</span><figcaption>flicker: reference</figcaption></figure>",
+                         escapeMarkup(im.reference), escapeMarkup(im.gl), exposable.empty() ? "" : " " + exposable, mark);
     if (!im.mask.empty())
         s += fmt::format("<figure><img class=px src=\"{}\" alt=\"coverage\"><figcaption>coverage: {}background {}interior {}ambiguous</figcaption></figure>",
                          escapeMarkup(im.mask), swatch(kMaskBackground), swatch(kMaskInterior), swatch(kMaskAmbiguous));
@@ -348,8 +388,18 @@ std::string reportJson(const Report& report) {
 }
 
 std::string reportHtml(const Report& report) {
+    constexpr std::array kVerdicts{"fail", "crash", "timeout", "error", "xpass", "flake", "xfail", "skip", "pass"};
+    // Failures first, then the rest, each in the run's order.
+    std::vector<const ReportEntry*> ordered;
+    for (const bool failures : {true, false})
+        for (const ReportEntry& e : report.entries)
+            if (isSuccess(e.outcome) != failures) ordered.push_back(&e);
     std::map<std::string, int> counts;
-    for (const ReportEntry& e : report.entries) ++counts[verdictClass(e.outcome)];
+    std::map<std::string, std::map<std::string, int>> byCategory;  // category → verdict class → count
+    for (const ReportEntry& e : report.entries) {
+        ++counts[verdictClass(e.outcome)];
+        ++byCategory[e.sceneKey.substr(0, e.sceneKey.find('/'))][verdictClass(e.outcome)];
+    }
     std::string s = "<!DOCTYPE html>\n<html lang=en><head><meta charset=utf-8><title>glint check</title>\n<style>";
     s += kStyle;
     s += "</style></head>\n<body data-loaded=pending>\n<h1>glint check</h1>\n";
@@ -357,25 +407,45 @@ std::string reportHtml(const Report& report) {
                      escapeMarkup(report.glStack), escapeMarkup(report.started), report.entries.size(), report.totalMs / 1000.0,
                      escapeMarkup(report.invocation));
     s += "<p>";
-    for (const char* v : {"pass", "fail", "xfail", "flake", "xpass", "error", "skip"})
+    for (const char* v : kVerdicts)
         if (counts.count(v)) s += fmt::format("<span class=\"v {}\">{} {}</span> &nbsp; ", v, counts[v], v);
-    s += "</p>\n<p><label>show <select id=filter><option value=all>all</option>";
-    for (const char* v : {"pass", "fail", "xfail", "flake", "xpass", "error", "skip"})
-        s += fmt::format("<option value={0}>{0}</option>", v);
-    s += "</select></label> &nbsp; <label><input type=checkbox id=flicker checked> flicker reference/GL</label></p>\n";
-    s += "<table><thead><tr><th>scene</th><th>backend</th><th>framebuffer</th><th>verdict</th><th>max error</th><th>τ</th>"
-         "<th>ambiguous</th><th>ref ms</th><th>GL ms</th><th>golden</th></tr></thead><tbody>\n";
-    for (const ReportEntry& e : report.entries) {
-        s += fmt::format(
-            "<tr class={0} data-verdict={0}><td><a href=\"#{1}\">{2}</a></td><td>{3}</td><td>{4}</td><td class=v>{5}</td>"
-            "<td class=n>{6:.3g}</td><td class=n>{7:.3g}</td><td class=n>{8}</td><td class=n>{9:.1f}</td><td class=n>{10:.1f}</td><td>{11}</td></tr>\n",
-            verdictClass(e.outcome), reportAnchor(e), escapeMarkup(e.sceneKey), escapeMarkup(e.backend), escapeMarkup(e.framebuffer),
-            toString(e.outcome), e.result.maxError, e.tolerance.abs, e.result.pixels.ambiguous, e.referenceMs, e.glMs,
-            e.golden.side == MovedSide::notJudged ? "" : toString(e.golden.side));
+    s += "</p>\n";
+    // The summary by category: a column per verdict the run has.
+    s += "<table class=cat><thead><tr><th>category</th>";
+    for (const char* v : kVerdicts)
+        if (counts.count(v)) s += fmt::format("<th class=\"v {0}\">{0}</th>", v);
+    s += "</tr></thead><tbody>\n";
+    for (const auto& [category, n] : byCategory) {
+        s += fmt::format("<tr><td>{}</td>", escapeMarkup(category));
+        for (const char* v : kVerdicts)
+            if (counts.count(v)) s += n.count(v) ? fmt::format("<td class=n>{}</td>", n.at(v)) : std::string("<td class=n></td>");
+        s += "</tr>\n";
     }
     s += "</tbody></table>\n";
-    for (const ReportEntry& e : report.entries) s += section(e);
-    s += "<script>";
+    s += fmt::format("<p>show: <a href=\"#failures\">failures only</a> ({}) · <a href=\"#\">all</a> &nbsp; "
+                     "<label>verdict <select id=filter><option value=all>all</option>",
+                     std::count_if(report.entries.begin(), report.entries.end(), [](const ReportEntry& e) { return !isSuccess(e.outcome); }));
+    for (const char* v : kVerdicts) s += fmt::format("<option value={0}>{0}</option>", v);
+    s += "</select></label> &nbsp; <label><input type=checkbox id=flicker checked> flicker reference/GL</label>"
+         " &nbsp; <label>zoom <select id=zoom><option value=0>fit</option><option value=1>×1</option>"
+         "<option value=4>×4</option><option value=8>×8</option></select></label>"
+         " &nbsp; <label>exposure of float images <input type=range id=exposure min=-4 max=8 step=0.5 value=0>"
+         " <output id=ev>0</output> stops</label></p>\n";
+    s += "<div id=failures>\n";
+    s += "<table><thead><tr><th>scene</th><th>backend</th><th>framebuffer</th><th>verdict</th><th>max error</th><th>τ</th>"
+         "<th>ambiguous</th><th>ref ms</th><th>GL ms</th><th>golden</th></tr></thead><tbody>\n";
+    for (const ReportEntry* e : ordered) {
+        s += fmt::format(
+            "<tr class=\"{0}{12}\" data-verdict={0}><td><a href=\"#{1}\">{2}</a></td><td>{3}</td><td>{4}</td><td class=v>{5}</td>"
+            "<td class=n>{6:.3g}</td><td class=n>{7:.3g}</td><td class=n>{8}</td><td class=n>{9:.1f}</td><td class=n>{10:.1f}</td><td>{11}</td></tr>\n",
+            verdictClass(e->outcome), escapeMarkup(reportAnchor(*e)), escapeMarkup(e->sceneKey), escapeMarkup(e->backend),
+            escapeMarkup(e->framebuffer), toString(e->outcome), e->result.maxError, e->tolerance.abs, e->result.pixels.ambiguous,
+            e->referenceMs, e->glMs, e->golden.side == MovedSide::notJudged ? "" : toString(e->golden.side),
+            isSuccess(e->outcome) ? " ok" : "");
+    }
+    s += "</tbody></table>\n";
+    for (const ReportEntry* e : ordered) s += section(*e);
+    s += "</div>\n<script>";
     s += kScript;
     s += "</script>\n</body></html>\n";
     return s;

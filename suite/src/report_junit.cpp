@@ -43,7 +43,9 @@ std::string testcaseBody(const ReportEntry& e) {
             else out += "\n" + describe(e.result);
             return fmt::format("<system-out>{}</system-out>", escapeMarkup(out));
         }
-        case Outcome::backendError: return fmt::format("<error type=\"{}\" message=\"{}\"/>", outcome, escapeMarkup(e.error));
+        case Outcome::backendError:
+        case Outcome::crash:
+        case Outcome::timeout: return fmt::format("<error type=\"{}\" message=\"{}\"/>", outcome, escapeMarkup(e.error));
         case Outcome::xpass:
             return fmt::format(
                 "<failure type=\"{}\" message=\"{}\"/>", outcome,
@@ -71,7 +73,8 @@ std::string reportJunit(const Report& report) {
         Suite& s = suites[category(e.sceneKey)];
         s.entries.push_back(&e);
         s.seconds += (e.referenceMs + e.glMs) / 1000.0;
-        const bool error = e.outcome == Outcome::backendError, skip = e.outcome == Outcome::skip;
+        const bool error = e.outcome == Outcome::backendError || e.outcome == Outcome::crash || e.outcome == Outcome::timeout;
+        const bool skip = e.outcome == Outcome::skip;
         const bool failure = !isSuccess(e.outcome) && !error;
         s.failures += failure;
         s.errors += error;

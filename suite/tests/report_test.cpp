@@ -4,11 +4,14 @@
 // headless Chromium, which must load every image and take a screenshot.
 #include "glint/suite/report.h"
 
+#include "glint/suite/image_diff.h"
+
 #include <catch2/catch.hpp>
 
 #include <fmt/format.h>
 
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -211,6 +214,66 @@ TEST_CASE("suite.report.junit_has_a_suite_per_category_and_an_element_per_outcom
     CHECK(j.find("<script>") == std::string::npos);
 }
 
+// The heat map reads the right way: brightness (Rec. 709 luma) rises with the error over the
+// whole scale, and the far end (≥ 100 τ) is the brightest colour, not the darkest (turbo's
+// dark red, which made a failure look like the least different area).
+TEST_CASE("suite.report.heatmap_brightness_rises_with_the_error", "[unit]") {
+    const double tau = 1e-3;
+    constexpr int kSteps = 41;
+    glint::Image a{kSteps, 1, std::vector<glm::vec4>(kSteps, glm::vec4(0.25f, 0.25f, 0.25f, 1.0f))}, b = a;
+    for (int i = 0; i < kSteps; ++i)  // τ/1000 · 10^(5.5 i / 40): from below the scale to past its end
+        b.at(i, 0).r += float(tau * 1e-3 * std::pow(10.0, 5.5 * i / (kSteps - 1)));
+    const glint::Image h = gs::heatmap(a, b, tau);
+    const auto luma = [](const glm::vec4& c) { return 0.2126 * c.r + 0.7152 * c.g + 0.0722 * c.b; };
+    for (int i = 1; i < kSteps; ++i) {
+        CAPTURE(i, luma(h.at(i - 1, 0)), luma(h.at(i, 0)));
+        CHECK(luma(h.at(i, 0)) >= luma(h.at(i - 1, 0)) - 1e-6);
+    }
+    CHECK(luma(h.at(kSteps - 1, 0)) > 0.8);  // the worst is nearly white
+    CHECK(luma(h.at(kSteps - 1, 0)) > luma(h.at(kSteps / 2, 0)) + 0.3);
+}
+
+// Failures first, whatever the run's order; each failure's images carry the worst-pixel marker at
+// its pixel (the box's left and top in percent of a 4 x 2 image); a scene file name with a quote
+// or an angle bracket stays inside its attribute.
+TEST_CASE("suite.report.html_puts_failures_first_and_marks_the_worst_pixel", "[unit]") {
+    gs::ReportEntry pass = handMadeEntry();
+    pass.sceneKey = "a/\"q\"<b>";
+    pass.outcome = gs::Outcome::pass;
+    pass.result.verdict = gs::Verdict::pass;
+    gs::ReportEntry fail = handMadeEntry();
+    fail.sceneKey = "z/late";
+    fail.result.refWidth = 4;
+    fail.result.refHeight = 2;
+    fail.result.worst = gs::WorstPixel{};
+    fail.result.worst->x = 3;
+    fail.result.worst->y = 1;  // the top row: PNG row 0
+    fail.images.reference = "images/z.late.ref.png";
+    fail.images.gl = "images/z.late.gl.png";
+    gs::Report r;
+    r.entries = {pass, fail};
+    const std::string h = gs::reportHtml(r);
+    INFO(h);
+    const std::size_t failing = h.find("<section id=\"z.late.osmesa.float\" class=\"fail\"");
+    const std::size_t passing = h.find("<section id=\"a.&quot;q&quot;&lt;b&gt;.osmesa.float\" class=\"pass ok\"");
+    REQUIRE(failing != std::string::npos);
+    REQUIRE(passing != std::string::npos);
+    CHECK(failing < passing);
+    CHECK(h.find("href=\"#a.&quot;q&quot;&lt;b&gt;.osmesa.float\"") != std::string::npos);
+    CHECK(h.find("\"q\"") == std::string::npos);  // the raw name, nowhere
+    CHECK(h.find("\"q\"<b>") == std::string::npos);
+    // Table rows in the same order.
+    CHECK(h.find("<a href=\"#z.late.osmesa.float\">") < h.find("<a href=\"#a.&quot;q"));
+    const std::string mark = "<span class=worst data-x=3 data-y=1 title=\"worst pixel (3, 1)\" "
+                             "style=\"left:75.0000%;top:0.0000%;width:25.0000%;height:50.0000%\"></span>";
+    CHECK(count(h, mark) == 3);  // reference, GL, flicker (no difference image here)
+    CHECK(h.find("<a href=\"#failures\">failures only</a> (1)") != std::string::npos);
+    CHECK(h.find("<div id=failures>") != std::string::npos);
+    // The summary by category: a row per category with its counts.
+    CHECK(h.find("<tr><td>a</td><td class=n></td><td class=n>1</td></tr>") != std::string::npos);
+    CHECK(h.find("<tr><td>z</td><td class=n>1</td><td class=n></td></tr>") != std::string::npos);
+}
+
 TEST_CASE("suite.report.coverage_mask_uses_three_colours", "[unit]") {
     glint::RefImage ref;
     ref.color = glint::Image{3, 1, std::vector<glm::vec4>(3, glm::vec4(0.5f))};
@@ -249,6 +312,16 @@ TEST_CASE("report.html.chromium_loads_every_image_of_a_failing_run", "[.][report
     const std::string index = slurp(dir / "index.html");
     const std::size_t images = count(index, "<img ");
     CHECK(images == 3 * 6);  // per scene: reference, GL, difference, legend, flicker, mask
+    // The failure comes first although it is the run's first scene only by chance: the passing
+    // scenes' sections follow it.
+    const std::size_t failing = index.find("<section id=\"lighting.diffuse.osmesa.float\" class=\"fail\"");
+    REQUIRE(failing != std::string::npos);
+    CHECK(failing < index.find("<section id=\"spot.cutoff_90"));
+    CHECK(failing < index.find("<section id=\"shading.flat_quads_last"));
+    // The worst pixel as the JSON report has it.
+    std::smatch worst;
+    REQUIRE(std::regex_search(json, worst, std::regex("\"worst\": \\{\\s*\"x\": ([0-9]+),\\s*\"y\": ([0-9]+)")));
+    const std::string worstXY = worst[1].str() + "," + worst[2].str();
 
     const std::string flags = fmt::format("--headless --no-sandbox --disable-gpu --disable-quic --no-first-run "
                                           "--disable-background-networking --disable-component-update --disable-sync "
@@ -264,6 +337,19 @@ TEST_CASE("report.html.chromium_loads_every_image_of_a_failing_run", "[.][report
     REQUIRE(dom.status == 0);
     REQUIRE(m.size() == 2);
     CHECK(m[1].str() == std::to_string(images));  // every <img> decoded (naturalWidth > 0)
+    // After layout, each marker sits on its pixel of its image (data-found, measured by the page
+    // from the laid-out boxes, equals data-x, data-y). The first four are the FAIL's (reference,
+    // GL, difference, flicker: failures come first) at the JSON's first "worst", the failing
+    // scene's; the XFAIL-verified cutoff_90, which fails under the spec policy, has its own four.
+    std::vector<std::string> found, marked;
+    const std::regex markerRe("<span class=\"worst\"[^>]*data-x=\"([0-9]+)\" data-y=\"([0-9]+)\"[^>]*data-found=\"([-0-9]+,[-0-9]+)\"");
+    for (auto it = std::sregex_iterator(dom.output.begin(), dom.output.end(), markerRe); it != std::sregex_iterator(); ++it) {
+        marked.push_back((*it)[1].str() + "," + (*it)[2].str());
+        found.push_back((*it)[3].str());
+    }
+    CHECK(found == marked);
+    REQUIRE(marked.size() == 8);
+    CHECK(std::vector<std::string>(marked.begin(), marked.begin() + 4) == std::vector<std::string>(4, worstXY));
 
     fs::remove_all(dir / "profile");
     const fs::path shot = dir / "screenshot.png";

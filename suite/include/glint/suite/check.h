@@ -24,10 +24,15 @@ enum class Outcome {
     xfail,          // a known failure ([[fail]]) that fails, or whose backend failed
     flake,          // a known flake ([[flake]]) that fails, or whose backend failed
     skip,           // not run ([[skip]])
+    crash,          // the process checking the scene died (glint check's worker: a signal, an exit)
+    timeout,        // the process checking the scene gave no result within the run's time limit
 };
 [[nodiscard]] const char* toString(Outcome o);
 // Exit status contribution: pass, xfailVerified, xfail, flake and skip are success.
 [[nodiscard]] bool isSuccess(Outcome o);
+// What a crash or timeout of the process checking a scene is under the scene's expectation: a
+// known failure ([[fail]]) gives XFAIL and a known flake FLAKE, as a backend error does; else itself.
+[[nodiscard]] Outcome lostProcessOutcome(Outcome crashOrTimeout, const std::string& expectationKind);
 
 struct SceneCheck {
     Outcome outcome = Outcome::fail;

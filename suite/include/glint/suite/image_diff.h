@@ -26,7 +26,8 @@ struct DiffStats {
 // Number of NaN or infinite channel values.
 [[nodiscard]] long long nonFiniteCount(const Image& image);
 
-// Per-pixel max-channel error mapped through a perceptual colour map on a log scale relative to
+// Per-pixel max-channel error mapped through inferno (perceptually ordered, its brightness rising
+// with the error: the worst pixels are the brightest) on a log scale relative to
 // `tolerance`: errors of τ/1000 and below are black, τ sits at the legend's mark (0.6 of the
 // scale), 100·τ and above are the map's last colour. So "just within" and "far out" differ.
 [[nodiscard]] Image heatmap(const Image& a, const Image& b, double tolerance);

@@ -1,0 +1,81 @@
+// glint check's parts: one scene's check as the run prints and reports it (check.cpp), and the
+// worker processes that run those checks isolated from the run and from each other
+// (check_workers.cpp). The run itself (scene order, output, reports, exit code) is check.cpp's.
+#pragma once
+
+#include "glint/reference/policy.h"
+#include "glint/suite/backend.h"
+#include "glint/suite/check.h"
+#include "glint/suite/expectations.h"
+#include "glint/suite/report.h"
+
+#include <cstddef>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace glint::cli {
+
+struct CheckArgs {
+    std::vector<std::string> paths{"scenes"};
+    std::string backend = "osmesa", framebuffer, reportDir, jsonFile, junitFile, goldenDir;
+    std::vector<std::string> expectationFiles;  // --expectations, beside the backend's own file
+    std::string perturbScene;                   // test hook, hidden: see PerturbedBackend
+    int jobs = 0;                               // worker processes; 0: check in this process
+    double timeoutSeconds = 60;                 // per scene, in a worker
+    int workerFd = -1;                          // hidden: this process is a worker; results go here
+};
+
+// What a run shares with every scene's check, in whichever process checks it.
+struct CheckSetup {
+    CheckArgs args;
+    suite::Expectations expectations;  // the backend's file, then each --expectations file
+    Policy implementation;
+    std::string indexFile;  // DIR/index.html of --report, or empty
+    bool reporting = false;  // any of --report, --json, --junit
+};
+
+// What one scene gives the run.
+struct SceneOutcome {
+    bool inputError = false;  // the scene file did not load (INPUT-ERROR)
+    suite::Outcome outcome = suite::Outcome::fail;
+    std::string text;         // its lines on stdout, without the last newline
+    std::string diagnostics;  // what its worker wrote on stderr while checking it
+    std::optional<suite::ReportEntry> entry;  // when the run reports (CheckSetup::reporting)
+};
+
+// The run's backend: suite::makeBackend(args.backend), with --perturb-gl's tint when asked for.
+// Throws suite::BackendUnavailable.
+[[nodiscard]] std::unique_ptr<suite::Backend> makeCheckBackend(const CheckArgs& args);
+
+// Loads, checks and reports one scene. `loaded`, when given, gets the scene's report entry as it
+// stands before anything is rendered (outcome CRASH): what the run reports if this check never
+// finishes.
+[[nodiscard]] SceneOutcome checkOneScene(const std::string& path, const CheckSetup& setup, suite::Backend& backend,
+                                         const std::function<void(const suite::ReportEntry&)>& loaded = {});
+
+// The outcome of a scene whose worker died (CRASH) or ran out of time (TIMEOUT): `what` says how,
+// `stderrTail` is the worker's last stderr lines; `loaded` is checkOneScene's early entry, absent
+// when the worker was lost before the scene had loaded.
+[[nodiscard]] SceneOutcome lostScene(const std::string& path, const CheckSetup& setup, suite::Outcome lost,
+                                     const std::string& what, const std::string& stderrTail,
+                                     std::optional<suite::ReportEntry> loaded);
+
+// This process as a worker (--worker-fd FD, hidden): creates the backend once, then checks each
+// scene the run sends on stdin and sends back its SceneOutcome on FD, until stdin closes.
+[[nodiscard]] int runWorker(const CheckSetup& setup);
+
+struct WorkerRun {
+    int exitCode = 0;  // 0, or kBackendUnavailable when no worker could create the backend
+    std::string renderer, glVersion;  // the workers' GL_RENDERER and GL_VERSION
+};
+// Checks `scenes` in setup.args.jobs worker processes, each a fresh exec of this program that
+// keeps one backend (one GL context) for all the scenes it is given, one scene at a time. A worker
+// that dies, or gives no result within setup.args.timeoutSeconds, costs its scene (lostScene) and
+// is replaced. `emit` gets every scene's outcome in scene order, whatever the number of workers.
+[[nodiscard]] WorkerRun checkInWorkers(const std::vector<std::string>& scenes, const CheckSetup& setup,
+                                       const std::function<void(std::size_t, SceneOutcome&&)>& emit);
+
+}  // namespace glint::cli
