@@ -5,7 +5,8 @@
 # zink-swiftshader, so `ctest -L conformance` leaves it out and `ctest -L swiftshader` runs it.
 # A backend whose driver is missing makes `glint check` exit 3 with the reason ("backend
 # unavailable: …"): ctest counts that as a skip and shows the output, never as a pass. A context
-# lost in the middle of a run is that scene's BACKEND-ERROR, exit 1, a failure.
+# lost in the middle of a run is that scene's BACKEND-ERROR, exit 1, a failure. Each entry writes
+# its report (page and images) to build/<preset>/report/<entry>/, for CI to keep.
 file(GLOB_RECURSE glint_scenes CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} *.toml)
 set(glint_backends osmesa osmesa-softpipe egl-llvmpipe zink-swiftshader)
 set(glint_labels_osmesa conformance osmesa)
@@ -24,7 +25,7 @@ foreach(scene IN LISTS glint_scenes)
       set(test conformance.${backend}.${fb}.${name})
       add_test(NAME ${test}
                COMMAND glint check ${CMAKE_CURRENT_SOURCE_DIR}/${scene} --backend ${backend}
-                       --framebuffer ${fb})
+                       --framebuffer ${fb} --report ${CMAKE_BINARY_DIR}/report/${test})
       # One llvmpipe thread per entry: ctest runs entries in parallel already.
       set_tests_properties(${test} PROPERTIES
         LABELS "${glint_labels_${backend}}"

@@ -4,6 +4,7 @@
 // Times are wall-clock medians of repeated single-threaded runs after one warm-up run, with the
 // minimum and maximum shown; they are measurements of this machine, never asserted by a test.
 #include "commands.h"
+#include "progress.h"
 
 #include "glint/reference/accuracy.h"
 #include "glint/reference/effects.h"
@@ -137,11 +138,15 @@ int runAccuracy(const BenchArgs& a) {
     std::vector<ConfigResult> results;
     for (const AccuracyConfig& c : studyConfigs()) results.push_back({c.name, {}, 0, {}, {}, {}, false});
     const std::vector<AccuracyConfig> configs = studyConfigs();
+    // Minutes of work before the table: one step per scene and configuration, on stderr.
+    Progress progress(specs.size() * configs.size(), Progress::Logged::yes, "glint bench: ");
+    std::size_t step = 0;
     for (const StudySceneSpec& spec : specs) {
         const SceneDesc scene = studyScene(spec);
         const LitImage truth = renderTruth(scene);
         const double covered = double(std::count(truth.covered.begin(), truth.covered.end(), 1));
         for (std::size_t i = 0; i < configs.size(); ++i) {
+            progress.show(step++, studySceneName(spec) + " " + configs[i].name);
             LitImage img;
             const Timing t = timeIt(a.reps, [&] { img = renderStudy(scene, configs[i]); });
             const ErrorStats e = compareToTruth(img, truth);
@@ -160,6 +165,7 @@ int runAccuracy(const BenchArgs& a) {
             r.error.coverageMismatch += e.coverageMismatch;
         }
     }
+    progress.clear();
     markPareto(results);
     const std::string title = fmt::format("glint accuracy study: {} scene(s) at {}x{}, {} repetitions", specs.size(), a.size, a.size, a.reps);
     if (a.json) {
@@ -219,7 +225,10 @@ int runEffects(const BenchArgs& a) {
         fmt::print("{:<40} {:>10} {:>10} {:>22}  {}\n", "scene", "general", "special", "speed-up", "effects");
     }
     std::string j = "[\n";
+    // The table's rows come as they are measured; the progress line says which scene is next.
+    Progress progress(paths.size(), Progress::Logged::yes, "glint bench: ");
     for (std::size_t i = 0; i < paths.size(); ++i) {
+        progress.show(i, fs::relative(paths[i], a.scenesDir).string());
         SceneDesc s;
         try {
             s = suite::loadScene(paths[i].string());
@@ -235,6 +244,7 @@ int runEffects(const BenchArgs& a) {
         const Timing& ts = t.b;
         const std::string rel = fs::relative(paths[i], a.scenesDir).string();
         const std::vector<std::string> names = deriveEffects(s).names();
+        progress.clear();
         if (a.json) {
             j += fmt::format("  {{\"scene\": \"{}\", \"size\": [{}, {}], \"general_ms\": {:.4f}, \"specialized_ms\": {:.4f}, \"speedup\": {:.3f}, \"speedup_min\": {:.3f}, \"speedup_max\": {:.3f}, \"effects\": [{}]}}{}\n",
                              rel, s.width, s.height, tg.median, ts.median, t.ratio.median, t.ratio.min, t.ratio.max,
