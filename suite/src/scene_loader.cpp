@@ -4,11 +4,17 @@
 
 #include "scene_loader/parser.h"
 
-#include <fmt/format.h>
+#include "glint/reference/effects.h"
 
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <string>
+#include <vector>
 #include <system_error>
 #include <utility>
 
@@ -21,6 +27,39 @@ std::string formatError(const std::string& file, int line, int column, const std
     if (line <= 0) return fmt::format("{}: {}", file, message);
     if (key.empty()) return fmt::format("{}:{}:{}: {}", file, line, column, message);
     return fmt::format("{}:{}:{}: {}: {}", file, line, column, key, message);
+}
+
+// `effects`, when the scene states it, must name exactly the effects deriveEffects finds in the
+// scene (reference/src/effects.cpp): a list that says more or less than the scene does is a silent
+// mistake of its author. The error shows the derived set, ready to paste.
+void checkEffects(const SceneDesc& scene, const toml::table& root, const std::string& file) {
+    const toml::node* node = root.get("effects");
+    if (!node || !node->is_array()) return;
+    const toml::array& listedNodes = *node->as_array();
+    std::vector<std::string> listed;
+    for (std::size_t i = 0; i < scene.effects.size(); ++i) {
+        if (!effectFromName(scene.effects[i])) {
+            const toml::source_region& at = listedNodes[i].source();
+            throw SceneError(file, int(at.begin.line), int(at.begin.column), fmt::format("effects[{}]", i),
+                             fmt::format("expected one of {}, got \"{}\"", fmt::join(effectNames(), ", "), scene.effects[i]));
+        }
+        listed.push_back(scene.effects[i]);
+    }
+    const std::vector<std::string> derived = deriveEffects(scene).names();  // in vocabulary order
+    std::sort(listed.begin(), listed.end(),
+              [](const std::string& a, const std::string& b) { return *effectFromName(a) < *effectFromName(b); });
+    if (listed == derived) return;
+    std::vector<std::string> missing, extra;
+    std::set_difference(derived.begin(), derived.end(), listed.begin(), listed.end(), std::back_inserter(missing),
+                        [](const std::string& a, const std::string& b) { return *effectFromName(a) < *effectFromName(b); });
+    std::set_difference(listed.begin(), listed.end(), derived.begin(), derived.end(), std::back_inserter(extra),
+                        [](const std::string& a, const std::string& b) { return *effectFromName(a) < *effectFromName(b); });
+    const toml::source_region& at = node->source();
+    throw SceneError(file, int(at.begin.line), int(at.begin.column), "effects",
+                     fmt::format("expected the effects derived from the scene, effects = [{}]; listed but not derived: [{}], "
+                                 "derived but not listed: [{}]",
+                                 derived.empty() ? "" : fmt::format("\"{}\"", fmt::join(derived, "\", \"")),
+                                 fmt::join(extra, ", "), fmt::join(missing, ", ")));
 }
 
 }  // namespace
@@ -45,7 +84,9 @@ SceneDesc parseScene(std::string_view text, const std::string& sourceName) {
         throw SceneError(sourceName, int(e.source().begin.line), int(e.source().begin.column), "",
                          fmt::format("TOML syntax: {}", e.description()));
     }
-    return loader::Parser(sourceName).scene(root);
+    SceneDesc scene = loader::Parser(sourceName).scene(root);
+    checkEffects(scene, root, sourceName);
+    return scene;
 }
 
 SceneDesc loadScene(const std::string& path) {

@@ -143,7 +143,7 @@ depth_test = false
 front_face = "cw"
 cull_face = "front_and_back"
 provoking_vertex = "first"
-effects = ["spot_cutoff", "two_side"]
+effects = ["gouraud_shading"]
 
 [camera]
 frustum = [-2, 2, -1, 1, 0.5, 20]
@@ -179,7 +179,7 @@ reason = "llvmpipe pow"
     CHECK(s.frontFace == glint::FrontFace::cw);
     CHECK(s.cullFace == glint::CullFace::frontAndBack);
     CHECK(s.provokingVertex == glint::ProvokingVertex::first);
-    CHECK(s.effects == std::vector<std::string>{"spot_cutoff", "two_side"});
+    CHECK(s.effects == std::vector<std::string>{"gouraud_shading"});  // unlit phong: what the loader derives
 
     CHECK(s.camera.projection == glint::Camera::Projection::frustum);
     CHECK(s.camera.params == std::array<double, 6>{-2, 2, -1, 1, 0.5, 20});
