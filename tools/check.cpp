@@ -158,7 +158,6 @@ int runCheck(const CheckArgs& args) {
     setup.implementation = suite::implementationPolicy(args.backend);
     setup.reporting = !args.reportDir.empty() || !args.jsonFile.empty() || !args.junitFile.empty();
     setup.indexFile = args.reportDir.empty() ? std::string() : (fs::path(args.reportDir) / "index.html").string();
-    if (args.workerFd >= 0) return runWorker(setup);
     const std::vector<std::string> scenes = collectScenes(args.paths);
     if (scenes.empty()) {
         fmt::print(stderr, "glint check: no scenes found in {}\n", fmt::join(args.paths, ", "));
@@ -344,7 +343,6 @@ void addCheckCommand(CLI::App& app, int& exitCode) {
                     "a scene whose worker gives no result within SECONDS (default 60) is TIMEOUT; its worker is killed")
         ->check(CLI::PositiveNumber);
     cmd->add_option("--perturb-gl", args->perturbScene, "test hook: tint one scene's GL image")->group("");
-    cmd->add_option("--worker-fd", args->workerFd, "internal: run as a worker of a glint check, results to FD")->group("");
     cmd->callback([args, &exitCode] { exitCode = runCheck(*args); });
 }
 

@@ -25,7 +25,7 @@ struct CheckArgs {
     std::string perturbScene;                   // test hook, hidden: see PerturbedBackend
     int jobs = 0;                               // worker processes; 0: check in this process
     double timeoutSeconds = 60;                 // per scene, in a worker
-    int workerFd = -1;                          // hidden: this process is a worker; results go here
+    int workerFd = -1;                          // in a worker: where its results go
 };
 
 // What a run shares with every scene's check, in whichever process checks it.
@@ -63,16 +63,17 @@ struct SceneOutcome {
                                      const std::string& what, const std::string& stderrTail,
                                      std::optional<suite::ReportEntry> loaded);
 
-// This process as a worker (--worker-fd FD, hidden): creates the backend once, then checks each
-// scene the run sends on stdin and sends back its SceneOutcome on FD, until stdin closes.
+// This process as a worker (a fork of the run): creates the backend once, then checks each scene
+// the run sends on stdin and sends back its SceneOutcome on setup.args.workerFd, until stdin closes.
 [[nodiscard]] int runWorker(const CheckSetup& setup);
 
 struct WorkerRun {
     int exitCode = 0;  // 0, or kBackendUnavailable when no worker could create the backend
     std::string renderer, glVersion;  // the workers' GL_RENDERER and GL_VERSION
 };
-// Checks `scenes` in setup.args.jobs worker processes, each a fresh exec of this program that
-// keeps one backend (one GL context) for all the scenes it is given, one scene at a time. A worker
+// Checks `scenes` in setup.args.jobs worker processes, each a fork of this process (which must
+// have created no GL context and no thread) that keeps one backend (one GL context) for all the
+// scenes it is given, one scene at a time. A worker
 // that dies, or gives no result within setup.args.timeoutSeconds, costs its scene (lostScene) and
 // is replaced. `emit` gets every scene's outcome in scene order, whatever the number of workers.
 [[nodiscard]] WorkerRun checkInWorkers(const std::vector<std::string>& scenes, const CheckSetup& setup,

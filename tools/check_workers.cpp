@@ -1,11 +1,14 @@
 // glint check's worker processes: crash and hang isolation (check_run.h).
 //
-// A worker is this program exec'ed again (/proc/self/exe) as `glint check --worker-fd 3` with the
-// run's options. Its stdin (fd 0) carries the scenes to check, one frame each; fd 3 its frames back;
-// fds 1 and 2 both go to one pipe the run reads, so that what the driver prints, and an abort's
-// last words, can be shown with the scene that caused them. A frame is a 4-byte length and that
-// many bytes; the bytes are the same program's Wire encoding (both ends are one binary, so the
-// encoding is a plain memory layout, not a portable format).
+// A worker is a fork of the run, made before the run has created any GL context or thread, so it
+// is a fresh process to the GL driver (gallium chooses its driver at a process's first context)
+// and starts without loading the program's libraries again (an exec of glint costs as much as
+// its whole start-up, which a one-scene run would pay twice). Its stdin (fd 0) carries the
+// scenes to check, one frame each; fd 3 its frames back; fds 1 and 2 both go to one pipe the run
+// reads, so that what the driver prints, and an abort's last words, can be shown with the scene
+// that caused them. A frame is a 4-byte length and that many bytes; the bytes are the Wire
+// encoding below (both ends are one program, so the encoding is a plain memory layout, not a
+// portable format).
 //
 //   run → worker   scene index (u64), path
 //   worker → run   'H' GL_RENDERER, GL_VERSION      once, after the backend is created
@@ -23,6 +26,7 @@
 #include <chrono>
 #include <csignal>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <deque>
 #include <fcntl.h>
@@ -212,21 +216,7 @@ void closeFd(int& fd) {
 
 class Pool {
 public:
-    Pool(const std::vector<std::string>& scenes, const CheckSetup& setup) : scenes_(scenes), setup_(setup) {
-        const CheckArgs& a = setup.args;
-        argv_ = {"/proc/self/exe", "check", "--worker-fd", "3", "--backend", a.backend, "--golden-dir", a.goldenDir};
-        const auto opt = [&](const char* name, const std::string& v) {
-            if (v.empty()) return;
-            argv_.push_back(name);
-            argv_.push_back(v);
-        };
-        opt("--framebuffer", a.framebuffer);
-        opt("--report", a.reportDir);
-        opt("--json", a.jsonFile);
-        opt("--junit", a.junitFile);
-        opt("--perturb-gl", a.perturbScene);
-        for (const std::string& f : a.expectationFiles) opt("--expectations", f);
-    }
+    Pool(const std::vector<std::string>& scenes, const CheckSetup& setup) : scenes_(scenes), setup_(setup) {}
 
     WorkerRun run(const std::function<void(std::size_t, SceneOutcome&&)>& emit) {
         results_.resize(scenes_.size());
@@ -257,22 +247,37 @@ private:
         int cmd[2], res[2], err[2];
         if (::pipe2(cmd, O_CLOEXEC) || ::pipe2(res, O_CLOEXEC) || ::pipe2(err, O_CLOEXEC))
             throw std::runtime_error(fmt::format("pipe: {}", std::strerror(errno)));
-        std::vector<char*> argv;
-        for (std::string& s : argv_) argv.push_back(s.data());
-        argv.push_back(nullptr);
+        // Nothing buffered may be written twice, by the run and by the worker.
+        std::fflush(stdout);
+        std::fflush(stderr);
         const pid_t pid = ::fork();
         if (pid < 0) throw std::runtime_error(fmt::format("fork: {}", std::strerror(errno)));
         if (pid == 0) {
-            // Only async-signal-safe calls until exec. Targets 0, 1, 2 first: a source that is fd
-            // 3 is then already copied where it belongs before fd 3 is written.
+            // Targets 0, 1, 2 first: a source that is fd 3 is then already copied where it
+            // belongs before fd 3 is written. The other workers' pipes are closed on the way: they
+            // are close-on-exec, which a fork does not do, and a worker holding another's stdin
+            // would keep it from seeing its end.
             ::dup2(cmd[0], 0);
             ::dup2(err[1], 1);
             ::dup2(err[1], 2);
             if (res[1] == 3) ::fcntl(3, F_SETFD, 0);
             else ::dup2(res[1], 3);
+            for (int fd : {cmd[0], cmd[1], res[0], res[1], err[0], err[1]})
+                if (fd > 3) ::close(fd);
+            for (Worker& other : workers_)
+                for (int fd : {other.cmd, other.res, other.err})
+                    if (fd > 3) ::close(fd);
             ::signal(SIGPIPE, SIG_DFL);
-            ::execv(argv[0], argv.data());
-            ::_exit(127);
+            CheckSetup worker = setup_;
+            worker.args.workerFd = 3;
+            int status = kInputError;
+            try {
+                status = runWorker(worker);
+            } catch (const std::exception& e) {
+                fmt::print(stderr, "glint check worker: {}\n", e.what());
+            }
+            std::fflush(stderr);
+            ::_exit(status);  // not exit(): the run's atexit handlers and static objects are the run's
         }
         ::close(cmd[0]);
         ::close(res[1]);
@@ -467,7 +472,6 @@ private:
         }
     }
 
-    std::vector<std::string> argv_;
     const std::vector<std::string>& scenes_;
     const CheckSetup& setup_;
     std::deque<Worker> workers_;  // a deque: a worker replaced mid-loop leaves the others in place
@@ -485,7 +489,7 @@ int runWorker(const CheckSetup& setup) {
         WireOut out;
         out.bytes += type;
         out(v...);
-        if (!sendFrame(fd, out.bytes)) std::exit(kInputError);  // the run is gone
+        if (!sendFrame(fd, out.bytes)) ::_exit(kInputError);  // the run is gone
     };
     std::unique_ptr<suite::Backend> backend;
     try {
