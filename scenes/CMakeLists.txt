@@ -7,7 +7,8 @@
 # glBegin/glEnd, glDrawArrays, glDrawElements, buffer objects), each against the same reference.
 # A backend whose driver is missing makes `glint check` exit 3 with the reason ("backend
 # unavailable: …"): ctest counts that as a skip and shows the output, never as a pass. A context
-# lost in the middle of a run is that scene's BACKEND-ERROR, exit 1, a failure.
+# lost in the middle of a run is that scene's BACKEND-ERROR, exit 1, a failure. Each entry writes
+# its report (page and images) to build/<preset>/report/<entry>/, for CI to keep.
 file(GLOB_RECURSE glint_scenes CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} *.toml)
 set(glint_backends osmesa osmesa-softpipe egl-llvmpipe zink-swiftshader)
 set(glint_labels_osmesa conformance osmesa)
@@ -30,7 +31,7 @@ foreach(scene IN LISTS glint_scenes)
       endif()
       add_test(NAME ${test}
                COMMAND glint check ${CMAKE_CURRENT_SOURCE_DIR}/${scene} --backend ${backend}
-                       --framebuffer ${fb} ${draw})
+                       --framebuffer ${fb} ${draw} --report ${CMAKE_BINARY_DIR}/report/${test})
       # One llvmpipe thread per entry: ctest runs entries in parallel already.
       set_tests_properties(${test} PROPERTIES
         LABELS "${glint_labels_${backend}}"
