@@ -1,8 +1,15 @@
 #include "glint/suite/detail/imageio_module.h"
+#include "glint/suite/detail/temporary_file.h"
 #include "glint/suite/image_io.h"
 
 #include <OpenImageIO/imageio.h>
 
+#include <OpenImageIO/filesystem.h>
+
+#include <cerrno>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fmt/format.h>
 #include <unistd.h>
@@ -22,30 +29,56 @@ void writeImageOrThrow(const Image& image, const std::string& path) {
     const bool png = endsWith(path, ".png");
     if (!png && !endsWith(path, ".exr"))
         throw ImageError(fmt::format("{}: expected an output name ending in .exr or .png", path));
-    // The temporary keeps the real extension last so OpenImageIO picks the right writer.
+    // The temporary keeps the real extension last so OpenImageIO picks the right writer; it is
+    // created exclusively (never through a planted link) and written only through its descriptor,
+    // which OpenImageIO reaches through an IOProxy (EXR and PNG writers support one in 2.4).
     const fs::path target(path);
-    const fs::path tmp = target.parent_path() /
-                         fmt::format(".{}.tmp{}{}", target.stem().string(), getpid(), target.extension().string());
-    auto out = OIIO::ImageOutput::create(tmp.string());
-    if (!out) throw ImageError(fmt::format("{}: no writer: {}", path, OIIO::geterror()));
-    OIIO::ImageSpec spec(image.width, image.height, 4, png ? OIIO::TypeDesc::UINT8 : OIIO::TypeDesc::FLOAT);
-    if (!png) spec.attribute("compression", "zip");
-    if (!out->open(tmp.string(), spec)) throw ImageError(fmt::format("{}: {}", path, out->geterror()));
-    // Pass the bottom row first with a negative y stride: the file is written top-down.
-    const auto rowBytes = static_cast<OIIO::stride_t>(sizeof(glm::vec4)) * image.width;
-    const auto* lastRow = reinterpret_cast<const float*>(image.pixels.data() + std::size_t(image.height - 1) * std::size_t(image.width));
-    const bool ok = out->write_image(OIIO::TypeDesc::FLOAT, lastRow, OIIO::AutoStride, -rowBytes);
-    const bool closed = out->close();
-    if (!ok || !closed) {
-        std::error_code ec;
-        fs::remove(tmp, ec);
-        throw ImageError(fmt::format("{}: {}", path, out->geterror()));
+    detail::TemporaryFile tmp;
+    try {
+        tmp = detail::createTemporaryBeside(target);
+    } catch (const std::runtime_error& e) {
+        throw ImageError(e.what());
     }
-    std::error_code ec;
-    fs::rename(tmp, target, ec);
-    if (ec) {
-        fs::remove(tmp, ec);
-        throw ImageError(fmt::format("{}: cannot rename into place: {}", path, ec.message()));
+    std::FILE* file = ::fdopen(tmp.fd, "wb");
+    if (!file) {
+        ::close(tmp.fd);
+        ::unlink(tmp.path.c_str());
+        throw ImageError(fmt::format("{}: cannot open the temporary {}", path, tmp.path.string()));
+    }
+    std::string error;
+    {
+        OIIO::Filesystem::IOFile proxy(file, OIIO::Filesystem::IOProxy::Write);
+        auto out = OIIO::ImageOutput::create(tmp.path.string());
+        if (!out) {
+            error = fmt::format("no writer: {}", OIIO::geterror());
+        } else if (!out->supports("ioproxy")) {
+            error = "the image writer cannot write through a descriptor (no IOProxy support)";
+        } else {
+            OIIO::ImageSpec spec(image.width, image.height, 4, png ? OIIO::TypeDesc::UINT8 : OIIO::TypeDesc::FLOAT);
+            if (!png) spec.attribute("compression", "zip");
+            if (!out->set_ioproxy(&proxy) || !out->open(tmp.path.string(), spec)) {
+                error = out->geterror();
+            } else {
+                // Pass the bottom row first with a negative y stride: the file is written top-down.
+                const auto rowBytes = static_cast<OIIO::stride_t>(sizeof(glm::vec4)) * image.width;
+                const auto* lastRow = reinterpret_cast<const float*>(
+                    image.pixels.data() + std::size_t(image.height - 1) * std::size_t(image.width));
+                const bool ok = out->write_image(OIIO::TypeDesc::FLOAT, lastRow, OIIO::AutoStride, -rowBytes);
+                const bool closed = out->close();
+                if (!ok || !closed) error = out->geterror();
+            }
+        }
+    }
+    const bool flushed = std::fclose(file) == 0;
+    if (error.empty() && !flushed) error = fmt::format("write failed: {}", std::strerror(errno));
+    if (!error.empty()) {
+        ::unlink(tmp.path.c_str());
+        throw ImageError(fmt::format("{}: {}", path, error));
+    }
+    try {
+        detail::renameIntoPlace(tmp.path, target);
+    } catch (const std::runtime_error& e) {
+        throw ImageError(e.what());
     }
 }
 
@@ -56,6 +89,11 @@ Image readImageOrThrow(const std::string& path, int* channels) {
     auto in = OIIO::ImageInput::open(path);
     if (!in) throw ImageError(fmt::format("{}: not a readable image: {}", path, OIIO::geterror()));
     const OIIO::ImageSpec& spec = in->spec();
+    // The size comes from the header, before any pixel is read: a file of a few bytes may claim
+    // 20000 × 20000, so the limit is applied before allocating (kMaxImagePixels, image_io.h).
+    if (spec.width < 1 || spec.height < 1 || std::int64_t(spec.width) * std::int64_t(spec.height) > kMaxImagePixels)
+        throw ImageError(fmt::format("{}: expected an image of 1 to {} pixels (glint's image limit), its header says {}x{}",
+                                     path, kMaxImagePixels, spec.width, spec.height));
     if (spec.nchannels != 3 && spec.nchannels != 4)
         throw ImageError(fmt::format("{}: expected 3 or 4 channels (RGB or RGBA), got {}", path, spec.nchannels));
     if (channels) *channels = spec.nchannels;

@@ -1,10 +1,14 @@
 #include "json.h"
 
+#include "glint/suite/detail/temporary_file.h"
+
 #include <fmt/format.h>
 
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <stdexcept>
 #include <unistd.h>
 
@@ -141,9 +145,17 @@ struct Cursor {
                     case 'r': c = '\r'; break;
                     case 't': c = '\t'; break;
                     case 'u': {
-                        if (i + 4 > s.size()) fail("4 hex digits");
-                        const unsigned long v = std::stoul(std::string(s.substr(i, 4)), nullptr, 16);
-                        i += 4;
+                        // Exactly four hex digits: "\u12g4" or "\u+123" is malformed, not a number to guess.
+                        unsigned v = 0;
+                        for (int k = 0; k < 4; ++k, ++i) {
+                            const char h = i < s.size() ? s[i] : '\0';
+                            const unsigned d = h >= '0' && h <= '9'   ? unsigned(h - '0')
+                                               : h >= 'a' && h <= 'f' ? unsigned(h - 'a' + 10)
+                                               : h >= 'A' && h <= 'F' ? unsigned(h - 'A' + 10)
+                                                                      : 16u;
+                            if (d == 16u) fail("4 hex digits after \\u");
+                            v = v * 16 + d;
+                        }
                         if (v > 0x7f) fail("an ASCII \\u escape");
                         c = static_cast<char>(v);
                         break;
@@ -255,21 +267,24 @@ JsonValue parseJson(std::string_view text) {
 }
 
 void writeFileAtomically(const fs::path& file, std::string_view text) {
-    const fs::path tmp = file.parent_path() / fmt::format(".{}.tmp{}{}", file.stem().string(), getpid(), file.extension().string());
-    std::FILE* f = std::fopen(tmp.c_str(), "wb");
-    if (!f) throw std::runtime_error(fmt::format("{}: cannot create {}", file.string(), tmp.string()));
-    const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size();
-    if (std::fclose(f) != 0 || !ok) {
-        std::error_code ec;
-        fs::remove(tmp, ec);
-        throw std::runtime_error(fmt::format("{}: write failed", file.string()));
+    const detail::TemporaryFile tmp = detail::createTemporaryBeside(file);
+    std::size_t done = 0;
+    int writeError = 0;
+    while (done < text.size()) {
+        const ssize_t n = ::write(tmp.fd, text.data() + done, text.size() - done);
+        if (n < 0 && errno == EINTR) continue;
+        if (n <= 0) {
+            writeError = n < 0 ? errno : EIO;
+            break;
+        }
+        done += std::size_t(n);
     }
-    std::error_code ec;
-    fs::rename(tmp, file, ec);
-    if (ec) {
-        fs::remove(tmp, ec);
-        throw std::runtime_error(fmt::format("{}: cannot rename into place: {}", file.string(), ec.message()));
+    if (::close(tmp.fd) != 0 && writeError == 0) writeError = errno;
+    if (writeError != 0) {
+        ::unlink(tmp.path.c_str());
+        throw std::runtime_error(fmt::format("{}: write failed: {}", file.string(), std::strerror(writeError)));
     }
+    detail::renameIntoPlace(tmp.path, file);
 }
 
 }  // namespace glint::suite

@@ -62,8 +62,9 @@ struct JsonValue {
 // Throws std::runtime_error with the offset on malformed input.
 [[nodiscard]] JsonValue parseJson(std::string_view text);
 
-// Writes `text` to ".<stem>.tmp<pid><ext>" beside `file`, then renames it onto `file`: a reader,
-// or a process killed at any instant, sees the old file or the new one, never a part.
+// Writes `text` to a temporary beside `file` (detail/temporary_file.h: created exclusively, never
+// through a symbolic link), then renames it onto `file`: a reader, or a process killed at any
+// instant, sees the old file or the new one, never a part.
 void writeFileAtomically(const std::filesystem::path& file, std::string_view text);
 
 }  // namespace glint::suite
