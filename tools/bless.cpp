@@ -16,6 +16,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <memory>
 
 namespace glint::cli {
@@ -27,6 +28,7 @@ struct BlessArgs {
     std::string goldenDir = suite::defaultGoldenDir().string();
     bool overwrite = false, dryRun = false;
     int threads = 0;
+    suite::SceneBudget budget;
 };
 
 // The command that (re)creates a golden, with --golden-dir only when it is not the default.
@@ -37,6 +39,28 @@ std::string blessCommand(const std::string& scene, const std::string& goldenDir,
         s += " --golden-dir " + suite::shellQuote(goldenDir);
     return s;
 }
+
+// Each scene's key names its golden files, so a key must stay below the golden directory and
+// belong to one scene file only: two files with one key (x/scenes/a.toml and y/scenes/a.toml)
+// would read and overwrite each other's golden.
+class SceneKeys {
+public:
+    // "" when `key` is usable for `path`; else the scene's input error.
+    std::string problem(const std::string& path, const std::string& key) {
+        if (const auto p = suite::sceneKeyProblem(key)) return fmt::format("{}: {}", path, *p);
+        std::error_code ec;
+        fs::path canonical = fs::weakly_canonical(path, ec);
+        if (ec) canonical = fs::absolute(path).lexically_normal();
+        const auto [it, inserted] = seen_.try_emplace(key, canonical, path);
+        if (!inserted && it->second.first != canonical)
+            return fmt::format("{}: expected one scene file per golden key, got key \"{}\" also from {}", path, key,
+                               it->second.second);
+        return {};
+    }
+
+private:
+    std::map<std::string, std::pair<fs::path, std::string>> seen_;  // key → (canonical path, path as given)
+};
 
 int runBless(const BlessArgs& args) {
     const std::vector<std::string> scenes = collectScenes(args.paths);
@@ -51,13 +75,14 @@ int runBless(const BlessArgs& args) {
         for (const fs::path& p : suite::removeStaleTemporaries(dir)) fmt::print("removed stale temporary {}\n", p.string());
     }
     const Policy policy = suite::goldenPolicy();
-    int added = 0, same = 0, changed = 0, kept = 0, repaired = 0, inputErrors = 0;
+    int added = 0, same = 0, changed = 0, kept = 0, repaired = 0, inputErrors = 0, writeErrors = 0;
+    SceneKeys keys;
     Progress progress(scenes.size());
     for (std::size_t i = 0; i < scenes.size(); ++i) {
         const std::string& path = scenes[i];
         SceneDesc scene;
         try {
-            scene = suite::loadScene(path);
+            scene = suite::loadScene(path, args.budget);
         } catch (const suite::SceneError& e) {
             progress.clear();
             fmt::print("{:<10} {}\n", "INPUT-ERROR", e.what());
@@ -65,48 +90,75 @@ int runBless(const BlessArgs& args) {
             continue;
         }
         const std::string key = suite::sceneKey(path);
+        if (const std::string problem = keys.problem(path, key); !problem.empty()) {
+            progress.clear();
+            fmt::print("{:<10} {}\n", "INPUT-ERROR", problem);
+            ++inputErrors;
+            continue;
+        }
         progress.show(i, key);
         const Image image = render(scene, policy, RenderOptions{args.threads}).color;
         const suite::GoldenLookup old = suite::readGolden(dir, key);
         const char* would = args.dryRun ? " (dry run: not written)" : "";
         std::string line;
         bool write = false;
+        // A golden image that differs from the render is kept unless --overwrite, whatever state
+        // its sidecar is in: a missing or damaged sidecar says nothing about the image.
+        const auto changedOrSame = [&](const Image& golden, const std::string& sidecarProblem) {
+            const suite::GoldenDiff d = suite::diffGolden(image, golden);
+            if (d.identical()) {
+                if (sidecarProblem.empty()) {
+                    line = fmt::format("{:<10} {}", "unchanged", key);
+                    ++same;
+                } else {
+                    // The image is the render bit for bit: only the sidecar is rewritten.
+                    line = fmt::format("{:<10} {}: {} (the image is unchanged){}", "repaired", key, sidecarProblem, would);
+                    write = true;
+                    ++repaired;
+                }
+                return;
+            }
+            const std::string how =
+                d.sizeMatches ? fmt::format("max {:.3g} mean {:.3g} ({} ulps) worst ({}, {}) now {} was {}", d.maxError,
+                                            d.meanError, d.maxUlps, d.worstX, d.worstY, suite::formatColor(d.worstRender),
+                                            suite::formatColor(d.worstGolden))
+                              : fmt::format("size {}x{} was {}x{}", image.width, image.height, golden.width, golden.height);
+            write = args.overwrite;
+            line = fmt::format("{:<10} {}: {}{}{}", "changed", key, how,
+                               sidecarProblem.empty() ? std::string() : "; and " + sidecarProblem,
+                               args.overwrite ? would : " (kept: pass --overwrite to replace it)");
+            ++(args.overwrite ? changed : kept);
+        };
         if (old.state == suite::GoldenState::missing) {
             line = fmt::format("{:<10} {} {}x{}{}", "new", key, image.width, image.height, would);
             write = true;
             ++added;
-        } else if (old.state == suite::GoldenState::inconsistent) {
-            // An interrupted bless (new image, old sidecar) or a damaged file: nothing whole to keep.
+        } else if (old.state == suite::GoldenState::inconsistent && !old.golden) {
+            // The image itself is unreadable: nothing whole to keep.
             line = fmt::format("{:<10} {}: {}{}", "repaired", key, old.problem, would);
             write = true;
             ++repaired;
         } else {
-            const suite::GoldenDiff d = suite::diffGolden(image, old.golden->image);
-            if (d.identical()) {
-                line = fmt::format("{:<10} {}", "unchanged", key);
-                ++same;
-            } else {
-                const std::string how =
-                    d.sizeMatches ? fmt::format("max {:.3g} mean {:.3g} ({} ulps) worst ({}, {}) now {} was {}",
-                                                d.maxError, d.meanError, d.maxUlps, d.worstX, d.worstY,
-                                                suite::formatColor(d.worstRender), suite::formatColor(d.worstGolden))
-                                  : fmt::format("size {}x{} was {}x{}", image.width, image.height,
-                                                old.golden->image.width, old.golden->image.height);
-                write = args.overwrite;
-                line = fmt::format("{:<10} {}: {}{}", "changed", key, how,
-                                   args.overwrite ? would : " (kept: pass --overwrite to replace it)");
-                ++(args.overwrite ? changed : kept);
+            changedOrSame(old.golden->image, old.state == suite::GoldenState::present ? std::string() : old.problem);
+        }
+        if (write && !args.dryRun) {
+            try {
+                suite::writeGolden(dir, key, image, policy.name);
+            } catch (const std::exception& e) {
+                // This scene's golden is not written (nothing is removed); the others go on.
+                line = fmt::format("{:<10} {}: {}", "WRITE-ERROR", key, e.what());
+                ++writeErrors;
             }
         }
-        if (write && !args.dryRun) suite::writeGolden(dir, key, image, policy.name);
         progress.clear();
         fmt::print("{}\n", line);
         std::fflush(stdout);  // each line as its scene is done, also into a pipe or a CI log
     }
     progress.clear();
-    fmt::print("{} new, {} unchanged, {} changed{}, {} kept changed, {} repaired, {} input errors ({} scenes, {})\n", added,
-               same, changed, args.overwrite ? " and replaced" : "", kept, repaired, inputErrors, scenes.size(), dir.string());
-    if (inputErrors) return kInputError;
+    fmt::print("{} new, {} unchanged, {} changed{}, {} kept changed, {} repaired, {} input errors{} ({} scenes, {})\n",
+               added, same, changed, args.overwrite ? " and replaced" : "", kept, repaired, inputErrors,
+               writeErrors ? fmt::format(", {} write errors", writeErrors) : std::string(), scenes.size(), dir.string());
+    if (inputErrors || writeErrors) return kInputError;
     return kept ? kFail : kPass;
 }
 
@@ -114,6 +166,7 @@ struct GoldenArgs {
     std::vector<std::string> paths{"scenes"};
     std::string goldenDir = suite::defaultGoldenDir().string();
     int threads = 0;
+    suite::SceneBudget budget;
 };
 
 int runGolden(const GoldenArgs& args) {
@@ -124,16 +177,22 @@ int runGolden(const GoldenArgs& args) {
     }
     const Policy policy = suite::goldenPolicy();
     int failures = 0, inputErrors = 0;
+    SceneKeys keys;
     for (const std::string& path : scenes) {
         SceneDesc scene;
         try {
-            scene = suite::loadScene(path);
+            scene = suite::loadScene(path, args.budget);
         } catch (const suite::SceneError& e) {
             fmt::print("{:<11} {}\n", "INPUT-ERROR", e.what());
             ++inputErrors;
             continue;
         }
         const std::string key = suite::sceneKey(path);
+        if (const std::string problem = keys.problem(path, key); !problem.empty()) {
+            fmt::print("{:<11} {}\n", "INPUT-ERROR", problem);
+            ++inputErrors;
+            continue;
+        }
         const suite::GoldenLookup g = suite::readGolden(args.goldenDir, key);
         if (g.state != suite::GoldenState::present) {
             fmt::print("{:<11} {}: {}\n    {}: {}\n", "FAIL", key, g.problem, g.state == suite::GoldenState::missing ? "create it with" : "rewrite it with", blessCommand(path, args.goldenDir, false));
@@ -173,7 +232,8 @@ void addBlessCommand(CLI::App& app, int& exitCode) {
     cmd->add_flag("--overwrite", args->overwrite, "replace goldens whose render changed");
     cmd->add_flag("--dry-run", args->dryRun, "say what would be written, write nothing");
     cmd->add_option("--golden-dir", args->goldenDir, "golden directory (default: the source tree's golden/)");
-    cmd->add_option("--threads", args->threads, "reference render threads (0: all cores)")->check(CLI::NonNegativeNumber);
+    cmd->add_option("--threads", args->threads, "reference render threads (0: all cores; at most 64, larger counts use 64)")->check(CLI::NonNegativeNumber);
+    cmd->add_option("--max-primitives", args->budget.maxPrimitives, "the scene-wide budget: triangles and points all objects together may draw (default 4194304)")->check(CLI::PositiveNumber);
     cmd->callback([args, &exitCode] { exitCode = runBless(*args); });
 }
 
@@ -182,7 +242,8 @@ void addGoldenCommand(CLI::App& app, int& exitCode) {
     CLI::App* cmd = app.add_subcommand("golden", "Compare the reference's renders with their goldens (the golden test)");
     cmd->add_option("SCENES", args->paths, "scene files or directories (default: scenes)");
     cmd->add_option("--golden-dir", args->goldenDir, "golden directory (default: the source tree's golden/)");
-    cmd->add_option("--threads", args->threads, "reference render threads (0: all cores)")->check(CLI::NonNegativeNumber);
+    cmd->add_option("--threads", args->threads, "reference render threads (0: all cores; at most 64, larger counts use 64)")->check(CLI::NonNegativeNumber);
+    cmd->add_option("--max-primitives", args->budget.maxPrimitives, "the scene-wide budget: triangles and points all objects together may draw (default 4194304)")->check(CLI::PositiveNumber);
     cmd->callback([args, &exitCode] { exitCode = runGolden(*args); });
 }
 

@@ -3,10 +3,12 @@
 #include "glint/suite/check.h"
 #include "glint/suite/format.h"
 #include "glint/suite/image_io.h"
+#include "glint/suite/scene_loader.h"
 #include "json.h"
 
 #include <fmt/format.h>
 
+#include <charconv>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -38,15 +40,32 @@ std::int64_t ordinal(float f) {
     return i < 0 ? std::int64_t(std::numeric_limits<std::int32_t>::min()) - std::int64_t(i) : std::int64_t(i);
 }
 
-// ".<stem>.tmp<pid>.<ext>": writeImage's pattern (image_io.cpp), and ours for the sidecar.
+// ".<stem>.tmp<pid>-<6 random>.<ext>": the temporaries of writeImage and writeFileAtomically
+// (detail/temporary_file.h); ".<stem>.tmp<pid>.<ext>", without the random part, is what glint
+// wrote before, still cleaned up.
 const std::regex& temporaryPattern() {
-    static const std::regex re(R"(^\..+\.tmp([0-9]+)\.(exr|json)$)");
+    static const std::regex re(R"(^\..+\.tmp([0-9]+)(-[A-Za-z0-9]{6})?\.(exr|json)$)");
     return re;
 }
 
-bool processRuns(long pid) {
-    if (pid <= 0) return false;
-    return ::kill(pid_t(pid), 0) == 0 || errno == EPERM;
+// `digits` is a decimal pid of any length: one beyond pid_t's range names no process at all.
+bool processRuns(const std::string& digits) {
+    pid_t pid = 0;
+    const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), pid);
+    if (ec != std::errc() || end != digits.data() + digits.size() || pid <= 0) return false;
+    return ::kill(pid, 0) == 0 || errno == EPERM;
+}
+
+// A sidecar's integer: decimal digits only (no sign, fraction or exponent: 64.9 and 6.4e1 are
+// refused, not truncated), within the loader's framebuffer side limit.
+int sidecarSide(const fs::path& file, const char* key, const std::string& text) {
+    int v = 0;
+    const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+    const bool digitsOnly = !text.empty() && text.find_first_not_of("0123456789") == std::string::npos;
+    if (!digitsOnly || ec != std::errc() || end != text.data() + text.size() || v < 1 || v > kMaxFramebufferSide)
+        throw GoldenError(fmt::format("{}: expected \"{}\" to be an integer from 1 to {}, got {}", file.string(), key,
+                                      kMaxFramebufferSide, escapeForTerminal(text)));
+    return v;
 }
 
 }  // namespace
@@ -92,6 +111,19 @@ std::string sceneKey(const std::string& scenePath) {
     return (p.parent_path().filename() / p.stem()).generic_string();
 }
 
+std::optional<std::string> sceneKeyProblem(const std::string& key) {
+    if (key.empty()) return std::string("expected a scene key, got an empty one");
+    const fs::path p(key);
+    if (p.is_absolute() || p.has_root_name() || p.has_root_directory())
+        return fmt::format("expected a relative scene key, got the absolute \"{}\"", escapeForTerminal(key));
+    for (const auto& part : p)
+        if (part == ".." || part == ".")
+            return fmt::format("expected a scene key below the golden directory, got \"{}\" (a \"{}\" component): "
+                               "name the scene by a path without \"..\", or keep it in a scenes/ tree",
+                               escapeForTerminal(key), part.string());
+    return std::nullopt;
+}
+
 fs::path goldenImagePath(const fs::path& goldenDir, const std::string& key) { return goldenDir / (key + ".exr"); }
 fs::path goldenMetaPath(const fs::path& goldenDir, const std::string& key) { return goldenDir / (key + ".json"); }
 fs::path defaultGoldenDir() { return fs::path(GLINT_SOURCE_DIR) / "golden"; }
@@ -131,7 +163,7 @@ GoldenMeta readGoldenMeta(const fs::path& file) {
     auto integer = [&](const char* k) {
         const auto it = fields.find(k);
         if (it == fields.end() || it->second.isString) throw GoldenError(fmt::format("{}: expected a number \"{}\"", file.string(), k));
-        return std::stoi(it->second.text);
+        return sidecarSide(file, k, it->second.text);
     };
     GoldenMeta m;
     m.scene = str("scene");
@@ -146,6 +178,10 @@ GoldenMeta readGoldenMeta(const fs::path& file) {
 
 GoldenLookup readGolden(const fs::path& goldenDir, const std::string& key) {
     GoldenLookup r;
+    if (const auto problem = sceneKeyProblem(key)) {
+        r.problem = *problem;
+        return r;
+    }
     const fs::path img = goldenImagePath(goldenDir, key), meta = goldenMetaPath(goldenDir, key);
     std::error_code ec;
     if (!fs::exists(img, ec)) {
@@ -169,7 +205,13 @@ GoldenLookup readGolden(const fs::path& goldenDir, const std::string& key) {
         return r;
     }
     const std::string actual = hashHex(goldenHash(g.image));
-    if (g.meta.hashName != kGoldenHashName) {
+    const std::string policy = goldenPolicy().name;
+    if (g.meta.scene != key) {
+        r.problem = fmt::format("{}: records scene \"{}\", expected \"{}\"", meta.string(), escapeForTerminal(g.meta.scene), key);
+    } else if (g.meta.policy != policy) {
+        r.problem = fmt::format("{}: records policy \"{}\", goldens are rendered under \"{}\"", meta.string(),
+                                escapeForTerminal(g.meta.policy), policy);
+    } else if (g.meta.hashName != kGoldenHashName) {
         r.problem = fmt::format("{}: hash algorithm \"{}\", expected \"{}\"", meta.string(), g.meta.hashName, kGoldenHashName);
     } else if (g.meta.width != g.image.width || g.meta.height != g.image.height) {
         r.problem = fmt::format("{}: records {}x{}, the image is {}x{}", meta.string(), g.meta.width,
@@ -185,6 +227,7 @@ GoldenLookup readGolden(const fs::path& goldenDir, const std::string& key) {
 }
 
 void writeGolden(const fs::path& goldenDir, const std::string& key, const Image& image, const std::string& policyName) {
+    if (const auto problem = sceneKeyProblem(key)) throw GoldenError(*problem);
     const fs::path img = goldenImagePath(goldenDir, key);
     fs::create_directories(img.parent_path());
     writeImage(image, img.string());
@@ -206,7 +249,7 @@ std::vector<fs::path> staleTemporaries(const fs::path& goldenDir) {
         if (!e.is_regular_file()) continue;
         const std::string name = e.path().filename().string();
         std::smatch m;
-        if (std::regex_match(name, m, temporaryPattern()) && !processRuns(std::stol(m[1].str())))
+        if (std::regex_match(name, m, temporaryPattern()) && !processRuns(m[1].str()))
             out.push_back(e.path());
     }
     std::sort(out.begin(), out.end());

@@ -90,12 +90,13 @@ TEST_CASE("suite.golden.scene_key_mirrors_the_scenes_tree", "[unit][golden]") {
 TEST_CASE("suite.golden.write_then_read_is_present_and_lossless", "[unit][golden]") {
     const fs::path dir = freshDir("rt");
     const Image img = ramp(7, 5);
-    gs::writeGolden(dir, "group/scene", img, "policy-name");
+    // readGolden checks the recorded policy against goldenPolicy(): a golden of another is inconsistent.
+    gs::writeGolden(dir, "group/scene", img, gs::goldenPolicy().name);
     const gs::GoldenLookup g = gs::readGolden(dir, "group/scene");
     INFO(g.problem);
     REQUIRE(g.state == gs::GoldenState::present);
     CHECK(g.golden->meta.scene == "group/scene");
-    CHECK(g.golden->meta.policy == "policy-name");
+    CHECK(g.golden->meta.policy == gs::goldenPolicy().name);
     CHECK(g.golden->meta.version == GLINT_VERSION);
     CHECK(g.golden->meta.width == 7);
     CHECK(g.golden->meta.height == 5);
@@ -109,7 +110,7 @@ TEST_CASE("suite.golden.missing_and_inconsistent_are_told_apart", "[unit][golden
     CHECK(gs::readGolden(dir, "a/b").state == gs::GoldenState::missing);
 
     const Image oldImg = ramp(4, 4);
-    gs::writeGolden(dir, "a/b", oldImg, "p");
+    gs::writeGolden(dir, "a/b", oldImg, gs::goldenPolicy().name);
     gs::GoldenMeta oldMeta = gs::readGoldenMeta(gs::goldenMetaPath(dir, "a/b"));
     // What a bless killed between its two renames leaves: the new image beside the old sidecar.
     Image newImg = oldImg;

@@ -22,6 +22,11 @@ namespace glint::suite {
 // characters XML 1.0 cannot carry (all below U+0020 but tab, LF and CR) dropped.
 [[nodiscard]] std::string escapeMarkup(std::string_view text);
 
+// Untrusted text (a key, a file's field) for a one-line terminal message: control characters
+// (ESC of a terminal escape, newlines) written as \xNN, and cut to `maxBytes` bytes (at a UTF-8
+// character boundary) followed by "..." when longer.
+[[nodiscard]] std::string escapeForTerminal(std::string_view text, std::size_t maxBytes = 80);
+
 // An argument quoted for a POSIX shell when it needs to be (for printed commands).
 [[nodiscard]] std::string shellQuote(const std::string& arg);
 

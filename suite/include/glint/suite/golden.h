@@ -70,6 +70,10 @@ struct Golden {
 // extension ("scenes/lighting/diffuse.toml" → "lighting/diffuse"); for a file outside any scenes/
 // tree, its parent directory's name and stem ("x/y/z.toml" → "y/z").
 [[nodiscard]] std::string sceneKey(const std::string& scenePath);
+// Why `key` cannot name a golden (empty, absolute, or with a ".." or "." component, which would
+// reach outside the golden directory: `glint bless ../x.toml` has key "../x"); nullopt when it can.
+// readGolden reports such a key as missing, writeGolden throws GoldenError.
+[[nodiscard]] std::optional<std::string> sceneKeyProblem(const std::string& key);
 [[nodiscard]] std::filesystem::path goldenImagePath(const std::filesystem::path& goldenDir, const std::string& key);
 [[nodiscard]] std::filesystem::path goldenMetaPath(const std::filesystem::path& goldenDir, const std::string& key);
 // The golden directory of this source tree (GLINT_SOURCE_DIR/golden).
@@ -81,7 +85,7 @@ struct Golden {
 enum class GoldenState {
     present,       // image and sidecar readable, the image's hash equals the sidecar's
     missing,       // no image (a sidecar alone counts as missing too)
-    inconsistent,  // both exist but disagree (hash or size), or the sidecar is unreadable
+    inconsistent,  // both exist but disagree (hash, size, scene or policy), or the sidecar is unreadable
 };
 
 struct GoldenLookup {
@@ -97,9 +101,13 @@ void writeGolden(const std::filesystem::path& goldenDir, const std::string& key,
                  const std::string& policyName);
 // The sidecar alone (atomically), for an image already in place.
 void writeGoldenMeta(const std::filesystem::path& file, const GoldenMeta& meta);
+// Throws GoldenError naming the file: malformed JSON (a bad \u escape included), a missing or
+// mistyped field, a width or height that is not a plain integer from 1 to kMaxFramebufferSide
+// (64.9 and 6.4e1 are refused, not truncated).
 [[nodiscard]] GoldenMeta readGoldenMeta(const std::filesystem::path& file);
 
-// Temporaries of writeImage and writeGoldenMeta (".<stem>.tmp<pid>.<exr|json>") under goldenDir
+// Temporaries of writeImage and writeGoldenMeta (".<stem>.tmp<pid>-<random>.<exr|json>",
+// detail/temporary_file.h; and the older ".<stem>.tmp<pid>.<exr|json>") under goldenDir
 // whose writing process no longer runs: what a killed bless leaves. Removed by removeStaleTemporaries,
 // which returns what it removed. Only that naming pattern is ever touched.
 [[nodiscard]] std::vector<std::filesystem::path> staleTemporaries(const std::filesystem::path& goldenDir);
