@@ -17,12 +17,13 @@ namespace {
 struct RenderArgs {
     std::string scene, output, backend = "reference", policy;
     int threads = 0;
+    suite::SceneBudget budget;
 };
 
 int runRender(const RenderArgs& args) {
     SceneDesc scene;
     try {
-        scene = suite::loadScene(args.scene);
+        scene = suite::loadScene(args.scene, args.budget);
     } catch (const suite::SceneError& e) {
         fmt::print(stderr, "{}\n", e.what());
         return kInputError;
@@ -59,7 +60,8 @@ void addRenderCommand(CLI::App& app, int& exitCode) {
     cmd->add_option("--backend", args->backend, "reference | osmesa | osmesa-softpipe | egl | …")
         ->check(CLI::IsMember([] { auto n = suite::backendNames(); n.insert(n.begin(), "reference"); return n; }()));
     cmd->add_option("--policy", args->policy, "reference policy profile: spec | mesa-llvmpipe | mesa-softpipe");
-    cmd->add_option("--threads", args->threads, "reference render threads (0: all cores)")->check(CLI::NonNegativeNumber);
+    cmd->add_option("--threads", args->threads, "reference render threads (0: all cores; at most 64, larger counts use 64)")->check(CLI::NonNegativeNumber);
+    cmd->add_option("--max-primitives", args->budget.maxPrimitives, "the scene-wide budget: triangles and points all objects together may draw (default 4194304)")->check(CLI::PositiveNumber);
     cmd->callback([args, &exitCode] { exitCode = runRender(*args); });
 }
 

@@ -36,7 +36,7 @@ SceneError::SceneError(std::string file, int line, int column, std::string key, 
 SceneError::SceneError(std::string file, const std::string& message)
     : std::runtime_error(formatError(file, 0, 0, "", message)), file_(std::move(file)), message_(message) {}
 
-SceneDesc parseScene(std::string_view text, const std::string& sourceName) {
+SceneDesc parseScene(std::string_view text, const std::string& sourceName, const SceneBudget& budget) {
     toml::table root;
     try {
         root = toml::parse(text, std::string_view(sourceName));
@@ -45,10 +45,15 @@ SceneDesc parseScene(std::string_view text, const std::string& sourceName) {
         throw SceneError(sourceName, int(e.source().begin.line), int(e.source().begin.column), "",
                          fmt::format("TOML syntax: {}", e.description()));
     }
-    return loader::Parser(sourceName).scene(root);
+    // A file with no key at all (empty, or only comments) is no scene: it would draw nothing and pass.
+    if (root.empty())
+        throw SceneError(sourceName, "expected a scene, got a file with no keys (empty or only comments)");
+    SceneDesc scene = loader::Parser(sourceName).scene(root);
+    loader::checkBudget(root, scene, sourceName, budget);
+    return scene;
 }
 
-SceneDesc loadScene(const std::string& path) {
+SceneDesc loadScene(const std::string& path, const SceneBudget& budget) {
     namespace fs = std::filesystem;
     std::error_code ec;
     const fs::file_status status = fs::status(path, ec);
@@ -74,7 +79,7 @@ SceneDesc loadScene(const std::string& path) {
     if (text.size() > kMaxSceneFileBytes)
         throw SceneError(path, fmt::format("expected a scene file of at most {} bytes (1 MiB), got {} bytes",
                                            kMaxSceneFileBytes, text.size()));
-    return parseScene(text, path);
+    return parseScene(text, path, budget);
 }
 
 }  // namespace glint::suite

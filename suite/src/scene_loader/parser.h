@@ -11,6 +11,7 @@
 // Internal to glint_suite: scene_loader.h is the interface.
 #pragma once
 
+#include "glint/suite/format.h"
 #include "glint/suite/scene_loader.h"
 
 #include <fmt/format.h>
@@ -100,8 +101,9 @@ private:
         const std::string_view guess = nearest(first->str(), allowed);
         const std::string hint = guess.empty() ? fmt::format(" (admitted: {})", quotedList(allowed, "`"))
                                                : fmt::format("; did you mean `{}`?", guess);
-        fail(first->source(), table.at(first->str()),
-             fmt::format("expected a key of {}, got unknown key `{}`{}", what, first->str(), hint));
+        // The key is untrusted text: cut and with control characters escaped, as values are.
+        const std::string shown = escapeForTerminal(first->str(), 40);
+        fail(first->source(), table.at(shown), fmt::format("expected a key of {}, got unknown key `{}`{}", what, shown, hint));
     }
 
     // --- scalars -------------------------------------------------------------------------------
@@ -250,5 +252,8 @@ private:
 
     std::string file_;
 };
+
+// budget.cpp: throws SceneError at the object that takes `scene` past `budget`.
+void checkBudget(const toml::table& root, const SceneDesc& scene, const std::string& file, const SceneBudget& budget);
 
 }  // namespace glint::suite::loader

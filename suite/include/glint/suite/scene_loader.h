@@ -48,11 +48,28 @@ inline constexpr std::int64_t kMaxFramebufferPixels = 16'777'216;  // 4096 × 40
 inline constexpr int kMinSegments = 3, kMaxSegments = 1024;
 inline constexpr int kMinGrid = 4, kMaxGrid = 256;  // metaballs: marching cells per axis
 
-// Reads and parses `path`. Throws SceneError.
-[[nodiscard]] SceneDesc loadScene(const std::string& path);
+// The scene-wide budget: what all objects together may draw, in triangles and points (each object
+// counted by primitiveCount). Each object's own limits still let a 1 KB file ask for twenty
+// 1024 × 1024-segment spheres (42 million triangles, some 48 GB); the default admits one such
+// sphere and then some: the reference needs about 1 KB per triangle at its peak, and the largest
+// scene the budget admits peaked at 3.8 GB (README, "Limits"). `glint check|render|bless|golden
+// --max-primitives N` sets another budget for a scene that really means it.
+inline constexpr std::int64_t kDefaultMaxScenePrimitives = 4'194'304;  // 2^22
+struct SceneBudget {
+    std::int64_t maxPrimitives = kDefaultMaxScenePrimitives;
+};
+
+// The triangles (or points, for points) an object draws: explicit geometry by its primitive's
+// rule (GL 2.1 §2.6.1), a parametric surface 2 per (u, v) cell (an upper bound: the pole rows have
+// one), metaballs 12 per grid cell (an upper bound: two per Kuhn tetrahedron, six per cell).
+[[nodiscard]] std::int64_t primitiveCount(const ObjectDesc& object);
+
+// Reads and parses `path`. Throws SceneError: a scene over `budget` names the object that
+// crosses it (`object[3]`, at its [[object]] line), the sum and the budget.
+[[nodiscard]] SceneDesc loadScene(const std::string& path, const SceneBudget& budget = {});
 
 // Parses scene text; `sourceName` is the file name used in error messages and SceneDesc::path.
 // Throws SceneError.
-[[nodiscard]] SceneDesc parseScene(std::string_view text, const std::string& sourceName);
+[[nodiscard]] SceneDesc parseScene(std::string_view text, const std::string& sourceName, const SceneBudget& budget = {});
 
 }  // namespace glint::suite
