@@ -10,6 +10,7 @@
 #include "glint/suite/golden.h"
 #include "glint/suite/report.h"
 #include "glint/suite/scene_loader.h"
+#include "glint/suite/staging.h"
 
 #include <fmt/format.h>
 
@@ -27,8 +28,16 @@ std::vector<std::string> collectScenes(const std::vector<std::string>& paths) {
     for (const std::string& p : paths) {
         if (fs::is_directory(p)) {
             std::vector<std::string> found;
-            for (const auto& e : fs::recursive_directory_iterator(p))
-                if (e.is_regular_file() && e.path().extension() == ".toml") found.push_back(e.path().string());
+            // With error codes, so that a directory that cannot be read is named (the throwing
+            // iterator's increment error names none): the last entry seen is the one it tried to enter.
+            std::error_code ec;
+            fs::path last = p;
+            for (fs::recursive_directory_iterator it(p, ec), end; !ec && it != end; it.increment(ec)) {
+                last = it->path();
+                std::error_code statError;  // a dangling link is no scene, not a read error
+                if (it->is_regular_file(statError) && it->path().extension() == ".toml") found.push_back(it->path().string());
+            }
+            if (ec) throw std::runtime_error(fmt::format("{}: cannot read the directory: {}", last.string(), ec.message()));
             std::sort(found.begin(), found.end());
             out.insert(out.end(), found.begin(), found.end());
         } else {
@@ -46,6 +55,7 @@ struct CheckArgs {
                 goldenDir = suite::defaultGoldenDir().string();
     std::vector<std::string> expectationFiles;  // --expectations, beside the backend's own file
     std::string perturbScene;                   // test hook, hidden: see PerturbedBackend
+    suite::SceneBudget budget;
 };
 
 // Test hook for the report test (--perturb-gl KEY, hidden from --help): adds 2/255 to the red
@@ -169,6 +179,13 @@ int runCheck(const CheckArgs& args) {
     report.invocation = invocation(args);
     report.started = utcNow();
     const std::string indexFile = args.reportDir.empty() ? std::string() : (fs::path(args.reportDir) / "index.html").string();
+    // The report is written into a staging directory and put in place whole at the end (staging.h).
+    // What an earlier run wrote there may be replaced: the page, its images, and --json / --junit
+    // files kept inside the report directory.
+    std::vector<std::string> reportFiles{"index.html", "legend.png", "images"};
+    for (const std::string& f : {args.jsonFile, args.junitFile})
+        if (!f.empty()) reportFiles.push_back(fs::path(f).filename().string());
+    const fs::path reportStage = args.reportDir.empty() ? fs::path() : suite::makeStagingDirectory(args.reportDir, reportFiles);
     int inputErrors = 0, failures = 0, passes = 0;
     std::vector<std::string> failed;  // the first line of each, repeated at the end
     Progress progress(scenes.size());
@@ -177,7 +194,7 @@ int runCheck(const CheckArgs& args) {
         progress.show(i, suite::sceneKey(path));
         SceneDesc asWritten;
         try {
-            asWritten = suite::loadScene(path);
+            asWritten = suite::loadScene(path, args.budget);
         } catch (const suite::SceneError& e) {
             progress.clear();
             fmt::print("{:<15} {}\n", "INPUT-ERROR", e.what());
@@ -203,11 +220,14 @@ int runCheck(const CheckArgs& args) {
             fmt::print("    which side moved: {}: {}\n", toString(e.golden.side), e.golden.detail);
         ++(ok ? passes : failures);
         if (!reporting) continue;
-        if (!args.reportDir.empty()) suite::writeReportImages(args.reportDir, c, e);
+        if (!args.reportDir.empty()) suite::writeReportImages(reportStage, c, e);
         report.entries.push_back(std::move(e));
     }
     report.totalMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    if (!args.reportDir.empty()) suite::writeHtmlReport(args.reportDir, report);
+    if (!args.reportDir.empty()) {
+        suite::writeHtmlReport(reportStage, report);
+        suite::commitStagingDirectory(reportStage, args.reportDir);
+    }
     if (!args.jsonFile.empty()) suite::writeJsonReport(args.jsonFile, report);
     if (!args.junitFile.empty()) suite::writeJunitReport(args.junitFile, report);
     progress.clear();
@@ -246,6 +266,7 @@ void addCheckCommand(CLI::App& app, int& exitCode) {
                     "add the entries of FILE (repeatable) to the backend's suite/expectations/<backend>.toml: "
                     "[[deviation]], [[fail]] (XFAIL; XPASS-stale fails the run), [[flake]] (FLAKE), [[skip]] (SKIP)")
         ->allow_extra_args(false);
+    cmd->add_option("--max-primitives", args->budget.maxPrimitives, "the scene-wide budget: triangles and points all objects together may draw (default 4194304)")->check(CLI::PositiveNumber);
     cmd->add_option("--perturb-gl", args->perturbScene, "test hook: tint one scene's GL image")->group("");
     cmd->callback([args, &exitCode] { exitCode = runCheck(*args); });
 }

@@ -77,7 +77,16 @@ void addDiffCommand(CLI::App& app, int& exitCode) {
     cmd->add_option("A", args->a, "first image")->required();
     cmd->add_option("B", args->b, "second image")->required();
     cmd->add_option("--abs", args->abs, "per-channel threshold; equal when max |A - B| <= T")
-        ->default_val(0.0)->check(CLI::NonNegativeNumber);
+        ->default_val(0.0)
+        ->check(CLI::Validator(
+            [](std::string& text) {
+                // NonNegativeNumber lets nan through (nan < 0 is false), and nan or inf makes every pair "equal".
+                double v = 0;
+                return CLI::detail::lexical_cast(text, v) && std::isfinite(v) && v >= 0
+                           ? std::string()
+                           : "expected a finite number >= 0, got " + text;
+            },
+            "FINITE>=0"));
     cmd->add_option("--heatmap", args->heatmapPath, "write the difference heat map (PNG or EXR), scaled to --abs");
     cmd->add_flag("--json", args->json, "print the statistics as JSON");
     cmd->callback([args, &exitCode] { exitCode = runDiff(*args); });

@@ -6,6 +6,8 @@ catch_discover_tests(glint_suite_tests PROPERTIES LABELS unit)
 # Hidden from the all-tests run: gallium picks one driver per process, and the tests above
 # create llvmpipe contexts. Each ctest entry is a process of its own.
 catch_discover_tests(glint_suite_tests TEST_SPEC "[softpipe]" PROPERTIES LABELS unit)
+# The scene budget's stress test (gigabytes, tens of seconds): label `stress`, not in the unit run.
+catch_discover_tests(glint_suite_tests TEST_SPEC "[stress]" PROPERTIES LABELS stress)
 # The EGL backends, each a driver of its own: the same one-process-per-entry rule.
 foreach(backend egl-llvmpipe egl-softpipe zink-swiftshader)
   catch_discover_tests(glint_suite_tests TEST_SPEC "[${backend}]" TEST_SUFFIX "" PROPERTIES LABELS unit)
@@ -27,3 +29,11 @@ target_link_options(glint_fault_cli PRIVATE
   "LINKER:--wrap=_ZN5glint5suite11makeBackendESt17basic_string_viewIcSt11char_traitsIcEE")
 target_compile_definitions(glint_suite_tests PRIVATE GLINT_FAULT_CLI="$<TARGET_FILE:glint_fault_cli>")
 add_dependencies(glint_suite_tests glint_fault_cli)
+
+# Passing tests leave nothing in the system temporary directory (catch_main.cpp redirects TMPDIR
+# to a directory of the run and removes it): run the golden tests under a fresh TMPDIR, which must
+# be empty afterwards (rmdir fails otherwise).
+add_test(NAME suite.tests_leave_nothing_in_the_temporary_directory
+         COMMAND sh -c "d=$(mktemp -d) && TMPDIR=\"$d\" \"$0\" '[unit][golden]' >/dev/null && rmdir \"$d\""
+                 $<TARGET_FILE:glint_suite_tests>)
+set_tests_properties(suite.tests_leave_nothing_in_the_temporary_directory PROPERTIES LABELS unit)

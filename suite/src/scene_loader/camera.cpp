@@ -61,9 +61,14 @@ void Parser::camera(const Table& t, Camera& cam) const {
         if (forward == glm::dvec3(0.0))
             fail(center ? *center : *eye, t.at(center ? "center" : "eye"), "expected center ≠ eye, got the same point");
         const double sine = glm::length(glm::cross(forward, cam.up)) / (glm::length(forward) * glm::length(cam.up));
-        if (!(sine > 1e-9))
-            fail(up ? up->source() : t.t.source(), t.at("up"),
+        if (!(sine > 1e-9) && up)
+            fail(*up, t.at("up"),
                  "expected `up` not parallel to center − eye (gluLookAt has no frame), got a parallel or zero vector");
+        // No `up` in the file: the default (0, 1, 0) is parallel to the direction eye and center give.
+        if (!(sine > 1e-9))
+            fail(center ? *center : *eye, t.at(center ? "center" : "eye"),
+                 "expected center − eye not parallel to the default up (0, 1, 0) (gluLookAt has no frame), got a "
+                 "parallel direction; give an `up`");
     }
 }
 

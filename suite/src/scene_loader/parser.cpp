@@ -4,24 +4,30 @@
 namespace glint::suite::loader {
 
 std::size_t editDistance(std::string_view a, std::string_view b) {
-    const std::size_t n = a.size(), m = b.size();
-    std::vector<std::vector<std::size_t>> d(n + 1, std::vector<std::size_t>(m + 1));
-    for (std::size_t i = 0; i <= n; ++i) d[i][0] = i;
-    for (std::size_t j = 0; j <= m; ++j) d[0][j] = j;
-    for (std::size_t i = 1; i <= n; ++i)
+    // Three rows of the table, not the whole of it: a 1 MB key costs 1 MB per row, not a million
+    // row allocations.
+    const std::size_t m = b.size();
+    std::vector<std::size_t> prev2(m + 1), prev(m + 1), cur(m + 1);
+    for (std::size_t j = 0; j <= m; ++j) prev[j] = j;
+    for (std::size_t i = 1; i <= a.size(); ++i) {
+        cur[0] = i;
         for (std::size_t j = 1; j <= m; ++j) {
             const std::size_t cost = a[i - 1] == b[j - 1] ? 0 : 1;
-            d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + cost});
-            if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1])
-                d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+            cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + cost});
+            if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1]) cur[j] = std::min(cur[j], prev2[j - 2] + 1);
         }
-    return d[n][m];
+        std::swap(prev2, prev);
+        std::swap(prev, cur);
+    }
+    return prev[m];
 }
 
 std::string_view nearest(std::string_view word, Keys candidates) {
     std::string_view best;
     std::size_t bestDistance = 3;
     for (std::string_view c : candidates) {
+        // The distance is at least the difference in length: no need to compute it beyond that.
+        if ((word.size() > c.size() ? word.size() - c.size() : c.size() - word.size()) >= bestDistance) continue;
         const std::size_t dist = editDistance(word, c);
         if (dist < bestDistance) {
             best = c;
@@ -49,9 +55,7 @@ std::string number(double v) {
 std::string describe(const toml::node& n) {
     switch (n.type()) {
         case toml::node_type::string: {
-            std::string s(n.as_string()->get());
-            if (s.size() > 40) s = s.substr(0, 40) + "...";
-            return fmt::format("string \"{}\"", s);
+            return fmt::format("string \"{}\"", escapeForTerminal(n.as_string()->get(), 40));
         }
         case toml::node_type::integer: return fmt::format("integer {}", n.as_integer()->get());
         case toml::node_type::floating_point: return "float " + number(n.as_floating_point()->get());
