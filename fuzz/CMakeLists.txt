@@ -8,11 +8,14 @@ endif()
 
 set(glint_fuzz_flags -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
                      -fno-omit-frame-pointer -g -O1)
-file(GLOB glint_fuzz_reference_sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/reference/src/*.cpp)
-add_library(glint_fuzz_core STATIC ${glint_fuzz_reference_sources}
-                                   ${CMAKE_SOURCE_DIR}/suite/src/scene_loader.cpp)
+file(GLOB_RECURSE glint_fuzz_reference_sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/reference/src/*.cpp)
+file(GLOB glint_fuzz_loader_sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/suite/src/scene_loader/*.cpp)
+add_library(glint_fuzz_core STATIC ${glint_fuzz_reference_sources} ${glint_fuzz_loader_sources}
+                                   ${CMAKE_SOURCE_DIR}/suite/src/scene_loader.cpp
+                                   ${CMAKE_SOURCE_DIR}/suite/src/format.cpp)
 target_include_directories(glint_fuzz_core PUBLIC ${CMAKE_SOURCE_DIR}/reference/include
-                                                  ${CMAKE_SOURCE_DIR}/suite/include)
+                                                  ${CMAKE_SOURCE_DIR}/suite/include
+                                           PRIVATE ${CMAKE_SOURCE_DIR}/reference/src)
 target_compile_definitions(glint_fuzz_core PUBLIC GLM_ENABLE_EXPERIMENTAL)
 target_compile_options(glint_fuzz_core PUBLIC ${glint_fuzz_flags})
 target_link_libraries(glint_fuzz_core PUBLIC glm::glm fmt::fmt Threads::Threads

@@ -24,6 +24,11 @@ std::vector<TransformOp> Parser::transform(const toml::node& n, const std::strin
             t.v = {p[1], p[2], p[3]};
             // glRotate normalizes the axis; a zero axis has no rotation to normalize to.
             if (t.v == glm::dvec3(0.0)) fail(*r, op.at("rotate"), "expected a non-zero rotation axis, got [0, 0, 0]");
+            // Non-zero but so small that its length underflows to 0 (found by render_fuzz): glRotate
+            // cannot normalize it either.
+            if (!(glm::length(t.v) > 0))
+                fail(*r, op.at("rotate"), "expected a rotation axis whose length is > 0 in double precision, got one "
+                                          "too small to normalize");
         } else {
             const auto* s = op["scale"];
             t.kind = TransformOp::Kind::scale;
