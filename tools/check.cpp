@@ -11,6 +11,7 @@
 #include "glint/suite/golden.h"
 #include "glint/suite/report.h"
 #include "glint/suite/scene_loader.h"
+#include "glint/suite/staging.h"
 
 #include <fmt/format.h>
 
@@ -29,8 +30,16 @@ std::vector<std::string> collectScenes(const std::vector<std::string>& paths) {
     for (const std::string& p : paths) {
         if (fs::is_directory(p)) {
             std::vector<std::string> found;
-            for (const auto& e : fs::recursive_directory_iterator(p))
-                if (e.is_regular_file() && e.path().extension() == ".toml") found.push_back(e.path().string());
+            // With error codes, so that a directory that cannot be read is named (the throwing
+            // iterator's increment error names none): the last entry seen is the one it tried to enter.
+            std::error_code ec;
+            fs::path last = p;
+            for (fs::recursive_directory_iterator it(p, ec), end; !ec && it != end; it.increment(ec)) {
+                last = it->path();
+                std::error_code statError;  // a dangling link is no scene, not a read error
+                if (it->is_regular_file(statError) && it->path().extension() == ".toml") found.push_back(it->path().string());
+            }
+            if (ec) throw std::runtime_error(fmt::format("{}: cannot read the directory: {}", last.string(), ec.message()));
             std::sort(found.begin(), found.end());
             out.insert(out.end(), found.begin(), found.end());
         } else {
@@ -170,6 +179,12 @@ int runCheck(const CheckArgs& args) {
     setup.implementation = suite::implementationPolicy(args.backend);
     setup.reporting = !args.reportDir.empty() || !args.jsonFile.empty() || !args.junitFile.empty();
     setup.indexFile = args.reportDir.empty() ? std::string() : (fs::path(args.reportDir) / "index.html").string();
+    // The report is written into a staging directory and put in place whole at the end (staging.h).
+    // What an earlier run wrote there may be replaced: the page, its images, and --json / --junit
+    // files kept inside the report directory.
+    std::vector<std::string> reportFiles{"index.html", "legend.png", "images"};
+    for (const std::string& f : {args.jsonFile, args.junitFile})
+        if (!f.empty()) reportFiles.push_back(fs::path(f).filename().string());
     const std::vector<std::string> scenes = collectScenes(args.paths);
     if (scenes.empty()) {
         fmt::print(stderr, "glint check: no scenes found in {}\n", fmt::join(args.paths, ", "));
@@ -180,6 +195,8 @@ int runCheck(const CheckArgs& args) {
     report.glStack = kGlStack;
     report.invocation = invocation(args);
     report.started = utcNow();
+    const fs::path reportStage = args.reportDir.empty() ? fs::path() : suite::makeStagingDirectory(args.reportDir, reportFiles);
+    setup.reportStage = reportStage.string();
     std::vector<CheckItem> items;
     for (const std::string& path : scenes)
         for (const auto& [draw, name] : drawPaths(args.draw)) items.push_back({path, draw});
@@ -221,7 +238,10 @@ int runCheck(const CheckArgs& args) {
     }
     report.entries = std::move(tally.entries);
     report.totalMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    if (!args.reportDir.empty()) suite::writeHtmlReport(args.reportDir, report);
+    if (!args.reportDir.empty()) {
+        suite::writeHtmlReport(reportStage, report);
+        suite::commitStagingDirectory(reportStage, args.reportDir);
+    }
     if (!args.jsonFile.empty()) suite::writeJsonReport(args.jsonFile, report);
     if (!args.junitFile.empty()) suite::writeJunitReport(args.junitFile, report);
     progress.clear();
@@ -261,7 +281,7 @@ SceneOutcome checkOneScene(const CheckItem& item, const CheckSetup& setup, suite
     SceneOutcome o;
     SceneDesc asWritten;
     try {
-        asWritten = suite::loadScene(path);
+        asWritten = suite::loadScene(path, args.budget);
     } catch (const suite::SceneError& e) {
         o.inputError = true;
         o.text = fmt::format("{:<15} {}", "INPUT-ERROR", e.what());
@@ -291,7 +311,7 @@ SceneOutcome checkOneScene(const CheckItem& item, const CheckSetup& setup, suite
     if (e.golden.side != suite::MovedSide::notJudged)
         o.text += fmt::format("\n    which side moved: {}: {}", toString(e.golden.side), e.golden.detail);
     if (!setup.reporting) return o;
-    if (!args.reportDir.empty()) suite::writeReportImages(args.reportDir, c, e);
+    if (!args.reportDir.empty()) suite::writeReportImages(setup.reportStage, c, e);
     o.entry = std::move(e);
     return o;
 }
@@ -372,6 +392,7 @@ void addCheckCommand(CLI::App& app, int& exitCode) {
     cmd->add_option("--timeout", args->timeoutSeconds,
                     "a scene whose worker gives no result within SECONDS (default 60) is TIMEOUT; its worker is killed")
         ->check(CLI::PositiveNumber);
+    cmd->add_option("--max-primitives", args->budget.maxPrimitives, "the scene-wide budget: triangles and points all objects together may draw (default 4194304)")->check(CLI::PositiveNumber);
     cmd->add_option("--perturb-gl", args->perturbScene, "test hook: tint one scene's GL image")->group("");
     cmd->callback([args, &exitCode] { exitCode = runCheck(*args); });
 }

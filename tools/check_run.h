@@ -8,6 +8,7 @@
 #include "glint/suite/check.h"
 #include "glint/suite/expectations.h"
 #include "glint/suite/report.h"
+#include "glint/suite/scene_loader.h"
 
 #include <cstddef>
 #include <functional>
@@ -24,6 +25,7 @@ struct CheckArgs {
     std::vector<std::string> expectationFiles;  // --expectations, beside the backend's own file
     std::string perturbScene;                   // test hook, hidden: see PerturbedBackend
     std::string draw = "immediate";             // --draw: a DrawPath, or all four
+    suite::SceneBudget budget;                  // --max-primitives
     int jobs = 0;                               // worker processes; 0: check in this process
     double timeoutSeconds = 60;                 // per scene, in a worker
     int workerFd = -1;                          // in a worker: where its results go
@@ -45,6 +47,7 @@ struct CheckSetup {
     suite::Expectations expectations;  // the backend's file, then each --expectations file
     Policy implementation;
     std::string indexFile;  // DIR/index.html of --report, or empty
+    std::string reportStage;  // where --report's files are written until the run ends (staging.h), or empty
     bool reporting = false;  // any of --report, --json, --junit
 };
 

@@ -100,12 +100,20 @@ void addDiffCommand(CLI::App& app, int& exitCode) {
     CLI::App* cmd = app.add_subcommand("diff", "Compare two images (any format OpenImageIO reads)");
     cmd->add_option("A", args->a, "first image")->required();
     cmd->add_option("B", args->b, "second image")->required();
+    // NonNegativeNumber lets nan through (nan < 0 is false), and nan or inf makes every pair "equal".
+    const CLI::Validator finiteNonNegative(
+        [](std::string& text) {
+            double v = 0;
+            return CLI::detail::lexical_cast(text, v) && std::isfinite(v) && v >= 0 ? std::string()
+                                                                                  : "expected a finite number >= 0, got " + text;
+        },
+        "FINITE>=0");
     cmd->add_option("--abs,--fail", args->abs, "per-channel fail threshold: a pixel fails when some |A - B| > T (default 0)")
-        ->default_val(0.0)->check(CLI::NonNegativeNumber);
+        ->default_val(0.0)->check(finiteNonNegative);
     cmd->add_option("--failpercent", args->failPercent, "DIFFERENT only when more than P% of the pixels fail (default 0)")
         ->check(CLI::Range(0.0, 100.0));
     cmd->add_option("--warn", args->warn, "per-channel warning threshold: a pixel warns when some |A - B| > W")
-        ->check(CLI::NonNegativeNumber);
+        ->check(finiteNonNegative);
     cmd->add_option("--warnpercent", args->warnPercent, "WARNING only when more than P% of the pixels warn (default 0)")
         ->check(CLI::Range(0.0, 100.0));
     cmd->add_option("--heatmap", args->heatmapPath, "write the difference heat map (PNG or EXR); the scale is printed");
