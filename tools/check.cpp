@@ -338,8 +338,10 @@ SceneOutcome lostScene(const CheckItem& item, const CheckSetup& setup, suite::Ou
             from = to + 1;
         }
     }
-    o.text += fmt::format("\n    reproduce in one process, for a debugger: glint check {} --backend {} --jobs 0",
-                          suite::shellQuote(path), setup.args.backend);
+    const std::string& path = item.path;
+    o.text += fmt::format("\n    reproduce in one process, for a debugger: glint check {} --backend {}{} --jobs 0",
+                          suite::shellQuote(path), setup.args.backend,
+                          item.draw == DrawPath::immediate ? "" : " --draw " + backendLabel("", item.draw).substr(1));
     if (!setup.reporting) return o;
     suite::ReportEntry e;
     if (loaded) {
@@ -347,7 +349,7 @@ SceneOutcome lostScene(const CheckItem& item, const CheckSetup& setup, suite::Ou
     } else {
         e.scenePath = path;
         e.sceneKey = suite::sceneKey(path);
-        e.backend = setup.args.backend;
+        e.backend = backendLabel(setup.args.backend, item.draw);
         e.framebuffer = framebuffer;
         e.command = fmt::format("glint check {} --backend {}", suite::shellQuote(path), setup.args.backend);
     }

@@ -50,13 +50,15 @@ template <class T> struct IsOptional<std::optional<T>> : std::true_type {};
 // one of these structures must be added here: the static_asserts below fail until it is.
 template <class A> void fields(A& a, suite::CoverageCounts& c) { a(c.interior, c.ambiguous, c.background); }
 template <class A> void fields(A& a, suite::WorstPixel& p) {
-    a(p.x, p.y, p.coverage, p.ref, p.gl, p.allowedLow, p.allowedHigh, p.candidates, p.error, p.excess);
+    a(p.x, p.y, p.coverage, p.ref, p.gl, p.allowedLow, p.allowedHigh, p.candidates, p.tau, p.error, p.excess);
 }
 template <class A> void fields(A& a, suite::CompareResult& r) {
     a(r.verdict, r.refWidth, r.refHeight, r.glWidth, r.glHeight, r.pixels, r.failing, r.worst, r.maxError, r.tolerance,
       r.reason);
 }
-template <class A> void fields(A& a, suite::PixelTolerance& t) { a(t.abs, t.reason, t.framebuffer); }
+template <class A> void fields(A& a, suite::PixelTolerance& t) {
+    a(t.abs, t.reason, t.framebuffer, t.perPixel, t.base, t.interpolation, t.pow);
+}
 template <class A> void fields(A& a, suite::GoldenDiff& d) {
     a(d.sizeMatches, d.maxError, d.meanError, d.maxUlps, d.worstX, d.worstY, d.worstRender, d.worstGolden);
 }
@@ -70,10 +72,11 @@ template <class A> void fields(A& a, suite::ReportEntry& e) {
 }
 template <class A> void fields(A& a, SceneOutcome& o) { a(o.inputError, o.outcome, o.text, o.diagnostics, o.entry); }
 // The layouts the lists above were written for (x86-64, libstdc++).
-static_assert(sizeof(suite::ReportEntry) == 1304, "ReportEntry changed: update fields(ReportEntry)");
-static_assert(sizeof(suite::CompareResult) == 232, "CompareResult changed: update fields(CompareResult)");
-static_assert(sizeof(suite::WorstPixel) == 112, "WorstPixel changed: update fields(WorstPixel)");
-static_assert(sizeof(SceneOutcome) == 1384, "SceneOutcome changed: update fields(SceneOutcome)");
+static_assert(sizeof(suite::ReportEntry) == 1336, "ReportEntry changed: update fields(ReportEntry)");
+static_assert(sizeof(suite::CompareResult) == 240, "CompareResult changed: update fields(CompareResult)");
+static_assert(sizeof(suite::WorstPixel) == 120, "WorstPixel changed: update fields(WorstPixel)");
+static_assert(sizeof(suite::PixelTolerance) == 64, "PixelTolerance changed: update fields(PixelTolerance)");
+static_assert(sizeof(SceneOutcome) == 1416, "SceneOutcome changed: update fields(SceneOutcome)");
 
 class WireOut {
 public:
