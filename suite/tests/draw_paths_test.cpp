@@ -8,6 +8,7 @@
 // - a reference that dropped the material changes between vertices fails those scenes.
 #include "glint/reference/geometry.h"
 #include "glint/suite/check.h"
+#include "support/forwarding_context.h"
 #include "glint/suite/gl_context.h"
 #include "glint/suite/scene_loader.h"
 
@@ -59,9 +60,9 @@ void APIENTRY drawArrays(GLenum mode, GLint first, GLsizei count) {
     gDrawArrays(mode, first, gFault == Fault::arraysShort && count > 3 ? count - 3 : count);
 }
 
-class FaultyContext final : public GlContext {
+class FaultyContext final : public test::ForwardingContext {
 public:
-    explicit FaultyContext(std::unique_ptr<GlContext> inner) : inner_(std::move(inner)), api_(inner_->api()) {
+    explicit FaultyContext(std::unique_ptr<GlContext> inner) : ForwardingContext(std::move(inner)) {
         gDrawElements = api_.DrawElements;
         gDrawArrays = api_.DrawArrays;
         gBufferData = api_.BufferData;
@@ -69,16 +70,6 @@ public:
         api_.DrawArrays = drawArrays;
         api_.BufferData = bufferData;
     }
-    [[nodiscard]] const GlApi& api() const override { return api_; }
-    void bindFramebuffer(int width, int height, bool rgba8) override { inner_->bindFramebuffer(width, height, rgba8); }
-    void readColor(Image& into) override { inner_->readColor(into); }
-    [[nodiscard]] std::string name() const override { return inner_->name(); }
-    [[nodiscard]] std::string renderer() const override { return inner_->renderer(); }
-    [[nodiscard]] std::string version() const override { return inner_->version(); }
-
-private:
-    std::unique_ptr<GlContext> inner_;
-    GlApi api_;
 };
 
 std::unique_ptr<Backend>& faultyLlvmpipe() {

@@ -1,5 +1,6 @@
 #include "gl_error_injection.h"
 
+#include "forwarding_context.h"
 #include "glint/suite/gl_context.h"
 
 namespace glint::test {
@@ -18,23 +19,13 @@ void APIENTRY colorMaterialThenInvalidEnable(GLenum face, GLenum mode) {
     if (gInjectThisScene) gDriverEnable(0x7FFF);  // not an enum value: GL_INVALID_ENUM
 }
 
-class InjectingContext final : public GlContext {
+class InjectingContext final : public ForwardingContext {
 public:
-    explicit InjectingContext(std::unique_ptr<GlContext> inner) : inner_(std::move(inner)), api_(inner_->api()) {
+    explicit InjectingContext(std::unique_ptr<GlContext> inner) : ForwardingContext(std::move(inner)) {
         gDriverColorMaterial = api_.ColorMaterial;
         gDriverEnable = api_.Enable;
         api_.ColorMaterial = colorMaterialThenInvalidEnable;
     }
-    [[nodiscard]] const GlApi& api() const override { return api_; }
-    void bindFramebuffer(int width, int height, bool rgba8) override { inner_->bindFramebuffer(width, height, rgba8); }
-    void readColor(Image& into) override { inner_->readColor(into); }
-    [[nodiscard]] std::string name() const override { return inner_->name(); }
-    [[nodiscard]] std::string renderer() const override { return inner_->renderer(); }
-    [[nodiscard]] std::string version() const override { return inner_->version(); }
-
-private:
-    std::unique_ptr<GlContext> inner_;
-    GlApi api_;
 };
 
 class InjectingBackend final : public Backend {
