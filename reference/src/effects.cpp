@@ -12,7 +12,7 @@ constexpr std::array<std::string_view, kEffectCount> kNames = {
     "lighting",          "flat_shading",     "gouraud_shading", "phong_shading",   "ambient",
     "diffuse",           "specular",         "directional_light", "positional_light", "attenuation",
     "spot",              "multiple_lights",  "local_viewer",    "two_side",        "separate_specular",
-    "color_material",    "normalize",        "rescale_normal",
+    "color_material",    "normalize",        "rescale_normal",  "texture",
 };
 
 bool nonZeroRgb(const Color& c) { return c.r != 0.0 || c.g != 0.0 || c.b != 0.0; }
@@ -72,6 +72,7 @@ EffectSet deriveEffects(const SceneDesc& s) {
     e.set(Effect::flatShading, s.shadeModel == ShadeModel::flat);
     e.set(Effect::phongShading, s.shadeModel == ShadeModel::phong && lit);
     e.set(Effect::gouraudShading, s.shadeModel == ShadeModel::smooth || (s.shadeModel == ShadeModel::phong && !lit));
+    e.set(Effect::texture, std::any_of(s.objects.begin(), s.objects.end(), [](const ObjectDesc& o) { return o.texture.has_value(); }));
     if (!lit) return e;
 
     // Every face material some vertex may be lit with: each object's (or the scene's) front, and

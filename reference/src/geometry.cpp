@@ -213,9 +213,12 @@ void explicitGeometry(const ObjectDesc& obj, ProvokingVertex pv, DrawBatch& batc
     const std::vector<std::uint32_t> materialOf =
         obj.materialChanges.empty() ? std::vector<std::uint32_t>{} : materialIndexOf(obj);
     // Each vertex as it is emitted, with the material state it is lit with.
+    if (obj.texture && obj.texcoords.size() != n)
+        throw std::invalid_argument("object: " + std::to_string(obj.texcoords.size()) + " texture coordinates for " +
+                                    std::to_string(n) + " vertices");
     auto vertex = [&](std::size_t i, const glm::dvec3& normal) {
         if (!materialOf.empty()) batch.materialOf.push_back(materialOf[i]);
-        return Vertex{obj.vertices[i], normal, colorOf(i)};
+        return Vertex{obj.vertices[i], normal, colorOf(i), obj.texture ? obj.texcoords[i] : glm::dvec2(0.0)};
     };
     batch.primitive = obj.primitive;
     switch (obj.normalSource) {
@@ -391,13 +394,23 @@ ExpandedScene expandScene(const SceneDesc& scene) {
                 throw std::invalid_argument("object: per-vertex colours need explicit vertices");
             const Mesh mesh = tessellate(*obj.surface, obj.normalSource);
             batch.primitive = mesh.primitive;
+            if (obj.texture && mesh.texcoords.size() != mesh.positions.size())
+                throw std::invalid_argument("object: a texture on a surface needs its parametrization (u, v), and "
+                                            "metaballs have none");
             const Color c = obj.color.value_or(Color(1.0));
             for (std::size_t i = 0; i < mesh.positions.size(); ++i)
-                batch.vertices.push_back(Vertex{mesh.positions[i], mesh.normals[i], c});
+                batch.vertices.push_back(Vertex{mesh.positions[i], mesh.normals[i], c,
+                                                obj.texture ? mesh.texcoords[i] : glm::dvec2(0.0)});
         } else {
             explicitGeometry(obj, scene.provokingVertex, batch);
         }
         if (batch.draw == DrawMode::points) batch.primitive = Primitive::points;
+        if (obj.texture) {
+            // The reference textures the fragments of smooth and Phong triangles only.
+            if (scene.shadeModel == ShadeModel::flat || batch.primitive == Primitive::points)
+                throw std::invalid_argument("object: a texture on flat-shaded geometry or on points is not implemented");
+            batch.texture = obj.texture;
+        }
         out.batches.push_back(std::move(batch));
     }
     return out;

@@ -3,7 +3,7 @@
 // The stages live in pipeline/ (pipeline/pipeline.h lists them), the threads and tables they run
 // on in runtime/.
 //
-// Not implemented: lines, texturing, fog, blending, alpha/stencil tests, user clip planes,
+// Not implemented: lines, texturing beyond pipeline/texture.h, fog, blending, alpha/stencil tests, user clip planes,
 // glPolygonMode other than FILL, depth functions other than GL_LESS, multisampling.
 #include "glint/reference/render.h"
 

@@ -308,6 +308,41 @@ std::vector<glm::dvec3> vertexNormals(const Formulas& formulas, const Tessellati
         formulas.surface);
 }
 
+// Mesh::texcoords: each triangle's corners, with the seam u = 2π (and the torus's v = 2π) written
+// as 2π where the triangle closes it, and a pole's u the mean of the other two corners'.
+std::vector<glm::dvec2> cornerTexcoords(const Tessellation& t, bool torus) {
+    std::vector<glm::dvec2> out;
+    out.reserve(t.mesh.triangles.size());
+    const auto& tri = t.mesh.triangles;
+    for (std::size_t k = 0; k + 2 < tri.size(); k += 3) {
+        std::array<glm::dvec2, 3> p{};
+        std::array<bool, 3> pole{};
+        for (std::size_t c = 0; c < 3; ++c) {
+            p[c] = t.parameters[tri[k + c]];
+            pole[c] = t.pole[tri[k + c]] != 0;
+        }
+        // A cell's corners lie within one grid step of each other: a spread above π is the seam.
+        for (int axis = 0; axis < (torus ? 2 : 1); ++axis) {
+            double lo = 1e300, hi = -1e300;
+            for (std::size_t c = 0; c < 3; ++c)
+                if (!pole[c]) lo = std::min(lo, p[c][axis]), hi = std::max(hi, p[c][axis]);
+            if (hi - lo > pi)
+                for (std::size_t c = 0; c < 3; ++c)
+                    if (!pole[c] && p[c][axis] < pi) p[c][axis] += 2 * pi;
+        }
+        for (std::size_t c = 0; c < 3; ++c) {
+            if (!pole[c]) continue;
+            double sum = 0;
+            for (std::size_t o = 0; o < 3; ++o)
+                if (o != c) sum += p[o].x;
+            p[c].x = sum / 2;
+        }
+        for (const glm::dvec2& uv : p)
+            out.emplace_back(uv.x / (2 * pi), torus ? uv.y / (2 * pi) : (uv.y + pi / 2) / pi);
+    }
+    return out;
+}
+
 }  // namespace
 
 IndexedMesh tessellateIndexed(const SurfaceDesc& surface) {
@@ -333,6 +368,7 @@ Mesh tessellate(const SurfaceDesc& surface, NormalSource source) {
     mesh.positions.reserve(triangles.size());
     mesh.normals.reserve(triangles.size());
     for (std::uint32_t index : triangles) mesh.positions.push_back(positions[index]);
+    if (!t.parameters.empty()) mesh.texcoords = cornerTexcoords(t, surface.kind == SurfaceKind::torus);
 
     switch (source) {
         case NormalSource::face:

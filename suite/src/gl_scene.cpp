@@ -12,6 +12,11 @@
 //   transforms them (GL 2.1 §2.14.2). The reference transforms the same values in double
 //   (lightsEye), so a driver that skips or botches this transform is seen.
 // - Phong shading runs a GLSL program that reads the same state (phong_program.h).
+// - A textured object's texture is uploaded before its batch (glTexImage2D, GL_RGBA8 from RGBA
+//   unsigned bytes with unpack alignment 1, GL_NEAREST for both filters: the default minification
+//   filter needs mipmaps, without which the texture is incomplete), GL_TEXTURE_2D enabled for that
+//   batch only, and each vertex's coordinate issued on every path (glTexCoord2d, or a
+//   texture-coordinate array).
 #include "gl_common.h"
 #include "phong_program.h"
 
@@ -19,6 +24,7 @@
 
 #include <array>
 #include <map>
+#include <optional>
 #include <vector>
 
 namespace glint::suite {
@@ -102,19 +108,20 @@ std::array<GLfloat, 4> f4(const glm::dvec4& v) {
 // corners; otherwise the vertices in order and no indices. `materialOf`: the material state of
 // each array element (DrawBatch::materialOf), empty without material changes.
 struct VertexArrays {
-    std::vector<GLdouble> positions, normals, colors;
+    std::vector<GLdouble> positions, normals, colors, texcoords;
     std::vector<GLuint> indices;
     std::vector<std::uint32_t> materialOf;
     [[nodiscard]] std::size_t vertexCount() const { return positions.size() / 3; }
 
     VertexArrays(const DrawBatch& batch, bool shared) {
-        std::map<std::array<double, 11>, GLuint> seen;
+        std::map<std::array<double, 13>, GLuint> seen;
         for (std::size_t i = 0; i < batch.vertices.size(); ++i) {
             const Vertex& v = batch.vertices[i];
             const std::uint32_t material = batch.materialOf.empty() ? 0 : batch.materialOf[i];
-            const std::array<double, 11> key{v.position.x, v.position.y, v.position.z, v.normal.x,
+            const std::array<double, 13> key{v.position.x, v.position.y, v.position.z, v.normal.x,
                                              v.normal.y,   v.normal.z,   v.color.r,    v.color.g,
-                                             v.color.b,    v.color.a,    double(material)};
+                                             v.color.b,    v.color.a,    v.texcoord.x, v.texcoord.y,
+                                             double(material)};
             if (shared) {
                 const auto [it, added] = seen.try_emplace(key, GLuint(seen.size()));
                 indices.push_back(it->second);
@@ -123,6 +130,7 @@ struct VertexArrays {
             positions.insert(positions.end(), key.begin(), key.begin() + 3);
             normals.insert(normals.end(), key.begin() + 3, key.begin() + 6);
             colors.insert(colors.end(), key.begin() + 6, key.begin() + 10);
+            texcoords.insert(texcoords.end(), key.begin() + 10, key.begin() + 12);
             if (!batch.materialOf.empty()) materialOf.push_back(material);
         }
     }
@@ -139,6 +147,7 @@ public:
     ~GlSceneBackend() override {
         if (program_) gl_.DeleteProgram(program_);
         if (buffers_[0]) gl_.DeleteBuffers(2, buffers_.data());
+        if (texture_) gl_.DeleteTextures(1, &texture_);
     }
     GlSceneBackend(const GlSceneBackend&) = delete;
     GlSceneBackend& operator=(const GlSceneBackend&) = delete;
@@ -158,7 +167,7 @@ public:
         checkGl(gl_, "state setup (viewport, clear, enables, projection, light model, lights, colour material)");
         for (std::size_t b = 0; b < expanded.batches.size(); ++b) {
             drawBatch(expanded.batches[b], scene.drawPath);
-            checkGl(gl_, fmt::format("batch {} (glMaterial, glLoadMatrixd, {})", b, pathCalls(scene.drawPath)));
+            checkGl(gl_, fmt::format("batch {} (glMaterial, glLoadMatrixd, texture, {})", b, pathCalls(scene.drawPath)));
         }
         gl_.Finish();
         checkGl(gl_, "glFinish");
@@ -180,9 +189,10 @@ private:
         if (program_) gl_.UseProgram(0);
         for (int i = 0; i < kMaxLights; ++i) gl_.Disable(GLenum(GL_LIGHT0 + i));
         for (GLenum cap : {GL_LIGHTING, GL_NORMALIZE, GL_RESCALE_NORMAL, GL_DEPTH_TEST, GL_CULL_FACE,
-                           GL_COLOR_MATERIAL, GL_BLEND, GL_DITHER})
+                           GL_COLOR_MATERIAL, GL_BLEND, GL_DITHER, GL_TEXTURE_2D})
             gl_.Disable(cap);
-        for (GLenum array : {GL_VERTEX_ARRAY, GL_NORMAL_ARRAY, GL_COLOR_ARRAY}) gl_.DisableClientState(array);
+        for (GLenum array : {GL_VERTEX_ARRAY, GL_NORMAL_ARRAY, GL_COLOR_ARRAY, GL_TEXTURE_COORD_ARRAY})
+            gl_.DisableClientState(array);
         gl_.BindBuffer(GL_ARRAY_BUFFER, 0);
         gl_.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, 0);
     }
@@ -258,7 +268,35 @@ private:
         if (scene.shadeModel == ShadeModel::phong && scene.lighting) {
             if (!program_) program_ = buildPhongProgram(gl_, name());
             usePhongProgram(gl_, program_, scene, int(expanded.lightsEye.size()));
+            phong_ = true;
+        } else {
+            phong_ = false;
         }
+    }
+
+    // The batch's texture bound and GL_TEXTURE_2D enabled, or GL_TEXTURE_2D disabled (and, under
+    // the Phong program, its uniform saying so).
+    void setTexture(const DrawBatch& batch) {
+        const std::optional<TextureDesc>& t = batch.texture;
+        if (phong_) setPhongTexture(gl_, program_, t ? &*t : nullptr);
+        if (!t) {
+            gl_.Disable(GL_TEXTURE_2D);
+            return;
+        }
+        if (t->texels.size() != std::size_t(t->width) * std::size_t(t->height))
+            throw std::invalid_argument("batch: a texture whose texels do not fill its size");
+        if (!texture_) gl_.GenTextures(1, &texture_);
+        gl_.BindTexture(GL_TEXTURE_2D, texture_);
+        gl_.PixelStorei(GL_UNPACK_ALIGNMENT, 1);
+        gl_.TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, t->width, t->height, 0, GL_RGBA, GL_UNSIGNED_BYTE,
+                       t->texels.data());
+        gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+        gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+        const auto wrap = [](TextureWrap w) { return GLint(w == TextureWrap::repeat ? GL_REPEAT : GL_CLAMP_TO_EDGE); };
+        gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, wrap(t->wrapS));
+        gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, wrap(t->wrapT));
+        gl_.TexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, t->env == TextureEnv::replace ? GL_REPLACE : GL_MODULATE);
+        gl_.Enable(GL_TEXTURE_2D);
     }
 
     void setMaterial(GLenum face, const Material& m) const {
@@ -294,6 +332,7 @@ private:
         setMaterial(GL_BACK, batch.back);
         gl_.MatrixMode(GL_MODELVIEW);
         gl_.LoadMatrixd(glm::value_ptr(batch.modelview));
+        setTexture(batch);
         const bool points = batch.draw == DrawMode::points || batch.primitive == Primitive::points;
         const GLenum mode = points ? GL_POINTS : glPrimitive(batch.primitive);
         // One colour for the batch: the current colour, which every path reads when no colour
@@ -306,19 +345,21 @@ private:
         if (path == DrawPath::immediate) return drawImmediate(batch, mode);
         const bool shared = path != DrawPath::arrays;
         const VertexArrays arrays(batch, shared);
-        std::array<GLsizeiptr, 3> offsets{};
+        std::array<GLsizeiptr, 4> offsets{};
         if (path == DrawPath::vbo) {
             if (!buffers_[0]) gl_.GenBuffers(2, buffers_.data());
-            // One array buffer holding positions, then normals, then colours.
-            const GLsizeiptr p = bytes(arrays.positions), n = bytes(arrays.normals), c = bytes(arrays.colors);
+            // One array buffer holding positions, then normals, then colours, then texcoords.
+            const GLsizeiptr p = bytes(arrays.positions), n = bytes(arrays.normals), c = bytes(arrays.colors),
+                             t = bytes(arrays.texcoords);
             gl_.BindBuffer(GL_ARRAY_BUFFER, buffers_[0]);
-            gl_.BufferData(GL_ARRAY_BUFFER, p + n + c, nullptr, GL_STREAM_DRAW);
+            gl_.BufferData(GL_ARRAY_BUFFER, p + n + c + t, nullptr, GL_STREAM_DRAW);
             gl_.BufferSubData(GL_ARRAY_BUFFER, 0, p, arrays.positions.data());
             gl_.BufferSubData(GL_ARRAY_BUFFER, p, n, arrays.normals.data());
             gl_.BufferSubData(GL_ARRAY_BUFFER, p + n, c, arrays.colors.data());
-            offsets = {0, p, p + n};
+            gl_.BufferSubData(GL_ARRAY_BUFFER, p + n + c, t, arrays.texcoords.data());
+            offsets = {0, p, p + n, p + n + c};
         }
-        enableArrays(arrays, batch.perVertexColor, path == DrawPath::vbo ? &offsets : nullptr);
+        enableArrays(arrays, batch.perVertexColor, batch.texture.has_value(), path == DrawPath::vbo ? &offsets : nullptr);
         if (!batch.materialOf.empty()) {
             // glMaterial between vertices cannot be part of one glDraw* call: the elements are
             // sourced one by one with glArrayElement inside glBegin … glEnd, as display lists and
@@ -361,15 +402,17 @@ private:
             const Vertex& v = batch.vertices[k];
             if (!batch.materialOf.empty()) changeMaterial(batch, batch.materialOf[k], current);
             if (batch.perVertexColor) gl_.Color4d(v.color.r, v.color.g, v.color.b, v.color.a);
+            if (batch.texture) gl_.TexCoord2d(v.texcoord.x, v.texcoord.y);
             gl_.Normal3d(v.normal.x, v.normal.y, v.normal.z);
             gl_.Vertex3d(v.position.x, v.position.y, v.position.z);
         }
         gl_.End();
     }
 
-    // Points the vertex, normal and (per-vertex colours only) colour arrays at `arrays`, or, with
-    // `offsets`, at those offsets into the bound array buffer.
-    void enableArrays(const VertexArrays& arrays, bool colors, const std::array<GLsizeiptr, 3>* offsets) const {
+    // Points the vertex, normal, (per-vertex colours only) colour and (textured only) texture
+    // coordinate arrays at `arrays`, or, with `offsets`, at those offsets into the bound array buffer.
+    void enableArrays(const VertexArrays& arrays, bool colors, bool texcoords,
+                      const std::array<GLsizeiptr, 4>* offsets) const {
         const auto at = [&](const std::vector<GLdouble>& v, std::size_t k) -> const void* {
             return offsets ? reinterpret_cast<const void*>((*offsets)[k]) : v.data();
         };
@@ -381,16 +424,23 @@ private:
             gl_.EnableClientState(GL_COLOR_ARRAY);
             gl_.ColorPointer(4, GL_DOUBLE, 0, at(arrays.colors, 2));
         }
+        if (texcoords) {
+            gl_.EnableClientState(GL_TEXTURE_COORD_ARRAY);
+            gl_.TexCoordPointer(2, GL_DOUBLE, 0, at(arrays.texcoords, 3));
+        }
     }
 
     void disableArrays() const {
-        for (GLenum array : {GL_VERTEX_ARRAY, GL_NORMAL_ARRAY, GL_COLOR_ARRAY}) gl_.DisableClientState(array);
+        for (GLenum array : {GL_VERTEX_ARRAY, GL_NORMAL_ARRAY, GL_COLOR_ARRAY, GL_TEXTURE_COORD_ARRAY})
+            gl_.DisableClientState(array);
     }
 
     std::unique_ptr<GlContext> context_;
     const GlApi& gl_;
     GLint subpixelBits_ = 0;
     GLuint program_ = 0;
+    bool phong_ = false;    // the scene runs the Phong program
+    GLuint texture_ = 0;    // the one texture object, re-specified for each textured batch
     std::array<GLuint, 2> buffers_{};  // the vbo path's array and element buffers
 };
 

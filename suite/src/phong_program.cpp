@@ -5,7 +5,10 @@
 // uniforms hold one value per draw and cannot follow a per-vertex glColor. GL_NORMALIZE (and
 // RESCALE_NORMAL) act on the per-vertex normal as in fixed function; the interpolated normal is
 // always renormalized per fragment, which is what Phong shading is (an interpolated normal is
-// shorter than 1 between vertices, and (n·ĥ)^s would punish that shortening s-fold).
+// shorter than 1 between vertices, and (n·ĥ)^s would punish that shortening s-fold). A textured
+// batch applies its texture as fixed function does (GL 2.1 §3.8.13, §3.9): texture2D at the
+// interpolated coordinate, GL_MODULATE or GL_REPLACE on the primary colour (which holds the
+// specular term too under GL_SINGLE_COLOR), then the separate specular colour added.
 #include "phong_program.h"
 
 #include "gl_common.h"
@@ -21,7 +24,9 @@ uniform bool uNormalize;
 varying vec3 vEye;
 varying vec3 vNormal;
 varying vec4 vColor;
+varying vec2 vTexCoord;
 void main() {
+    vTexCoord = gl_MultiTexCoord0.xy;  // the texture matrix is the identity
     vec4 eye = gl_ModelViewMatrix * gl_Vertex;
     vEye = eye.xyz / eye.w;
     vec3 n = gl_NormalMatrix * gl_Normal;
@@ -42,9 +47,13 @@ uniform bool uSeparateSpecular;
 uniform bool uColorMaterialFront;
 uniform bool uColorMaterialBack;
 uniform int uColorMaterialMode;  // 0 emission, 1 ambient, 2 diffuse, 3 specular, 4 ambient+diffuse
+uniform bool uTexture;
+uniform bool uTextureReplace;    // GL_REPLACE; else GL_MODULATE
+uniform sampler2D uSampler;      // texture unit 0
 varying vec3 vEye;
 varying vec3 vNormal;
 varying vec4 vColor;
+varying vec2 vTexCoord;
 
 vec3 safeNormalize(vec3 v) {
     float len = length(v);
@@ -105,11 +114,13 @@ void main() {
             specularSum += scale * lightingPow(nDotH, shininess) * s.rgb * gl_LightSource[i].specular.rgb;
         }
     }
-    vec4 color;
-    if (uSeparateSpecular)
-        color = clamp(vec4(sum, d.a), 0.0, 1.0) + clamp(vec4(specularSum, 0.0), 0.0, 1.0);
-    else
-        color = clamp(vec4(sum + specularSum, d.a), 0.0, 1.0);
+    vec4 primary = clamp(vec4(uSeparateSpecular ? sum : sum + specularSum, d.a), 0.0, 1.0);
+    vec4 secondary = uSeparateSpecular ? clamp(vec4(specularSum, 0.0), 0.0, 1.0) : vec4(0.0);
+    if (uTexture) {
+        vec4 texel = texture2D(uSampler, vTexCoord);
+        primary = uTextureReplace ? texel : primary * texel;
+    }
+    vec4 color = primary + secondary;
     // Each colour clamped where fixed function clamps it per vertex; the sum left to GL, which
     // clamps it for a fixed-point framebuffer only, as for fixed function.
     gl_FragColor = color;
@@ -171,7 +182,18 @@ void usePhongProgram(const GlApi& gl, GLuint program, const SceneDesc& scene, in
     set("uColorMaterialFront", cm.enabled && cm.face != Face::back ? 1 : 0);
     set("uColorMaterialBack", cm.enabled && cm.face != Face::front ? 1 : 0);
     set("uColorMaterialMode", int(cm.mode));
+    set("uSampler", 0);
+    set("uTexture", 0);
     checkGl(gl, "Phong program uniforms");
+}
+
+void setPhongTexture(const GlApi& gl, GLuint program, const TextureDesc* texture) {
+    const auto set = [&](const char* uniform, int value) {
+        const GLint loc = gl.GetUniformLocation(program, uniform);
+        if (loc >= 0) gl.Uniform1i(loc, value);
+    };
+    set("uTexture", texture ? 1 : 0);
+    set("uTextureReplace", texture && texture->env == TextureEnv::replace ? 1 : 0);
 }
 
 }  // namespace glint::suite

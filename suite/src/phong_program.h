@@ -19,4 +19,8 @@ namespace glint::suite {
 // (enables, light-model flags, colour material): `lights` lights are on, GL_LIGHT0 upwards.
 void usePhongProgram(const GlApi& gl, GLuint program, const SceneDesc& scene, int lights);
 
+// The current program's texture uniforms for the next batch: its texture's environment, or
+// texturing off (null).
+void setPhongTexture(const GlApi& gl, GLuint program, const TextureDesc* texture);
+
 }  // namespace glint::suite

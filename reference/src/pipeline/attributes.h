@@ -1,8 +1,9 @@
 // The attributes a vertex carries to the fragments of its primitives, interpolated by the
 // clipper (GL 2.1 §2.14.8) and across the primitive (§3.5.1, eq. 3.6), in one fixed layout of
-// 16 floats.
+// 18 floats: 16 of colours (Gouraud) or lighting inputs (Phong), then the texture coordinate.
 //
-// Not carried: texture coordinates, fog coordinates, point sizes; colour index mode.
+// Not carried: r and q of the texture coordinate (always 0 and 1), fog coordinates, point sizes;
+// colour index mode.
 #pragma once
 
 #include "glint/reference/lighting.h"
@@ -14,7 +15,7 @@
 
 namespace glint::pipeline {
 
-constexpr std::size_t kAttrs = 16;
+constexpr std::size_t kAttrs = 18;
 using Attrs = std::array<float, kAttrs>;
 
 // Gouraud shading: the front and back primary and secondary colours (§2.14.1), so that the face
@@ -25,6 +26,11 @@ constexpr std::size_t frontPrimary = 0, frontSecondary = 4, backPrimary = 8, bac
 // Phong shading: eye position, eye normal and the current colour (for colour material, §2.14.3).
 namespace phong {
 constexpr std::size_t position = 0, normal = 3, color = 6;
+}
+
+// Texture unit 0's (s, t), for both shadings (texture.h). Always interpolated perspective-correctly.
+namespace texcoord {
+constexpr std::size_t s = 16, t = 17;
 }
 
 inline glm::vec4 toVec4(const Vec4<float>& v) { return glm::vec4(v.x, v.y, v.z, v.w); }

@@ -1,11 +1,12 @@
 // Fragments: GL 2.1 §3.5.1 (interpolation: perspective-correct, eq. 3.6, or screen-linear as
 // Policy::colorInterpolation says; the scanline-trapezoid method for polygons of n > 3 vertices),
 // §2.14.7 (flat shading: the provoking vertex's colour, chosen in assembly.cpp), Phong shading (the
-// §2.14.1 equation per fragment), §3.9 (the colour sum) and §4.1.6 (the depth test under GL_LESS)
-// with the set of values GL may leave at each pixel.
+// §2.14.1 equation per fragment), texturing (texture.h, before the colour sum), §3.9 (the colour
+// sum) and §4.1.6 (the depth test under GL_LESS) with the set of values GL may leave at each pixel.
 //
 // Not implemented: see fragment.h.
 #include "pipeline/fragment.h"
+#include "pipeline/texture.h"
 
 #include "glint/reference/effects.h"
 #include "glint/reference/lighting.h"
@@ -64,7 +65,7 @@ Attrs scanlineAttrs(const ScanlinePolygon& polygon, double cx, double cy) {
 
 // Phong: the equation per fragment at the interpolated position with the renormalized normal.
 // Kept out of line, so that the flat and Gouraud paths of shadeFragment stay small enough to inline.
-[[gnu::noinline]] glm::vec4 phongFragment(const Pipeline& pipeline, const RasterPrimitive& prim, const Attrs& a) {
+[[gnu::noinline]] LitColor<float> phongFragment(const Pipeline& pipeline, const RasterPrimitive& prim, const Attrs& a) {
     const SceneDesc& s = pipeline.scene;
     const Vec3<float> pos = load3(a, phong::position);
     Vec3<float> n = safeNormalize(load3(a, phong::normal));
@@ -75,26 +76,24 @@ Attrs scanlineAttrs(const ScanlinePolygon& polygon, double cx, double cy) {
     // neither interpolates the current colour nor copies the material per fragment.
     if (materials.prepared) {
         const PreparedMaterial<float>& pm = prim.back ? materials.preparedBack : materials.preparedFront;
-        return toVec4(colorSum(pipeline.light(pos, n, material, &pm), pipeline.fixedPointFramebuffer()));
+        return pipeline.light(pos, n, material, &pm);
     }
     const Vec4<float> color = load4(a, phong::color);
     const Color current(color.x, color.y, color.z, color.w);
     const Material m = applyColorMaterial(material, s.colorMaterial, prim.back ? Face::back : Face::front, current);
-    const LitColor<float> c = pipeline.light(pos, n, m);
-    return toVec4(colorSum(c, pipeline.fixedPointFramebuffer()));
+    return pipeline.light(pos, n, m);
 }
 
 // The specialized pipeline's Phong fragment without colour material: the kernel for Mask inlined
 // into it, one instantiation per mask, chosen once per scene (Pipeline::phongFn).
 template <unsigned Mask>
-glm::vec4 phongFragmentSpecialized(const Pipeline& pipeline, const RasterPrimitive& prim, const Attrs& a) {
+LitColor<float> phongFragmentSpecialized(const Pipeline& pipeline, const RasterPrimitive& prim, const Attrs& a) {
     const Vec3<float> pos = load3(a, phong::position);
     Vec3<float> n = safeNormalize(load3(a, phong::normal));
     const BatchMaterials& materials = pipeline.batches[std::size_t(prim.batch)];
     if (prim.back) n = -n;
     const PreparedMaterial<float>& pm = prim.back ? materials.preparedBack : materials.preparedFront;
-    return toVec4(colorSum(lightVertexSpecialized<float, Mask>(pipeline.prepared, pos, n, pm),
-                           pipeline.fixedPointFramebuffer()));
+    return lightVertexSpecialized<float, Mask>(pipeline.prepared, pos, n, pm);
 }
 
 template <unsigned... M>
@@ -122,23 +121,49 @@ constexpr std::array<PhongFragmentFn, sizeof...(M)> phongFragmentTable(std::inte
     return a;
 }
 
+// Smooth and Phong shading: the fragment's primary and secondary colours before texturing and the
+// colour sum. No clamp here: the vertex colours were clamped (CLAMP_VERTEX_COLOR), and a float
+// framebuffer keeps what the plane equations give, even a value extrapolated past 1 at a pixel
+// just outside the triangle (an ambiguous pixel's other candidate); colorSum clamps for a
+// fixed-point framebuffer.
+[[gnu::always_inline]] inline LitColor<float> litFragment(const Pipeline& pipeline, const RasterPrimitive& prim,
+                                                          const Attrs& a) {
+    if (pipeline.shading != Shading::phong) {
+        LitColor<float> c;
+        c.primary = load4(a, prim.back ? gouraud::backPrimary : gouraud::frontPrimary);
+        c.secondary = load4(a, prim.back ? gouraud::backSecondary : gouraud::frontSecondary);
+        return c;
+    }
+    return pipeline.phongFn ? pipeline.phongFn(pipeline, prim, a) : phongFragment(pipeline, prim, a);
+}
+
 [[gnu::always_inline]] inline glm::vec4 shadeFragment(const Pipeline& pipeline, const RasterPrimitive& prim,
                                                       const raster::Fragment& f) {
     if (pipeline.shading == Shading::flat || prim.point) {
         if (!(prim.point && pipeline.shading == Shading::phong)) return prim.flatColor;
     }
     const Attrs a = interpolateAttrs(pipeline, prim, f);
-    if (pipeline.shading != Shading::phong) {
-        LitColor<float> c;
-        // No clamp here: the vertex colours were clamped (CLAMP_VERTEX_COLOR), and a float
-        // framebuffer keeps what the plane equations give, even a value extrapolated past 1 at a
-        // pixel just outside the triangle (an ambiguous pixel's other candidate); colorSum clamps
-        // for a fixed-point framebuffer.
-        c.primary = load4(a, prim.back ? gouraud::backPrimary : gouraud::frontPrimary);
-        c.secondary = load4(a, prim.back ? gouraud::backSecondary : gouraud::frontSecondary);
-        return toVec4(colorSum(c, pipeline.fixedPointFramebuffer()));
-    }
-    return pipeline.phongFn ? pipeline.phongFn(pipeline, prim, a) : phongFragment(pipeline, prim, a);
+    return toVec4(colorSum(litFragment(pipeline, prim, a), pipeline.fixedPointFramebuffer()));
+}
+
+// A fragment of a textured batch (texture.h): the texture environment on its primary colour, then
+// the colour sum, for the reference's own texel; `texels.others` is left holding the colour of
+// each other texel GL may select there.
+[[gnu::noinline]] glm::vec4 texturedFragment(const Pipeline& pipeline, const RasterPrimitive& prim,
+                                             const raster::Fragment& f, const TextureDesc& texture,
+                                             TexelChoice& texels) {
+    const Attrs a = interpolateAttrs(pipeline, prim, f);
+    const LitColor<float> c = litFragment(pipeline, prim, a);
+    const TexcoordBound tc = texcoordAt(pipeline, prim, f, a);
+    texels = selectTexels(texture, tc.s, tc.t, tc.errS, tc.errT);
+    const bool clampSum = pipeline.fixedPointFramebuffer();
+    const auto finish = [&](const glm::vec4& texel) {
+        LitColor<float> t = c;
+        t.primary = textureEnvironment(texture.env, c.primary, texel);
+        return toVec4(colorSum(t, clampSum));  // §3.9: the secondary colour after texturing
+    };
+    for (glm::vec4& v : texels.others) v = finish(v);
+    return finish(texels.own);
 }
 
 // --- Sensitivity of a fragment's colour (render.h: PixelSensitivity) -----------------------------
@@ -191,7 +216,7 @@ PlaneMagnitudes planeMagnitudes(const Pipeline& pipeline, const RasterPrimitive&
     PlaneMagnitudes m;
     if (prim.point || pipeline.shading == Shading::flat) return m;  // nothing is interpolated
     if (pipeline.shading == Shading::smooth) {
-        m.color = attributeMagnitude(pipeline, prim, 0, kAttrs);
+        m.color = attributeMagnitude(pipeline, prim, 0, texcoord::s);
         return m;
     }
     m.position = attributeMagnitude(pipeline, prim, phong::position, phong::position + 3);
@@ -278,6 +303,8 @@ void processFragment(const Pipeline& pipeline, const RasterPrimitive& prim, cons
     // Relative to z_0, so that a constant depth interpolates exactly (coplanar ties stay ties).
     const double z = prim.z[0] + f.lambda[1] * (prim.z[1] - prim.z[0]) + f.lambda[2] * (prim.z[2] - prim.z[0]);
     const double e = prim.zErr;
+    const std::optional<TextureDesc>& batchTexture = pipeline.expanded.batches[std::size_t(prim.batch)].texture;
+    const TextureDesc* texture = batchTexture ? &*batchTexture : nullptr;
     if (pipeline.scene.depthTest) {
         const bool refPasses = f.covered && z < px.refDepth;
         const bool candidate = z - e < px.certainMin && z - e < 1.0;
@@ -304,7 +331,9 @@ void processFragment(const Pipeline& pipeline, const RasterPrimitive& prim, cons
             px.certainMin = pairBound;
         }
         if (!refPasses && !candidate) return;
-        const glm::vec4 color = shadeFragment(pipeline, prim, f);
+        TexelChoice texels;
+        const glm::vec4 color = texture ? texturedFragment(pipeline, prim, f, *texture, texels)
+                                        : shadeFragment(pipeline, prim, f);
         if (refPasses) {
             px.refDepth = z;
             px.refColor = color;
@@ -317,13 +346,16 @@ void processFragment(const Pipeline& pipeline, const RasterPrimitive& prim, cons
             if (z + e < 1.0) px.backgroundPossible = false;
         }
         band.push(px, {color, z - double(float(e))});
+        for (const glm::vec4& other : texels.others) band.push(px, {other, z - double(float(e))});
         return;
     }
     if (!f.certain) {
         if (f.watertight) px.watertightHit = true;
         else px.nearOpenEdge = true;
     }
-    const glm::vec4 color = shadeFragment(pipeline, prim, f);
+    TexelChoice texels;
+    const glm::vec4 color =
+        texture ? texturedFragment(pipeline, prim, f, *texture, texels) : shadeFragment(pipeline, prim, f);
     if (f.covered) {
         px.refColor = color;
         px.refSet = true;
@@ -333,6 +365,7 @@ void processFragment(const Pipeline& pipeline, const RasterPrimitive& prim, cons
         px.backgroundPossible = false;
     }
     band.push(px, {color, z - double(float(e))});
+    for (const glm::vec4& other : texels.others) band.push(px, {other, z - double(float(e))});
 }
 
 }  // namespace

@@ -1,11 +1,11 @@
 // Rasterization of one band of rows and what happens at each fragment: GL 2.1 §3.3 (points of
 // size 1) and §3.5 (polygons: raster.h decides coverage), §3.5.1 (attribute interpolation,
 // eq. 3.6; the scanline-trapezoid method for n > 3), §2.14.7 (flat shading), Phong shading per
-// fragment, §3.9 (the colour sum), §4.1.6 (the depth test, GL_LESS only) and §2.1.5 (the
+// fragment, texturing (texture.h), §3.9 (the colour sum), §4.1.6 (the depth test, GL_LESS only) and §2.1.5 (the
 // conversion to a fixed-point framebuffer). Beside the reference's own result each pixel keeps
 // every value GL may leave there (the candidate sets, RefImage).
 //
-// Not implemented: lines, wide and antialiased points, texturing, fog, the alpha, stencil and
+// Not implemented: lines, wide and antialiased points, texturing beyond texture.h's, fog, the alpha, stencil and
 // scissor tests, blending, dithering, logic ops, depth functions other than GL_LESS, masks,
 // multisampling, polygon stipple and offset.
 #pragma once

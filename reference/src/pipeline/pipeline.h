@@ -92,8 +92,9 @@ struct RasterPrimitive {
 };
 
 struct Pipeline;
-// The colour of a Phong fragment from its interpolated attributes.
-using PhongFragmentFn = glm::vec4 (*)(const Pipeline&, const RasterPrimitive&, const Attrs&);
+// The lit colours of a Phong fragment from its interpolated attributes (before texturing and the
+// colour sum).
+using PhongFragmentFn = LitColor<float> (*)(const Pipeline&, const RasterPrimitive&, const Attrs&);
 
 // The state of one frame, read by every stage.
 struct Pipeline {

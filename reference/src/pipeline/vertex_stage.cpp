@@ -106,6 +106,9 @@ ShadedVertex shadeVertex(const Pipeline& pipeline, const DrawBatch& batch, const
     const Vec3<float> n = normalEye<float>(setup.normalMatrix, setup.rescale, vec3Of<float>(input.normal), setup.normals);
     const Vec4<float> color = vec4Of<float>(input.color);
     Attrs& a = out.vertex.a;
+    // The texture coordinate as GL stores it (float); zero for an untextured batch.
+    a[texcoord::s] = float(input.texcoord.x);
+    a[texcoord::t] = float(input.texcoord.y);
     if (pipeline.shading == Shading::phong) {
         for (int i = 0; i < 3; ++i) {
             a[phong::position + std::size_t(i)] = vEye[i];
@@ -141,14 +144,14 @@ ShadedVertex shadeVertex(const Pipeline& pipeline, const DrawBatch& batch, const
 // different materials are distinct even where their attributes agree.
 void findDistinctVertices(const std::vector<Vertex>& vertices, const std::vector<std::uint32_t>& materialOf,
                           runtime::Team& team, DistinctVertices& found) {
-    static_assert(sizeof(Vertex) == 10 * sizeof(double), "Vertex is ten doubles, no padding");
+    static_assert(sizeof(Vertex) == 12 * sizeof(double), "Vertex is twelve doubles, no padding");
     const std::size_t n = vertices.size();
     const auto material = [&](std::size_t i) { return materialOf.empty() ? std::uint32_t(0) : materialOf[i]; };
     found.hashes.resize(n);
     // The hashes on all threads; the grouping, which depends on order, on this one.
     team.run(n, team.size(), 4096, [&](std::size_t, std::size_t begin, std::size_t end) {
         for (std::size_t i = begin; i < end; ++i) {
-            std::array<std::uint64_t, 10> bits{};
+            std::array<std::uint64_t, 12> bits{};
             std::memcpy(bits.data(), &vertices[i], sizeof(Vertex));
             bits[0] ^= std::uint64_t(material(i)) << 52;  // 0 (no change) leaves the hash as it was
             found.hashes[i] = runtime::hashWords(bits);

@@ -50,7 +50,7 @@ ObjectDesc Parser::object(const Table& t, const SceneDesc& scene) const {
     checkKeys(t,
               {"primitive", "vertices", "normals", "colors", "color", "transform", "surface", "radius", "radii",
                "major_radius", "minor_radius", "exponents", "balls", "threshold", "grid", "segments", "normal", "draw",
-               "material", "material_changes"},
+               "material", "material_changes", "texture", "texcoords"},
               "[[object]]");
     ObjectDesc obj;
     const toml::node* vertices = t["vertices"];
@@ -87,6 +87,7 @@ ObjectDesc Parser::object(const Table& t, const SceneDesc& scene) const {
             fail(*n, key, "expected `material_changes` only with shade_model \"flat\" or \"smooth\", got \"phong\"");
         obj.materialChanges = materialChanges(*n, key, obj.vertices.size());
     }
+    objectTexture(t, obj, scene);
     return obj;
 }
 

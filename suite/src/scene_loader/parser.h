@@ -1,7 +1,7 @@
 // The scene loader's parser, shared by the files that read each section of the format
 // (scenes/README.md): scene.cpp the top level and [tolerance], camera.cpp [camera], lights.cpp
 // [light_model] and [[light]], materials.cpp [material] and [color_material], objects.cpp
-// [[object]] with its transforms and explicit geometry, surfaces.cpp an object's `surface`.
+// [[object]] with its transforms and explicit geometry, surfaces.cpp an object's `surface`, textures.cpp its `texture`.
 //
 // One Parser walks the document table by table. Each table first has its keys checked against the
 // list it admits (unknown keys fail with a "did you mean" for near misses), then each key is
@@ -22,6 +22,7 @@
 #include <toml++/toml.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <initializer_list>
@@ -251,6 +252,9 @@ private:
     void explicitGeometry(const Table& t, ObjectDesc& obj, bool lighting) const;
     SurfaceDesc surface(const Table& t, ObjectDesc& obj) const;
     std::vector<TransformOp> transform(const toml::node& n, const std::string& key) const;
+    // textures.cpp: [[object]]'s `texture` and `texcoords`, after its geometry has been read.
+    void objectTexture(const Table& t, ObjectDesc& obj, const SceneDesc& scene) const;
+    std::array<std::uint8_t, 4> texel(const toml::node& n, const std::string& key) const;
     Tolerance tolerance(const Table& t) const;
 
     std::string file_;

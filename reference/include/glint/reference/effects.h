@@ -56,8 +56,9 @@ enum class Effect : unsigned {
     colorMaterial,      // GL_COLOR_MATERIAL with lighting on
     normalize,          // GL_NORMALIZE with lighting on
     rescaleNormal,      // GL_RESCALE_NORMAL with lighting on
+    texture,            // some object has a 2-D texture (GL_TEXTURE_2D on for it), lit or not
 };
-inline constexpr std::size_t kEffectCount = 18;
+inline constexpr std::size_t kEffectCount = 19;
 
 [[nodiscard]] std::string_view effectName(Effect e);
 [[nodiscard]] std::optional<Effect> effectFromName(std::string_view name);

@@ -20,6 +20,7 @@ struct Vertex {
     glm::dvec3 position{0.0};  // object space
     glm::dvec3 normal{0.0, 0.0, 1.0};
     Color color{1.0, 1.0, 1.0, 1.0};
+    glm::dvec2 texcoord{0.0};  // (s, t); GL's current texture coordinate starts at (0, 0, 0, 1)
 };
 
 // The materials an object's faces are lit with, before colour material: an object's [material]
@@ -47,6 +48,9 @@ struct DrawBatch {
     std::vector<std::uint32_t> materialOf;
     bool perVertexColor = false;  // issue glColor before each vertex (else `vertices[0].color` once)
     DrawMode draw = DrawMode::triangles;
+    // The object's texture: bound and GL_TEXTURE_2D enabled for this batch only, with each
+    // vertex's texcoord issued (glTexCoord2d or a texture-coordinate array). None: disabled.
+    std::optional<TextureDesc> texture;
 };
 
 struct ExpandedScene {

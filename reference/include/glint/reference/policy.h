@@ -75,6 +75,10 @@ struct Policy {
     QuadSplit quadSplitWhenClipping = QuadSplit::mesa;
     PolygonMode polygonMode = PolygonMode::fanFromV0;
     Interpolation colorInterpolation = Interpolation::perspective;
+    // Texture coordinates: perspective-correct in every implementation measured (llvmpipe and
+    // softpipe alike; softpipe interpolates only colours linearly); `linear` exists for the
+    // negative control that shows a screen-linear coordinate fails the perspective scenes.
+    Interpolation texcoordInterpolation = Interpolation::perspective;
     FillConvention fillConvention = FillConvention::topLeft;
     int subpixelBits = 8;
     // How much more attribute-interpolation rounding the implementation shows than llvmpipe's

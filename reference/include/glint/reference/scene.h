@@ -14,6 +14,7 @@
 
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -106,6 +107,19 @@ struct MaterialChange {
     std::optional<Exponent> shininess;
 };
 
+// One 2-D texture (GL 2.1 §3.8): an RGBA8 image, sampled GL_NEAREST, with its wrap modes and
+// texture environment. Texel (i, j) is texels[j·width + i], row j = 0 at t = 0, the order
+// glTexImage2D reads them in; its value in GL is each component k/255.
+enum class TextureWrap { repeat, clampToEdge };
+enum class TextureEnv { modulate, replace };  // GL_MODULATE, GL_REPLACE (§3.8.13, table 3.22)
+
+struct TextureDesc {
+    int width = 0, height = 0;
+    std::vector<std::array<std::uint8_t, 4>> texels;
+    TextureWrap wrapS = TextureWrap::repeat, wrapT = TextureWrap::repeat;
+    TextureEnv env = TextureEnv::modulate;
+};
+
 struct ObjectDesc {
     Primitive primitive = Primitive::triangles;
     std::optional<SurfaceDesc> surface;  // present: a built-in surface, tessellated
@@ -119,6 +133,11 @@ struct ObjectDesc {
     std::optional<Material> backMaterial;
     std::vector<MaterialChange> materialChanges;  // explicit geometry only, sorted by vertex
     DrawMode draw = DrawMode::triangles;
+    // A texture, bound and enabled (GL_TEXTURE_2D) for this object only. Its coordinates: explicit
+    // geometry gives one (s, t) per vertex in `texcoords` (glTexCoord2d); a parametric surface
+    // takes its own (u, v), scaled to [0, 1] (surfaces.h).
+    std::optional<TextureDesc> texture;
+    std::vector<glm::dvec2> texcoords;
 };
 
 struct Tolerance {

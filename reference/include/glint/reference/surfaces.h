@@ -36,6 +36,9 @@
 // centroid-shifted sum (equal for triangles up to rounding), the same normal at its three
 // corners; smooth and smoothAngle = smoothNormals() over the indexed mesh, welded by index.
 //
+// Texture coordinates (Mesh::texcoords) are the parameters (u, v) of each corner, scaled to
+// [0, 1]; see Mesh for the seam and the poles.
+//
 // Not implemented: adaptive tessellation; marching cubes; the given normal source (a surface has
 // no normals array); self-intersecting (horn, spindle) tori, R ≤ r; superquadric exponents
 // outside (0, 2).
@@ -56,6 +59,12 @@ struct Mesh {
     Primitive primitive = Primitive::triangles;
     std::vector<glm::dvec3> positions;
     std::vector<glm::dvec3> normals;
+    // Parametric surfaces: each corner's texture coordinate (s, t) = (u / 2π, (v + π/2) / π) for
+    // the sphere-like surfaces, (u / 2π, v / 2π) for the torus. The seam's shared vertices take
+    // s = 1 (t = 1 round the tube) in the cells that close it, and a pole corner takes the mean s of
+    // its triangle's other two corners (the middle of its cell), so that no triangle interpolates
+    // across the whole texture. Empty for metaballs, which have no parametrization.
+    std::vector<glm::dvec2> texcoords;
 };
 
 // Throws std::invalid_argument when the method does not exist for the surface (parametric

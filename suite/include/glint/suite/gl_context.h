@@ -25,7 +25,7 @@ namespace glint::suite {
 class Backend;
 
 // The GL 1.1 functions a scene needs, vertex arrays included (their pointer types spelled by
-// decltype: glext.h names only the later ones), then the GL 2.0 program API (the Phong program),
+// decltype: glext.h names only the later ones) and the texture calls (one 2-D texture), then the GL 2.0 program API (the Phong program),
 // the framebuffer-object API (the EGL context's colour and depth buffers) and glDrawRangeElements
 // and buffer objects (the elements and vbo draw paths). glProvokingVertex may be missing (GL 3.2 /
 // ARB_provoking_vertex): then it stays null.
@@ -35,7 +35,8 @@ class Backend;
     X(LightModelfv) X(LightModeli) X(Lightfv) X(Lightf) X(ColorMaterial) X(PointSize) X(Materialfv)          \
     X(Materialf) X(Color4d) X(Normal3d) X(Vertex3d) X(Begin) X(End) X(Finish) X(ReadPixels) X(PixelStorei)   \
     X(EnableClientState) X(DisableClientState) X(VertexPointer) X(NormalPointer) X(ColorPointer) X(DrawArrays)     \
-    X(DrawElements) X(ArrayElement)
+    X(DrawElements) X(ArrayElement) X(GenTextures) X(DeleteTextures) X(BindTexture) X(TexImage2D)                  \
+    X(TexParameteri) X(TexEnvi) X(TexCoord2d) X(TexCoordPointer)
 #define GLINT_GL_LATER_FUNCTIONS(X)                                                                             \
     X(CreateShader, PFNGLCREATESHADERPROC) X(ShaderSource, PFNGLSHADERSOURCEPROC)                             \
     X(CompileShader, PFNGLCOMPILESHADERPROC) X(GetShaderiv, PFNGLGETSHADERIVPROC)                             \

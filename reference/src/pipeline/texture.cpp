@@ -1,0 +1,139 @@
+// The texture stage (texture.h says what it implements and what it does not).
+#include "pipeline/texture.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace glint::pipeline {
+namespace {
+
+constexpr double kHuge = 1e300;
+
+// The magnitude of the terms of a screen-linear plane through values f at the window vertices, as
+// GL evaluates it anchored at the window origin (fragment.cpp's planeMagnitudes: max|f_i| +
+// 2·(|∂f/∂x| + |∂f/∂y|)·D, D = max(W, H)).
+double planeMagnitude(const std::array<glm::dvec2, 3>& gradMu, const std::array<double, 3>& f, double d) {
+    glm::dvec2 g(0.0);
+    for (std::size_t i = 0; i < 3; ++i) g += gradMu[i] * f[i];
+    return std::max({std::abs(f[0]), std::abs(f[1]), std::abs(f[2])}) + 2 * (std::abs(g.x) + std::abs(g.y)) * d;
+}
+
+// The set of texel indices along one axis for u ∈ [lo, hi]: at most `size` distinct ones.
+struct AxisCells {
+    int own = 0;
+    double lo = 0, hi = 0;  // floor(u − δ), floor(u + δ), clamped to a range of `size`
+};
+
+AxisCells axisCells(double coord, double err, int size) {
+    const double u = coord * size, du = err * size;
+    AxisCells a;
+    // Coordinates are bounded by the loader (|s| ≤ 1024) so floor(u) fits an int; a huge bound
+    // covers the whole axis.
+    a.own = std::isfinite(u) ? int(std::floor(u)) : 0;
+    a.lo = std::floor(u - du);
+    a.hi = std::floor(u + du);
+    // Every cell once, also for an infinite or NaN bound.
+    if (!(a.hi - a.lo < size)) a.lo = a.own, a.hi = double(a.own) + size - 1;
+    return a;
+}
+
+}  // namespace
+
+glm::vec4 texelValue(const TextureDesc& texture, int i, int j) {
+    const auto& k = texture.texels[std::size_t(j) * std::size_t(texture.width) + std::size_t(i)];
+    return glm::vec4(float(k[0]) / 255.0f, float(k[1]) / 255.0f, float(k[2]) / 255.0f, float(k[3]) / 255.0f);
+}
+
+int wrapTexel(TextureWrap wrap, double cell, int size) {
+    if (wrap == TextureWrap::clampToEdge) return int(std::clamp(cell, 0.0, double(size - 1)));
+    const double m = std::fmod(cell, double(size));
+    return int(m < 0 ? m + size : m);
+}
+
+TexelChoice selectTexels(const TextureDesc& texture, double s, double t, double errS, double errT) {
+    const AxisCells a = axisCells(s, errS, texture.width), b = axisCells(t, errT, texture.height);
+    TexelChoice out;
+    out.own = texelValue(texture, wrapTexel(texture.wrapS, a.own, texture.width),
+                         wrapTexel(texture.wrapT, b.own, texture.height));
+    if (a.lo == a.hi && b.lo == b.hi) return out;  // the common case: one cell, the own one
+    for (double j = b.lo; j <= b.hi; ++j)
+        for (double i = a.lo; i <= a.hi; ++i) {
+            const glm::vec4 v = texelValue(texture, wrapTexel(texture.wrapS, i, texture.width),
+                                           wrapTexel(texture.wrapT, j, texture.height));
+            if (v != out.own && std::find(out.others.begin(), out.others.end(), v) == out.others.end())
+                out.others.push_back(v);
+        }
+    return out;
+}
+
+Vec4<float> textureEnvironment(TextureEnv env, const Vec4<float>& fragment, const glm::vec4& texel) {
+    const Vec4<float> ct(texel.r, texel.g, texel.b, texel.a);
+    return env == TextureEnv::replace ? ct : fragment * ct;
+}
+
+TexcoordBound texcoordAt(const Pipeline& pipeline, const RasterPrimitive& prim, const raster::Fragment& f,
+                         const Attrs& attrs) {
+    const Policy& policy = pipeline.policy;
+    const double rounding = 3.0 * policy.interpolationRoundingScale * 0x1p-24;
+    const double productError = 2 * 0x1p-24;
+    TexcoordBound b;
+    if (prim.polygon >= 0) {
+        // The scanline-trapezoid method (no GL implements it): its coordinates, with the rounding
+        // of its two linear steps on the polygon's values.
+        const ScanlinePolygon& poly = pipeline.polygons[std::size_t(prim.polygon)];
+        double ms = 0, mt = 0;
+        for (const Attrs& a : poly.attrs) {
+            ms = std::max(ms, double(std::abs(a[texcoord::s])));
+            mt = std::max(mt, double(std::abs(a[texcoord::t])));
+        }
+        b.s = attrs[texcoord::s];
+        b.t = attrs[texcoord::t];
+        b.errS = rounding * 2 * ms + productError * (std::abs(b.s) + 1);
+        b.errT = rounding * 2 * mt + productError * (std::abs(b.t) + 1);
+        return b;
+    }
+    const std::array<raster::WindowVertex, 3>& w = prim.window;
+    const double x1 = w[1].x - w[0].x, y1 = w[1].y - w[0].y, x2 = w[2].x - w[0].x, y2 = w[2].y - w[0].y;
+    const double det = x1 * y2 - x2 * y1;
+    const bool perspective = policy.texcoordInterpolation == Interpolation::perspective;
+    const std::array<double, 3>& mu = f.lambda;
+    std::array<glm::dvec2, 3> gradMu{};
+    if (det != 0) {
+        gradMu[1] = glm::dvec2(y2, -x2) / det;
+        gradMu[2] = glm::dvec2(-y1, x1) / det;
+        gradMu[0] = -gradMu[1] - gradMu[2];
+    }
+    const std::array<double, 3> q = perspective ? prim.invW : std::array<double, 3>{1.0, 1.0, 1.0};
+    double muErr = 0;
+    for (std::size_t i = 0; i < 3; ++i) muErr += std::abs(mu[i]) * w[i].err;
+    const double d = double(std::max(pipeline.scene.width, pipeline.scene.height));
+    const double qMin = std::min({q[0], q[1], q[2]});
+    std::array<double, 3> qs{};
+    double sumQ = 0;
+    glm::dvec2 gradQ(0.0);
+    for (std::size_t i = 0; i < 3; ++i) {
+        sumQ += mu[i] * q[i];
+        gradQ += gradMu[i] * q[i];
+    }
+    const double magQ = perspective ? planeMagnitude(gradMu, q, d) : 0.0;
+    const auto axis = [&](std::size_t k, double& value, double& err) {
+        double p = 0;
+        glm::dvec2 gradP(0.0);
+        for (std::size_t i = 0; i < 3; ++i) {
+            qs[i] = double(prim.a[i][k]) * q[i];
+            p += mu[i] * qs[i];
+            gradP += gradMu[i] * qs[i];
+        }
+        value = double(float(p / sumQ));
+        const double gradS = glm::length((gradP - value * gradQ) / sumQ);
+        const double round = rounding * (planeMagnitude(gradMu, qs, d) + std::abs(value) * magQ) / qMin;
+        err = det != 0 ? round + gradS * muErr + productError * (std::abs(value) + 1) : kHuge;
+        if (!std::isfinite(err)) err = kHuge;
+    };
+    axis(texcoord::s, b.s, b.errS);
+    axis(texcoord::t, b.t, b.errT);
+    return b;
+}
+
+}  // namespace glint::pipeline
