@@ -132,3 +132,26 @@ TEST_CASE("suite.texture.a_reference_with_screen_linear_coordinates_fails_the_pe
     for (const char* name : {"perspective_plane.toml", "perspective_modulate_colors.toml"})
         requireCaught(name, [](SceneDesc&, Policy& p) { p.texcoordInterpolation = Interpolation::linear; });
 }
+
+TEST_CASE("suite.texture.only_pixels_near_a_texel_boundary_are_ambiguous", "[unit]") {
+    // texel_edges_on_pixel_centres puts u = s·64 exactly on an integer at every pixel centre:
+    // every pixel is within its bound of a boundary, so each has both texels as candidates. The
+    // same quad with s shifted by a quarter texel puts every centre 0.25 texel from a boundary,
+    // far outside the bound (~1e-5 texel): no pixel may be ambiguous, so the ambiguity is the
+    // derived bound at work, not a blanket allowance.
+    const SceneDesc scene = loadScene((kScenes / "texel_edges_on_pixel_centres.toml").string());
+    SceneDesc shifted = scene;
+    for (glm::dvec2& st : shifted.objects.at(0).texcoords) st.x += 0.25 / 64;
+    const Policy policy = Policy::conformant(implementationPolicy("osmesa"));
+    const auto ambiguous = [&](const SceneDesc& s) {
+        RefImage ref;
+        render(s, expandScene(s), policy, {}, ref);
+        return std::count(ref.coverage.begin(), ref.coverage.end(), Coverage::ambiguous);
+    };
+    CHECK(ambiguous(scene) == 64 * 64);
+    CHECK(ambiguous(shifted) == 0);
+    // And GL, which draws the shifted quad, must then match texel for texel.
+    requireCaught("texel_edges_on_pixel_centres.toml", [](SceneDesc& s, Policy&) {
+        for (glm::dvec2& st : s.objects.at(0).texcoords) st.x += 1.0 / 64;  // one texel over: the other colour
+    });
+}
