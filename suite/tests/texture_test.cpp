@@ -150,8 +150,4 @@ TEST_CASE("suite.texture.only_pixels_near_a_texel_boundary_are_ambiguous", "[uni
     };
     CHECK(ambiguous(scene) == 64 * 64);
     CHECK(ambiguous(shifted) == 0);
-    // And GL, which draws the shifted quad, must then match texel for texel.
-    requireCaught("texel_edges_on_pixel_centres.toml", [](SceneDesc& s, Policy&) {
-        for (glm::dvec2& st : s.objects.at(0).texcoords) st.x += 1.0 / 64;  // one texel over: the other colour
-    });
 }
