@@ -3,6 +3,10 @@
 //
 // Times are wall-clock medians of repeated single-threaded runs after one warm-up run, with the
 // minimum and maximum shown; they are measurements of this machine, never asserted by a test.
+// The accuracy study prints two tables: each knob alone against a truth that differs from it in
+// that knob only (accuracy.h's KnobStudy), and every configuration end to end against the ray-cast
+// truth; --plot draws both (accuracy_plot.h).
+#include "accuracy_plot.h"
 #include "commands.h"
 #include "progress.h"
 
@@ -42,89 +46,77 @@ struct BenchArgs {
 using suite::Timing;
 using suite::timeIt;
 
-struct ConfigResult {
-    std::string name;
-    Timing time;          // mean over scenes of each scene's median / min / max
-    double nsPerPixel = 0;  // per covered pixel of the truth
-    ErrorStats error;     // max of max, mean of means and of fractions over scenes
+// One row of either table: its time (the configuration's frame time) and its error, over scenes.
+struct Row {
+    std::string name, family;
+    std::string timedConfig;  // the studyConfigs() name whose frame time prices the row
+    std::string truth;        // what the error is measured against
+    Timing time;              // mean over scenes of each scene's median / min / max
+    double nsPerPixel = 0;    // per covered pixel of the truth
+    ErrorStats error;         // max of max, mean of means and of fractions over scenes
     std::vector<std::pair<std::string, ErrorStats>> perScene;
-    std::vector<std::pair<std::string, Timing>> perSceneTime;
     bool pareto = false;
 };
 
-void markPareto(std::vector<ConfigResult>& rs) {
-    // A configuration is on the front when no other is both faster and more accurate (mean error).
-    for (ConfigResult& a : rs) {
-        a.pareto = std::none_of(rs.begin(), rs.end(), [&](const ConfigResult& b) {
+void addScene(Row& r, const std::string& scene, const ErrorStats& e, double scenes) {
+    r.perScene.emplace_back(scene, e);
+    r.error.maxLsb = std::max(r.error.maxLsb, e.maxLsb);
+    r.error.maxRelative = std::max(r.error.maxRelative, e.maxRelative);
+    r.error.meanLsb += e.meanLsb / scenes;
+    r.error.meanRelative += e.meanRelative / scenes;
+    r.error.fractionOver1Lsb += e.fractionOver1Lsb / scenes;
+    r.error.compared += e.compared;
+    r.error.coverageMismatch += e.coverageMismatch;
+}
+
+void markPareto(std::vector<Row>& rs) {
+    // A row is on the front when no other is both faster and more accurate (mean error).
+    for (Row& a : rs) {
+        a.pareto = std::none_of(rs.begin(), rs.end(), [&](const Row& b) {
             return &a != &b && b.time.median <= a.time.median && b.error.meanLsb <= a.error.meanLsb &&
                    (b.time.median < a.time.median || b.error.meanLsb < a.error.meanLsb);
         });
     }
 }
 
-std::string escapeXml(const std::string& s) {
-    std::string o;
-    for (char c : s) {
-        if (c == '&') o += "&amp;";
-        else if (c == '<') o += "&lt;";
-        else if (c == '>') o += "&gt;";
-        else o += c;
+std::string truthName(KnobTruth t) {
+    switch (t) {
+        case KnobTruth::extended: return "extended";
+        case KnobTruth::rayCast: return "ray-cast";
+        case KnobTruth::mesh: return "mesh";
     }
-    return o;
+    return "";
 }
 
-// Mean error (log) against time per frame (log), one point per configuration, the Pareto front
-// joined and labelled.
-std::string plotSvg(const std::vector<ConfigResult>& rs, const std::string& title) {
-    const double W = 900, H = 600, L = 80, R = 260, T = 40, B = 60;
-    double tMin = 1e300, tMax = 0, eMin = 1e300, eMax = 0;
-    for (const ConfigResult& r : rs) {
-        tMin = std::min(tMin, r.time.median);
-        tMax = std::max(tMax, r.time.median);
-        const double e = std::max(r.error.meanLsb, 1e-6);
-        eMin = std::min(eMin, e);
-        eMax = std::max(eMax, e);
+std::string jsonRows(const std::vector<Row>& rows) {
+    std::string j;
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+        const Row& r = rows[i];
+        j += fmt::format("    {{\"name\": \"{}\", \"family\": \"{}\", \"timed_config\": \"{}\", \"truth\": \"{}\", \"ms_median\": {:.4f}, "
+                         "\"ms_min\": {:.4f}, \"ms_max\": {:.4f}, \"ns_per_pixel\": {:.3f}, \"max_lsb\": {:.6g}, \"mean_lsb\": {:.6g}, "
+                         "\"max_relative\": {:.6g}, \"mean_relative\": {:.6g}, \"fraction_over_1_lsb\": {:.6g}, \"pareto\": {}, \"per_scene\": [",
+                         r.name, r.family, r.timedConfig, r.truth, r.time.median, r.time.min, r.time.max, r.nsPerPixel, r.error.maxLsb,
+                         r.error.meanLsb, r.error.maxRelative, r.error.meanRelative, r.error.fractionOver1Lsb, r.pareto);
+        for (std::size_t k = 0; k < r.perScene.size(); ++k) {
+            const auto& [name, e] = r.perScene[k];
+            j += fmt::format("{}{{\"scene\": \"{}\", \"max_lsb\": {:.6g}, \"mean_lsb\": {:.6g}, \"max_relative\": {:.6g}, "
+                             "\"mean_relative\": {:.6g}, \"fraction_over_1_lsb\": {:.6g}, \"compared\": {}, \"coverage_mismatch\": {}}}",
+                             k ? ", " : "", name, e.maxLsb, e.meanLsb, e.maxRelative, e.meanRelative, e.fractionOver1Lsb, e.compared,
+                             e.coverageMismatch);
+        }
+        j += fmt::format("]}}{}\n", i + 1 < rows.size() ? "," : "");
     }
-    const double lt0 = std::floor(std::log10(tMin)), lt1 = std::ceil(std::log10(tMax));
-    const double le0 = std::floor(std::log10(eMin)), le1 = std::max(le0 + 1, std::ceil(std::log10(eMax)));
-    auto px = [&](double t) { return L + (std::log10(t) - lt0) / (lt1 - lt0) * (W - L - R); };
-    auto py = [&](double e) { return H - B - (std::log10(std::max(e, 1e-6)) - le0) / (le1 - le0) * (H - T - B); };
-    std::string s = fmt::format(
-        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{}\" height=\"{}\" font-family=\"sans-serif\" font-size=\"11\">\n"
-        "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
-        "<text x=\"{}\" y=\"22\" font-size=\"14\">{}</text>\n",
-        W, H, L, escapeXml(title));
-    for (double d = lt0; d <= lt1; ++d) {
-        s += fmt::format("<line x1=\"{0}\" y1=\"{1}\" x2=\"{0}\" y2=\"{2}\" stroke=\"#ddd\"/><text x=\"{0}\" y=\"{3}\" text-anchor=\"middle\">{4:g} ms</text>\n",
-                         px(std::pow(10, d)), T, H - B, H - B + 16, std::pow(10, d));
-    }
-    for (double d = le0; d <= le1; ++d) {
-        s += fmt::format("<line x1=\"{0}\" y1=\"{1}\" x2=\"{2}\" y2=\"{1}\" stroke=\"#ddd\"/><text x=\"{3}\" y=\"{4}\" text-anchor=\"end\">{5:g}</text>\n",
-                         L, py(std::pow(10, d)), W - R, L - 6, py(std::pow(10, d)) + 4, std::pow(10, d));
-    }
-    s += fmt::format("<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">time per frame (median, log)</text>\n", (L + W - R) / 2, H - 18);
-    s += fmt::format("<text transform=\"translate(20,{}) rotate(-90)\" text-anchor=\"middle\">mean |error| vs ray-cast truth, rgba8 LSBs (log)</text>\n", (T + H - B) / 2);
-    std::vector<const ConfigResult*> front;
-    for (const ConfigResult& r : rs)
-        if (r.pareto) front.push_back(&r);
-    std::sort(front.begin(), front.end(), [](auto a, auto b) { return a->time.median < b->time.median; });
-    std::string pts;
-    for (const ConfigResult* r : front) pts += fmt::format("{:.1f},{:.1f} ", px(r->time.median), py(r->error.meanLsb));
-    s += fmt::format("<polyline points=\"{}\" fill=\"none\" stroke=\"#c33\" stroke-width=\"1.5\"/>\n", pts);
-    for (const ConfigResult& r : rs) {
-        const double x = px(r.time.median), y = py(r.error.meanLsb);
-        s += fmt::format("<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"4\" fill=\"{}\"/>\n", x, y, r.pareto ? "#c33" : "#36c");
-        if (r.pareto) s += fmt::format("<text x=\"{:.1f}\" y=\"{:.1f}\" fill=\"#c33\">{}</text>\n", x + 6, y - 4, escapeXml(r.name));
-    }
-    // Every configuration in a legend, numbered as in the table.
-    for (std::size_t i = 0; i < rs.size(); ++i) {
-        const double y = T + 14 * double(i);
-        s += fmt::format("<text x=\"{}\" y=\"{}\" fill=\"{}\">{:.2g} LSB  {:.3g} ms  {}</text>\n", W - R + 10, y,
-                         rs[i].pareto ? "#c33" : "#36c", rs[i].error.meanLsb, rs[i].time.median, escapeXml(rs[i].name));
-    }
-    s += fmt::format("<text x=\"{}\" y=\"{}\" fill=\"#c33\">red: the Pareto front (nothing both faster and more accurate)</text>\n", L, T + 4);
-    s += "</svg>\n";
-    return s;
+    return j;
+}
+
+void printRows(const std::vector<Row>& rows, bool withTruth) {
+    fmt::print("{:<14} {:<44} {:>9} {:>19} {:>7} {:>10} {:>10} {:>10} {:>10} {:>8}{}  {}\n", "family", "configuration", "ms/frame",
+               "min-max", "ns/px", "max LSB", "mean LSB", "max rel", "mean rel", ">1 LSB", withTruth ? "  truth   " : "", "pareto");
+    for (const Row& r : rows)
+        fmt::print("{:<14} {:<44} {:>9.2f} {:>8.2f} - {:>8.2f} {:>7.1f} {:>10.3g} {:>10.3g} {:>10.3g} {:>10.3g} {:>7.2f}%{}  {}\n", r.family,
+                   r.name, r.time.median, r.time.min, r.time.max, r.nsPerPixel, r.error.maxLsb, r.error.meanLsb, r.error.maxRelative,
+                   r.error.meanRelative, 100 * r.error.fractionOver1Lsb, withTruth ? fmt::format("  {:<8}", r.truth) : "",
+                   r.pareto ? "*" : "");
 }
 
 int runAccuracy(const BenchArgs& a) {
@@ -135,73 +127,99 @@ int runAccuracy(const BenchArgs& a) {
         fmt::print(stderr, "glint bench: --scene '{}' matches no study scene\n", a.scene);
         return kInputError;
     }
-    std::vector<ConfigResult> results;
-    for (const AccuracyConfig& c : studyConfigs()) results.push_back({c.name, {}, 0, {}, {}, {}, false});
     const std::vector<AccuracyConfig> configs = studyConfigs();
-    // Minutes of work before the table: one step per scene and configuration, on stderr.
-    Progress progress(specs.size() * configs.size(), Progress::Logged::yes, "glint bench: ");
+    const std::vector<IsolatedKnob> knobs = isolatedKnobs();
+    // The family of an end-to-end configuration: that of the knob it varies, "combination" for
+    // the rest; the baseline is counted with precision (float).
+    auto familyOf = [&](const std::string& config) -> std::string {
+        for (const IsolatedKnob& k : knobs)
+            if (k.config.name == config) return k.family;
+        return "combination";
+    };
+    std::vector<Row> endToEnd, isolated;
+    for (const AccuracyConfig& c : configs) endToEnd.push_back({c.name, familyOf(c.name), c.name, "ray-cast", {}, 0, {}, {}, false});
+    for (const IsolatedKnob& k : knobs) isolated.push_back({k.name, k.family, k.config.name, truthName(k.truth), {}, 0, {}, {}, false});
+    // Minutes of work before the tables: one step per scene and configuration or knob, on stderr.
+    Progress progress(specs.size() * (configs.size() + knobs.size() + 1), Progress::Logged::yes, "glint bench: ");
     std::size_t step = 0;
+    const double n = double(specs.size());
     for (const StudySceneSpec& spec : specs) {
+        const std::string sceneName = studySceneName(spec);
         const SceneDesc scene = studyScene(spec);
-        const LitImage truth = renderTruth(scene);
+        progress.show(step++, sceneName + " truths");
+        const KnobStudy study(scene);
+        const LitImage& truth = study.rayCastTruth();
         const double covered = double(std::count(truth.covered.begin(), truth.covered.end(), 1));
+        // Each configuration's error, and its warm-up run; then the timed runs in rounds, every
+        // configuration once per round, so that a machine whose speed drifts slows all alike.
         for (std::size_t i = 0; i < configs.size(); ++i) {
-            progress.show(step++, studySceneName(spec) + " " + configs[i].name);
-            LitImage img;
-            const Timing t = timeIt(a.reps, [&] { img = renderStudy(scene, configs[i]); });
-            const ErrorStats e = compareToTruth(img, truth);
-            ConfigResult& r = results[i];
-            r.perScene.emplace_back(studySceneName(spec), e);
-            r.perSceneTime.emplace_back(studySceneName(spec), t);
-            const double n = double(specs.size());
+            progress.show(step++, sceneName + " " + configs[i].name);
+            addScene(endToEnd[i], sceneName, compareToTruth(renderStudy(scene, configs[i]), truth), n);
+        }
+        std::vector<std::vector<double>> ms(configs.size());
+        for (int rep = 0; rep < a.reps; ++rep)
+            for (std::size_t i = 0; i < configs.size(); ++i)
+                ms[i].push_back(suite::elapsedMs([&] { (void)renderStudy(scene, configs[i]); }));
+        for (std::size_t i = 0; i < configs.size(); ++i) {
+            const Timing t = suite::summarize(ms[i]);
+            Row& r = endToEnd[i];
             r.time.median += t.median / n;
             r.time.min += t.min / n;
             r.time.max += t.max / n;
             r.nsPerPixel += t.median * 1e6 / std::max(covered, 1.0) / n;
-            r.error.maxLsb = std::max(r.error.maxLsb, e.maxLsb);
-            r.error.meanLsb += e.meanLsb / n;
-            r.error.fractionOver1Lsb += e.fractionOver1Lsb / n;
-            r.error.compared += e.compared;
-            r.error.coverageMismatch += e.coverageMismatch;
+        }
+        for (std::size_t k = 0; k < knobs.size(); ++k) {
+            progress.show(step++, sceneName + " alone: " + knobs[k].name);
+            addScene(isolated[k], sceneName, study.error(knobs[k]), n);
         }
     }
     progress.clear();
-    markPareto(results);
-    const std::string title = fmt::format("glint accuracy study: {} scene(s) at {}x{}, {} repetitions", specs.size(), a.size, a.size, a.reps);
+    for (Row& r : isolated) {
+        const auto it = std::find_if(endToEnd.begin(), endToEnd.end(), [&](const Row& e) { return e.name == r.timedConfig; });
+        r.time = it->time;
+        r.nsPerPixel = it->nsPerPixel;
+    }
+    markPareto(endToEnd);
+    markPareto(isolated);
+    const std::string title = fmt::format("glint accuracy study: {} scene(s) at {}x{}, {} timed rounds", specs.size(), a.size, a.size, a.reps);
     if (a.json) {
         std::string j = "{\n  \"scenes\": [";
         for (std::size_t i = 0; i < specs.size(); ++i) j += fmt::format("{}\"{}\"", i ? ", " : "", studySceneName(specs[i]));
-        j += fmt::format("],\n  \"size\": {},\n  \"repetitions\": {},\n  \"configurations\": [\n", a.size, a.reps);
-        for (std::size_t i = 0; i < results.size(); ++i) {
-            const ConfigResult& r = results[i];
-            j += fmt::format("    {{\"name\": \"{}\", \"ms_median\": {:.4f}, \"ms_min\": {:.4f}, \"ms_max\": {:.4f}, \"ns_per_pixel\": {:.3f}, "
-                             "\"max_lsb\": {:.6g}, \"mean_lsb\": {:.6g}, \"fraction_over_1_lsb\": {:.6g}, \"pareto\": {}, \"per_scene\": [",
-                             r.name, r.time.median, r.time.min, r.time.max, r.nsPerPixel, r.error.maxLsb, r.error.meanLsb,
-                             r.error.fractionOver1Lsb, r.pareto);
-            for (std::size_t k = 0; k < r.perScene.size(); ++k) {
-                const auto& [name, e] = r.perScene[k];
-                j += fmt::format("{}{{\"scene\": \"{}\", \"ms_median\": {:.4f}, \"max_lsb\": {:.6g}, \"mean_lsb\": {:.6g}, "
-                                 "\"fraction_over_1_lsb\": {:.6g}, \"compared\": {}, \"coverage_mismatch\": {}}}",
-                                 k ? ", " : "", name, r.perSceneTime[k].second.median, e.maxLsb, e.meanLsb, e.fractionOver1Lsb,
-                                 e.compared, e.coverageMismatch);
-            }
-            j += fmt::format("]}}{}\n", i + 1 < results.size() ? "," : "");
-        }
+        j += fmt::format("],\n  \"size\": {},\n  \"repetitions\": {},\n  \"isolated\": [\n", a.size, a.reps);
+        j += jsonRows(isolated);
+        j += "  ],\n  \"configurations\": [\n";
+        j += jsonRows(endToEnd);
         j += "  ]\n}\n";
         fmt::print("{}", j);
     } else {
         fmt::print("{}\n", title);
-        fmt::print("error: against the ray-cast exact surface lit in long double; per pixel, worst channel, in rgba8 LSBs\n");
-        fmt::print("{:<44} {:>9} {:>19} {:>8} {:>9} {:>9} {:>8}  {}\n", "configuration", "ms/frame", "min-max", "ns/px",
-                   "max LSB", "mean LSB", ">1 LSB", "pareto");
-        for (const ConfigResult& r : results)
-            fmt::print("{:<44} {:>9.2f} {:>8.2f} - {:>8.2f} {:>8.1f} {:>9.3f} {:>9.4f} {:>7.2f}%  {}\n", r.name, r.time.median,
-                       r.time.min, r.time.max, r.nsPerPixel, r.error.maxLsb, r.error.meanLsb, 100 * r.error.fractionOver1Lsb,
-                       r.pareto ? "*" : "");
+        fmt::print("time: each configuration's frame time (float unless it says otherwise, 1 thread), median of the rounds, mean over scenes\n"
+                   "error: per pixel, worst channel, in rgba8 LSBs (x255) and relative to the truth; max over scenes, mean of the scenes' means\n\n");
+        fmt::print("1. Each knob alone, against a truth that differs from it in that knob only:\n"
+                   "   extended: the ray-cast hit points and normals shaded in __float128; precision rows shade them in their precision,\n"
+                   "             pow and normalize rows in long double with the approximation\n"
+                   "   ray-cast: the mesh rendered in long double against the exact surface (silhouette pixels only one covers excluded)\n"
+                   "   mesh:     the mesh rendered in long double against the baseline's mesh in long double (Phong, perspective,\n"
+                   "             local viewer, per-pixel vectors, renormalized); the time is the knob's in the float baseline\n");
+        printRows(isolated, true);
+        fmt::print("\n2. End to end, every configuration against the ray-cast truth (tessellation and every other error together):\n");
+        printRows(endToEnd, false);
     }
     if (!a.plot.empty()) {
+        std::vector<std::string> families;
+        for (const IsolatedKnob& k : knobs)
+            if (std::find(families.begin(), families.end(), k.family) == families.end()) families.push_back(k.family);
+        families.push_back("combination");
+        auto points = [](const std::vector<Row>& rows) {
+            std::vector<PlotPoint> out;
+            for (const Row& r : rows) out.push_back({r.name, r.family, r.time.median, r.error.meanLsb, r.pareto});
+            return out;
+        };
+        const std::vector<PlotPanel> panels = {
+            {"isolated", "1. Each knob alone (its own error)", "mean error of the knob alone, rgba8 LSB (log scale)", points(isolated)},
+            {"end-to-end", "2. End to end (all errors together)", "mean error vs ray-cast truth, rgba8 LSB (log scale)", points(endToEnd)}};
         std::ofstream f(a.plot);
-        f << plotSvg(results, title);
+        f << accuracyPlotSvg(panels, families, title);
         if (!f) {
             fmt::print(stderr, "glint bench: cannot write {}\n", a.plot);
             return kInputError;

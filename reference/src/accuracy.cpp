@@ -229,7 +229,106 @@ template <class T> LitImage renderT(const SceneDesc& sceneIn, const AccuracyConf
     return out;
 }
 
+template <class T>
+LongImage shadeSamplesT(const SurfaceSamples& sm, Normalization normalization, PowMethod pow) {
+    const ShineTable table(sm.material.shininess.value());
+    Ctx<T> c;
+    c.model = sm.model;
+    c.lights = sm.lights;
+    c.arithmetic.normalization = normalization == Normalization::none ? Normalization::exact : normalization;
+    c.arithmetic.method = pow;
+    c.arithmetic.table = &table;
+    c.baselineTerms = c.arithmetic.normalization == Normalization::exact && pow == PowMethod::stdPow;
+    for (const Light& l : c.lights) c.lightInputs.push_back(lightInputs<T>(l, c.model, c.arithmetic));
+    c.material = materialInputs<T>(sm.material, c.model, c.lightInputs);
+    LongImage out;
+    out.width = sm.width;
+    out.height = sm.height;
+    out.covered = sm.covered;
+    out.color.assign(sm.covered.size(), Vec4<long double>(sm.background));
+    for (std::size_t i = 0; i < sm.covered.size(); ++i) {
+        if (!sm.covered[i]) continue;
+        const Vec3<T> pos(T(sm.position[i].x), T(sm.position[i].y), T(sm.position[i].z));
+        Vec3<T> n(T(sm.normal[i].x), T(sm.normal[i].y), T(sm.normal[i].z));
+        if (c.arithmetic.normalization != Normalization::exact) n = normalizeBy(n, c.arithmetic.normalization);
+        const Vec4<T> color = colorSum(shade<T>(c, pos, n, nullptr), true);
+        out.color[i] = Vec4<long double>(color);
+    }
+    return out;
+}
+
 }  // namespace
+
+LongImage shadeSamples(const SurfaceSamples& samples, Precision precision, Normalization normalization, PowMethod pow) {
+    switch (precision) {
+        case Precision::float32: return shadeSamplesT<float>(samples, normalization, pow);
+        case Precision::float64: return shadeSamplesT<double>(samples, normalization, pow);
+        case Precision::float80: return shadeSamplesT<long double>(samples, normalization, pow);
+    }
+    return {};
+}
+
+double studyPow(PowMethod method, double x, double s) {
+    const ShineTable table(s);
+    StudyArithmetic a;
+    a.method = method;
+    a.table = &table;
+    return a.pow<double>(x, s, Policy{});
+}
+
+float studyRsqrt(float x, bool newton) { return fastRsqrt(x, newton); }
+
+KnobStudy::KnobStudy(const SceneDesc& scene)
+    : scene_(scene), samples_(castSurface(scene)), rayCast_(shadeTruth(samples_)), extended_(renderTruthExtended(samples_)) {
+    AccuracyConfig geometry;  // the baseline's geometry in exact arithmetic
+    geometry.precision = Precision::float80;
+    mesh_ = renderStudy(scene_, geometry);
+}
+
+ErrorStats KnobStudy::error(const IsolatedKnob& knob) const {
+    AccuracyConfig exact = knob.config;
+    exact.precision = Precision::float80;
+    switch (knob.truth) {
+        case KnobTruth::extended:
+            return compareToTruth(shadeSamples(samples_, knob.shadedIn, knob.config.normalization, knob.config.pow), extended_);
+        case KnobTruth::rayCast: return compareToTruth(renderStudy(scene_, exact), rayCast_);
+        case KnobTruth::mesh: return compareToTruth(renderStudy(scene_, exact), mesh_);
+    }
+    return {};
+}
+
+std::vector<IsolatedKnob> isolatedKnobs() {
+    const std::vector<AccuracyConfig> configs = studyConfigs();
+    auto config = [&](const std::string& name) {
+        for (const AccuracyConfig& c : configs)
+            if (c.name == name) return c;
+        throw std::logic_error("isolatedKnobs: no study configuration " + name);
+    };
+    std::vector<IsolatedKnob> out;
+    auto add = [&](std::string family, std::string name, const std::string& configName, KnobTruth truth,
+                   Precision shadedIn = Precision::float80) {
+        out.push_back({std::move(family), std::move(name), config(configName), truth, shadedIn});
+    };
+    add("precision", "baseline", "baseline", KnobTruth::extended, Precision::float32);
+    add("precision", "double", "double", KnobTruth::extended, Precision::float64);
+    add("precision", "long double", "long double", KnobTruth::extended, Precision::float80);
+    add("pow", "std::pow", "baseline", KnobTruth::extended);
+    add("pow", "pow exp2/log2", "pow exp2/log2", KnobTruth::extended);
+    add("pow", "pow table256", "pow table256", KnobTruth::extended);
+    add("pow", "pow schlick", "pow schlick", KnobTruth::extended);
+    add("normalize", "rsqrt", "rsqrt", KnobTruth::extended);
+    add("normalize", "rsqrt+newton", "rsqrt+newton", KnobTruth::extended);
+    add("normalize", "no renormalize", "no renormalize", KnobTruth::mesh);
+    add("frequency", "flat", "flat", KnobTruth::mesh);
+    add("frequency", "gouraud", "gouraud", KnobTruth::mesh);
+    for (int seg : {8, 16, 32, 64, 128, 256})
+        add("tessellation", "segments " + std::to_string(seg), seg == 64 ? "baseline" : "segments " + std::to_string(seg),
+            KnobTruth::rayCast);
+    add("interpolation", "linear interp", "linear interp", KnobTruth::mesh);
+    add("interpolation", "interp vectors", "interp vectors", KnobTruth::mesh);
+    add("viewer", "infinite viewer", "infinite viewer", KnobTruth::mesh);
+    return out;
+}
 
 LitImage renderStudy(const SceneDesc& scene, const AccuracyConfig& config) {
     switch (config.precision) {

@@ -64,4 +64,67 @@ struct StudySceneSpec {
 // Renders `scene` (one sphere or torus object, no colour material) under `config`.
 [[nodiscard]] LitImage renderStudy(const SceneDesc& scene, const AccuracyConfig& config);
 
+// --- Each knob in isolation ------------------------------------------------------------------------
+//
+// Against the ray-cast truth every configuration carries the tessellation and coverage error of
+// its mesh (a mean of 0.12 LSB at 64 segments), which hides float against long double (~1e-5
+// LSB) and std::pow against exp2/log2. Here each knob's error is measured against a truth that
+// differs from it in that knob only:
+// - arithmetic knobs (precision, the normalization of the vectors, the pow) shade the ray-cast
+//   per-pixel inputs (castSurface(): the exact hit point and normal) with that knob alone and
+//   are compared with the extended truth, the same inputs lit in __float128. Precision rows
+//   shade in their own precision; normalization and pow rows in long double, so that the knob's
+//   approximation is the only error left;
+// - tessellation rows render the mesh in long double (exact arithmetic) and are compared with
+//   the ray-cast truth, also in long double;
+// - shading frequency, interpolation, viewer, interpolated vectors and the normal left
+//   unrenormalized render the mesh in long double at the baseline's 64 segments and are compared
+//   with the baseline's geometry rendered in long double (Phong, perspective-correct, local
+//   viewer, per-pixel vectors, renormalized): the same triangles, so the same coverage, and the
+//   knob the only difference.
+// Each row's time is that of its configuration in the baseline renderer (float, 64 segments,
+// Phong, ...): the frame time of `config`, as the end-to-end table measures it.
+enum class KnobTruth { extended, rayCast, mesh };
+
+struct IsolatedKnob {
+    std::string family;     // precision, pow, normalize, frequency, tessellation, interpolation, viewer
+    std::string name;       // the row
+    AccuracyConfig config;  // the baseline with this knob set: what is timed (its name: the timing's)
+    KnobTruth truth = KnobTruth::extended;
+    Precision shadedIn = Precision::float80;  // what the error is measured in (extended truth only)
+};
+
+[[nodiscard]] std::vector<IsolatedKnob> isolatedKnobs();
+
+// One study scene's truths, computed once; error() measures one knob against the right one.
+class KnobStudy {
+public:
+    explicit KnobStudy(const SceneDesc& scene);
+    [[nodiscard]] ErrorStats error(const IsolatedKnob& knob) const;
+    [[nodiscard]] const SurfaceSamples& samples() const { return samples_; }
+    [[nodiscard]] const LitImage& rayCastTruth() const { return rayCast_; }
+    [[nodiscard]] const ExtendedImage& extendedTruth() const { return extended_; }
+
+private:
+    SceneDesc scene_;
+    SurfaceSamples samples_;
+    LitImage rayCast_;
+    ExtendedImage extended_;
+    LitImage mesh_;  // the baseline's geometry in long double
+};
+
+// The ray-cast inputs shaded in `precision` with the normalization (of n, VP, VP_e and ĥ) and
+// the pow of the arguments, everything else as lighting.h has it. With long double, exact and
+// std::pow this is shadeTruth() to the bit. The normal is used as given when `normalization` is
+// exact (it is unit to long double's rounding already), and renormalized by the approximation
+// otherwise; `none` is exact here (there is no interpolation to leave unrenormalized).
+[[nodiscard]] LongImage shadeSamples(const SurfaceSamples& samples, Precision precision, Normalization normalization,
+                                     PowMethod pow);
+
+// The approximations themselves, for tests of their known error bounds: x^s by `method` in
+// double (exp2Log2 computes in float, as llvmpipe does; table256 builds its table for s), and
+// 1/√x by the bit trick with or without its Newton step.
+[[nodiscard]] double studyPow(PowMethod method, double x, double s);
+[[nodiscard]] float studyRsqrt(float x, bool newton);
+
 }  // namespace glint

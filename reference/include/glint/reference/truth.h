@@ -17,11 +17,22 @@
 // Silhouette pixels that only one of the mesh and the exact surface covers are not compared
 // (ErrorStats counts them separately): there the difference is coverage, not shading.
 //
+// The knobs in isolation (accuracy.h's KnobStudy) need a second truth: long double is itself one
+// of the precisions measured, so against renderTruth() it would have no error at all. The
+// extended truth shades the same per-pixel inputs (castSurface(): the ray-cast hit point and
+// normal, as long double values) in __float128 (113-bit significand, 49 bits more than long
+// double): sqrt by a Newton step from the long double root, the specular power by repeated
+// squaring, so every rounding is ≤ ~2^-110 relative and the truth's own error is ~1e-31 of full
+// scale, below every knob measured by 12 orders of magnitude.
+//
 // Not implemented: surfaces other than sphere and torus, colour material, scenes with more than
-// one object.
+// one object; in the extended truth also spotlights and non-integer shininess (study scenes have
+// neither; renderTruthExtended() throws std::invalid_argument for them).
 #pragma once
 
 #include "glint/reference/scene.h"
+#include "glint/reference/state.h"
+#include "glint/reference/vecmath.h"
 
 #include <glm/glm.hpp>
 
@@ -43,17 +54,59 @@ struct LitImage {
     std::vector<std::uint8_t> covered;   // 1 where the surface covers the pixel centre
 };
 
-// The scene's single sphere or torus object, ray-cast and lit in long double. Throws
-// std::invalid_argument for scenes outside the scope above.
+// The exact inputs of the lighting per pixel: where the pixel centre's ray meets the surface, in
+// eye coordinates, and the surface's unit normal there (normalized in long double), with the
+// lights (in eye coordinates), material and light model the scene lights them with.
+struct SurfaceSamples {
+    int width = 0, height = 0;
+    std::vector<std::uint8_t> covered;        // 1 where the ray hits the surface
+    std::vector<Vec3<long double>> position;  // eye space; zero where not covered
+    std::vector<Vec3<long double>> normal;
+    std::vector<Light> lights;
+    Material material;
+    LightModel model;
+    glm::dvec4 background{0.0};
+};
+
+// The ray cast of renderTruth(), without the lighting. Throws std::invalid_argument for scenes
+// outside the scope above.
+[[nodiscard]] SurfaceSamples castSurface(const SceneDesc& scene);
+
+// The scene's single sphere or torus object, ray-cast and lit in long double (lighting.h's
+// lightVertex() on castSurface()'s inputs). Throws std::invalid_argument for scenes outside the
+// scope above.
 [[nodiscard]] LitImage renderTruth(const SceneDesc& scene);
+[[nodiscard]] LitImage shadeTruth(const SurfaceSamples& samples);
+
+// The same inputs lit in __float128 by an independent evaluation of §2.14.1 (Blinn's half vector,
+// the spec's Policy), rounded to double at the end (the colour's double rounding, ~1e-16
+// relative, is the truth's largest error; the study's long double errors, ~1e-19 relative, are
+// measured before that rounding: see extendedDifference()).
+struct ExtendedImage {
+    int width = 0, height = 0;
+    std::vector<glm::dvec4> color;   // rounded to double
+    std::vector<glm::dvec4> residual;  // the __float128 colour minus `color`, rounded to double
+    std::vector<std::uint8_t> covered;
+};
+[[nodiscard]] ExtendedImage renderTruthExtended(const SurfaceSamples& samples);
 
 struct ErrorStats {
     double maxLsb = 0, meanLsb = 0;  // |image − truth| in rgba8 LSBs (×255), worst channel per pixel
+    double maxRelative = 0, meanRelative = 0;  // |image − truth| / truth, worst channel per pixel
     double fractionOver1Lsb = 0;     // of the compared pixels
     std::size_t compared = 0;        // pixels both cover
     std::size_t coverageMismatch = 0;
 };
 
 [[nodiscard]] ErrorStats compareToTruth(const LitImage& image, const LitImage& truth);
+// The same against the extended truth; `image` in long double keeps its own low bits, so that an
+// error below double's rounding is still resolved (the difference is taken as (image − color) −
+// residual in long double).
+struct LongImage {
+    int width = 0, height = 0;
+    std::vector<Vec4<long double>> color;
+    std::vector<std::uint8_t> covered;
+};
+[[nodiscard]] ErrorStats compareToTruth(const LongImage& image, const ExtendedImage& truth);
 
 }  // namespace glint
