@@ -85,7 +85,7 @@ struct Axis {
 
 std::string accuracyPlotSvg(const std::vector<PlotPanel>& panels, const std::vector<std::string>& families,
                             const std::string& title) {
-    const double W = 1300, H = 660, plotW = 470, plotH = 450, top = 70, left0 = 85, gap = 95;
+    const double W = 1400, H = 800, plotW = 520, plotH = 640, top = 70, left0 = 85, gap = 95;
     const double legendX = left0 + 2 * plotW + gap + 40, legendW = W - legendX - 12;
     const Box picture{0, 0, W, H};
     auto familyIndex = [&](const std::string& f) {
@@ -108,7 +108,7 @@ std::string accuracyPlotSvg(const std::vector<PlotPanel>& panels, const std::vec
     std::sort(used.begin(), used.end());
     used.erase(std::unique(used.begin(), used.end()), used.end());
     const double legendY = top, rowH = 18;
-    const double legendH = 28 + rowH * double(used.size() + 2);
+    const double legendH = 28 + rowH * double(used.size() + 4);
     const Box legend{legendX, legendY, legendX + legendW, legendY + legendH};
     s += fmt::format("<g class=\"legend\">\n<rect class=\"legend-box\" x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" fill=\"white\" stroke=\"#999\"/>\n",
                      legend.x0, legend.y0, legendW, legendH);
@@ -124,7 +124,9 @@ std::string accuracyPlotSvg(const std::vector<PlotPanel>& panels, const std::vec
         s += fmt::format("<g class=\"legend-entry\" data-family=\"pareto\"><line x1=\"{}\" y1=\"{}\" x2=\"{}\" y2=\"{}\" stroke=\"#333\" "
                          "stroke-width=\"1.5\" stroke-dasharray=\"5,3\"/><text x=\"{}\" y=\"{}\">Pareto front</text></g>\n",
                          legendX + 8, y - 4, legendX + 28, y - 4, legendX + 32, y);
-        s += fmt::format("<text x=\"{}\" y=\"{}\" fill=\"#a00000\">red label: on it</text>\n", legendX + 10, y + rowH);
+        s += fmt::format("<text x=\"{}\" y=\"{}\" fill=\"#a00000\">red label: on the</text>\n", legendX + 10, y + rowH);
+        s += fmt::format("<text x=\"{}\" y=\"{}\" fill=\"#a00000\">front (in panel 1:</text>\n", legendX + 10, y + 2 * rowH - 4);
+        s += fmt::format("<text x=\"{}\" y=\"{}\" fill=\"#a00000\">best of its family)</text>\n", legendX + 10, y + 3 * rowH - 8);
     }
     s += "</g>\n";
 
@@ -180,7 +182,7 @@ std::string accuracyPlotSvg(const std::vector<PlotPanel>& panels, const std::vec
         std::sort(front.begin(), front.end(), [](auto a, auto b) { return a->ms < b->ms; });
         std::string pts;
         for (const PlotPoint* p : front) pts += fmt::format("{:.1f},{:.1f} ", ax.at(p->ms), yOf(p->error));
-        s += fmt::format("<polyline class=\"pareto\" points=\"{}\" fill=\"none\" stroke=\"#333\" stroke-width=\"1.5\" stroke-dasharray=\"5,3\"/>\n", pts);
+        if (panel.front) s += fmt::format("<polyline class=\"pareto\" points=\"{}\" fill=\"none\" stroke=\"#333\" stroke-width=\"1.5\" stroke-dasharray=\"5,3\"/>\n", pts);
         std::vector<Box> obstacles{legend};
         for (const PlotPoint& p : panel.points) {
             const double x = ax.at(p.ms), y = yOf(p.error);
@@ -199,7 +201,7 @@ std::string accuracyPlotSvg(const std::vector<PlotPanel>& panels, const std::vec
             const double x = ax.at(p->ms), y = yOf(p->error);
             const double w = kCharWidth * double(codePoints(p->name)), h = 12;
             bool placed = false;
-            for (double d : {8.0, 16.0, 26.0, 38.0, 52.0, 70.0, 92.0}) {
+            for (double d : {8.0, 14.0, 22.0, 32.0, 44.0, 58.0, 76.0, 100.0, 130.0}) {
                 const std::array<std::array<double, 2>, 8> corners = {{{x + d, y - h / 2},          // right
                                                                        {x - d - w, y - h / 2},      // left
                                                                        {x - w / 2, y - d - h},      // above

@@ -28,6 +28,7 @@ struct PlotPoint {
 struct PlotPanel {
     std::string id, title, yTitle;
     std::vector<PlotPoint> points;
+    bool front = true;  // join the points marked pareto as the panel's front
 };
 
 // `families`: in legend order; every point's family must be one of them.

@@ -69,11 +69,14 @@ void addScene(Row& r, const std::string& scene, const ErrorStats& e, double scen
     r.error.coverageMismatch += e.coverageMismatch;
 }
 
-void markPareto(std::vector<Row>& rs) {
-    // A row is on the front when no other is both faster and more accurate (mean error).
+// A row is on the front when no other is both faster and more accurate (mean error); with
+// `withinFamily`, no other of its family (the isolated rows: their errors are of different knobs,
+// so only a family's rows are alternatives to each other).
+void markPareto(std::vector<Row>& rs, bool withinFamily = false) {
     for (Row& a : rs) {
         a.pareto = std::none_of(rs.begin(), rs.end(), [&](const Row& b) {
-            return &a != &b && b.time.median <= a.time.median && b.error.meanLsb <= a.error.meanLsb &&
+            return &a != &b && (!withinFamily || a.family == b.family) && b.time.median <= a.time.median &&
+                   b.error.meanLsb <= a.error.meanLsb &&
                    (b.time.median < a.time.median || b.error.meanLsb < a.error.meanLsb);
         });
     }
@@ -180,7 +183,7 @@ int runAccuracy(const BenchArgs& a) {
         r.nsPerPixel = it->nsPerPixel;
     }
     markPareto(endToEnd);
-    markPareto(isolated);
+    markPareto(isolated, true);
     const std::string title = fmt::format("glint accuracy study: {} scene(s) at {}x{}, {} timed rounds", specs.size(), a.size, a.size, a.reps);
     if (a.json) {
         std::string j = "{\n  \"scenes\": [";
@@ -216,8 +219,8 @@ int runAccuracy(const BenchArgs& a) {
             return out;
         };
         const std::vector<PlotPanel> panels = {
-            {"isolated", "1. Each knob alone (its own error)", "mean error of the knob alone, rgba8 LSB (log scale)", points(isolated)},
-            {"end-to-end", "2. End to end (all errors together)", "mean error vs ray-cast truth, rgba8 LSB (log scale)", points(endToEnd)}};
+            {"isolated", "1. Each knob alone (its own error)", "mean error of the knob alone, rgba8 LSB (log scale)", points(isolated), false},
+            {"end-to-end", "2. End to end (all errors together)", "mean error vs ray-cast truth, rgba8 LSB (log scale)", points(endToEnd), true}};
         std::ofstream f(a.plot);
         f << accuracyPlotSvg(panels, families, title);
         if (!f) {
