@@ -44,9 +44,9 @@ TEST_CASE("reference.truth.study_smoke", "[unit]") {
     CHECK(self.coverageMismatch == 0);
 
     // The study converges to the truth: each doubling of the segments cuts the mean error (the
-    // tessellation error is O(h²)). Float against long double is not a usable property at this
-    // size: at 256 segments both are within 3e-6 LSB of each other under a 5.5e-3 LSB tessellation
-    // error, in either order.
+    // tessellation error is O(h²)). Float against long double is not a usable property end to
+    // end: at 256 segments both are within 3e-6 LSB of each other under a 5.5e-3 LSB tessellation
+    // error, in either order; accuracy_isolation_test.cpp orders them on the isolated truth.
     double previous = 1e300;
     for (int segments : {16, 32, 64}) {
         AccuracyConfig c;
