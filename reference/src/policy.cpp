@@ -62,6 +62,10 @@ std::optional<Policy> Policy::profile(std::string_view name) {
             // the attribute planes set up from the snapped positions (src/Pipeline/SetupRoutine.cpp).
             p.subpixelBits = 4;
             p.planesThroughSnappedVertices = true;
+            // Window positions in float as Mesa's vertex program and SwiftShader's vertex routine
+            // compute them: it decides the snap of a vertex near a tie (material/shininess_0_5 and
+            // _10_5: four vertices of the rotated sphere at 16·y = 668.5 + 1e-7; surfaces/metaballs).
+            p.windowArithmetic = WindowArithmetic::swiftshaderFloat;
         }
         return p;
     }
@@ -77,6 +81,7 @@ Policy Policy::conformant(const Policy& implementation) {
     p.colorInterpolation = implementation.colorInterpolation;
     p.quadsFollowProvokingVertex = implementation.quadsFollowProvokingVertex;
     p.planesThroughSnappedVertices = implementation.planesThroughSnappedVertices;
+    p.windowArithmetic = implementation.windowArithmetic;
     p.fillConvention = implementation.fillConvention;
     p.subpixelBits = implementation.subpixelBits;
     p.interpolationRoundingScale = implementation.interpolationRoundingScale;

@@ -182,6 +182,25 @@ void findDistinctVertices(const std::vector<Vertex>& vertices, const std::vector
         [&](std::size_t d, std::size_t e) { found.positionId[d] = found.positionId[e]; });
 }
 
+// Policy::windowArithmetic = swiftshaderFloat: the window position SwiftShader snaps, from the
+// float P·MV (Mesa's MVP state, multiplied in float), the vertex program's ((x·c0 + y·c1) + z·c2)
+// + c3 and the vertex routine's X0xF + (x·(1/w))·WxF in 1/16 px, X0xF = 16·W/2 − 8 (the half-pixel
+// offset): returned as 16·x = that + 8, exact in double, so that the raster's round-to-even snap of
+// 16·x is SwiftShader's RoundInt. The error bound stays the double evaluation's.
+raster::WindowVertex swiftshaderWindow(const glm::mat4& mvpf, const glm::dvec3& position, int width, int height,
+                                       double err) {
+    const glm::vec3 p(position);
+    glm::vec4 c = p.x * mvpf[0];
+    c = p.y * mvpf[1] + c;
+    c = p.z * mvpf[2] + c;
+    c = mvpf[3] + c;
+    const float rhw = 1.0f / c.w;
+    const float wxF = float(width) / 2 * 16, hyF = float(height) / 2 * 16;
+    const float fx = (wxF - 8.0f) + c.x * rhw * wxF;
+    const float fy = (hyF - 8.0f) + c.y * rhw * hyF;
+    return {(double(fx) + 8) / 16, (double(fy) + 8) / 16, err};
+}
+
 }  // namespace
 
 void shadeVertices(const Pipeline& pipeline, const DrawBatch& batch, const BatchMaterials& materials,
@@ -194,6 +213,8 @@ void shadeVertices(const Pipeline& pipeline, const DrawBatch& batch, const Batch
     findDistinctVertices(batch.vertices, batch.materialOf, *pipeline.team, vertices);
     out.resize(vertices.distinct.size());
     const Viewport viewport{s.width, s.height};
+    const bool floatWindows = pipeline.policy.windowArithmetic == WindowArithmetic::swiftshaderFloat;
+    const glm::mat4 mvpf = glm::mat4(pipeline.expanded.projection) * glm::mat4(batch.modelview);
     // Each vertex on its own: the result does not depend on how they are shared out.
     pipeline.team->run(vertices.distinct.size(), pipeline.threads, 1024, [&](std::size_t, std::size_t begin, std::size_t end) {
         for (std::size_t k = begin; k < end; ++k) {
@@ -204,6 +225,9 @@ void shadeVertices(const Pipeline& pipeline, const DrawBatch& batch, const Batch
             shaded = shadeVertex(pipeline, batch, m, setup, batch.vertices[i]);
             shaded.vertex.id = vertices.positionId[k];
             shaded.window = viewport.window(shaded.vertex);
+            // Only a vertex GL has a finite window position for; the clipper takes the others.
+            if (floatWindows && shaded.vertex.clip.w > 0)
+                shaded.window = swiftshaderWindow(mvpf, batch.vertices[i].position, s.width, s.height, shaded.window.err);
             shaded.z = viewport.depth(shaded.vertex);
             shaded.invW = 1 / shaded.vertex.clip.w;
         }

@@ -54,6 +54,18 @@ enum class PowEvaluation {
     exp2Log2,  // exp2(s·log2 x) from polynomial approximations, as llvmpipe builds it (lp_bld_arit.c)
 };
 
+// How the implementation computes a vertex's window position before snapping it to its subpixel
+// grid. GL leaves that arithmetic open (float, within its precision); it decides the snap only of
+// a vertex within a rounding of a tie (half a grid step), and there, under
+// planesThroughSnappedVertices, the interpolated values of the triangles around the vertex.
+enum class WindowArithmetic {
+    exact,            // the reference's double evaluation (the tie goes by it)
+    swiftshaderFloat, // float: P·MV multiplied in float (Mesa's MVP state), the vertex program's
+                      // ((x·c0 + y·c1) + z·c2) + w·c3, then SwiftShader's X0xF + (x·(1/w))·WxF in
+                      // 1/16 px with the half-pixel offset (src/Pipeline/VertexRoutine.cpp,
+                      // src/Device/Renderer.cpp), rounded to nearest even
+};
+
 // Which edges own the pixel centres that lie exactly on them, in window coordinates (y up).
 enum class FillConvention {
     topLeft,     // D3D/most GL implementations in a y-down frame
@@ -92,6 +104,7 @@ struct Policy {
     // SwiftShader sets up its planes from the snapped fixed-point positions
     // (src/Pipeline/SetupRoutine.cpp: x0 = Float(X0) / subPixF).
     bool planesThroughSnappedVertices = false;
+    WindowArithmetic windowArithmetic = WindowArithmetic::exact;
 
     // Profiles: "spec", "mesa-llvmpipe", "mesa-softpipe", "mesa-softpipe-fbo", "zink-lavapipe",
     // "zink-swiftshader".
@@ -102,7 +115,7 @@ struct Policy {
     // directional lights, 0^0, the specular model) combined with `implementation`'s choices where
     // the spec leaves them open (quad split, polygon decomposition, colour interpolation, provoking
     // vertex, fill convention, subpixel bits) and its arithmetic, which the tolerance budgets
-    // (interpolation rounding, pow evaluation). A conformance run compares against this; a
+    // (interpolation rounding, pow evaluation, window arithmetic). A conformance run compares against this; a
     // deviation from it is recorded as an expectation and checked under the full profile.
     [[nodiscard]] static Policy conformant(const Policy& implementation);
 };
