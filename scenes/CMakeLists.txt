@@ -1,7 +1,8 @@
 # The conformance catalogue under ctest: one entry per scene × backend × framebuffer format, each
 # its own process (gallium chooses its driver once per process, at the first context; glint sets
 # the backend's driver environment itself before that). Labels: `conformance` and the backend's
-# name for the Mesa backends (osmesa, osmesa-softpipe, egl-llvmpipe), `swiftshader` alone for
+# name for the Mesa backends (osmesa, osmesa-softpipe, egl-llvmpipe; egl-softpipe and zink-lavapipe
+# as one whole-catalogue entry each, below), `swiftshader` alone for
 # zink-swiftshader, so `ctest -L conformance` leaves it out and `ctest -L swiftshader` runs it.
 # The llvmpipe float entries (conformance.osmesa.float.*) check every draw path (`--draw all`:
 # glBegin/glEnd, glDrawArrays, glDrawElements, buffer objects), each against the same reference.
@@ -38,5 +39,25 @@ foreach(scene IN LISTS glint_scenes)
         ENVIRONMENT "LP_NUM_THREADS=1"
         SKIP_RETURN_CODE 3)
     endforeach()
+  endforeach()
+endforeach()
+
+# egl-softpipe and zink-lavapipe: one entry per backend and framebuffer format for the whole
+# catalogue (one process, one context, one worker), not one per scene: their verdicts equal
+# softpipe's and llvmpipe's (README, Backends), so these guard the backends' plumbing (driver
+# environment, renderer check, FBO fill convention, zink's quads) at a fraction of 296 process
+# starts each. Measured on the loaded 2-core build machine: 12 to 30 s an entry, 80 s of test time
+# and 41 s wall for the four at ctest -j2. A missing driver
+# (no lavapipe ICD, no EGL) is exit 3, a skip with the reason.
+foreach(backend egl-softpipe zink-lavapipe)
+  foreach(fb float rgba8)
+    set(test conformance.${backend}.${fb}.catalogue)
+    add_test(NAME ${test}
+             COMMAND glint check ${CMAKE_CURRENT_SOURCE_DIR} --backend ${backend} --framebuffer ${fb}
+                     --jobs 1 --report ${CMAKE_BINARY_DIR}/report/${test})
+    set_tests_properties(${test} PROPERTIES
+      LABELS "conformance;${backend}"
+      ENVIRONMENT "LP_NUM_THREADS=1"
+      SKIP_RETURN_CODE 3)
   endforeach()
 endforeach()
