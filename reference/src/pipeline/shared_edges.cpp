@@ -14,6 +14,17 @@ int markInternalEdges(std::vector<RasterPrimitive>& primitives, std::size_t firs
     };
     const std::size_t count = 3 * (primitives.size() - first);
     edges.table.reset(count + 1);
+    // Where an edge's probe starts. A mesh numbers its vertices in the order it is drawn, and its
+    // triangles are drawn in that order too: starting at 4·(smaller id) keeps the slots a run of
+    // triangles touches together (a vertex is the smaller end of about three edges), so that the
+    // table (64 bytes of it per triangle) is walked nearly in order instead of taking a cache miss
+    // per edge. Ids beyond a quarter of the table (the clipper's, 16 apart) take the spreading
+    // hash, since their local starts would pile up on a few slots. Which slot an edge gets
+    // changes nothing else (probe_table.h).
+    const std::uint64_t localIds = edges.table.capacity() / 4;
+    auto startOf = [&](std::uint64_t a, std::uint64_t b, std::uint64_t key) {
+        return std::max(a, b) < localIds ? 4 * std::min(a, b) + (key & 3) : runtime::hashKey(key);
+    };
     edges.slotOf.resize(count);
     edges.directionOf.assign(count, 0);  // 0: no edge (a point, or a triangle without area)
     for (std::size_t i = first; i < primitives.size(); ++i) {
@@ -23,7 +34,7 @@ int markInternalEdges(std::vector<RasterPrimitive>& primitives, std::size_t firs
             const std::uint64_t a = primitives[i].vertexId[(k + 1) % 3], b = primitives[i].vertexId[(k + 2) % 3];
             const std::uint64_t key = (std::min(a, b) << 33) | (std::max(a, b) << 1) | (o > 0 ? 1u : 0u);
             EdgeTable::Slot& slot =
-                *edges.table.find(runtime::hashKey(key), [&](const EdgeTable::Slot& s) { return s.key == key; }).slot;
+                *edges.table.find(startOf(a, b, key), [&](const EdgeTable::Slot& s) { return s.key == key; }).slot;
             slot.key = key;
             const std::uint8_t direction = a < b ? 1 : 2;
             slot.directions |= direction;

@@ -46,6 +46,9 @@ public:
         mask_ = capacity - 1;
     }
 
+    // How many slots find() probes over (a power of two, set by reset()).
+    [[nodiscard]] std::size_t capacity() const { return mask_ + 1; }
+
     struct Found {
         Slot* slot;
         bool fresh;  // the slot was empty: it is now in use, its other members value-initialized
