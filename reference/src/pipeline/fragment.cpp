@@ -345,7 +345,17 @@ PhongFragmentFn specializedPhongFragment(unsigned mask) {
 void rasterizeBand(const Pipeline& pipeline, const std::vector<std::uint32_t>& bin, const raster::Grid& grid,
                    const raster::Window& window, BandPixels& pixels) {
     const std::size_t width = std::size_t(window.width);
-    for (const std::uint32_t i : bin) {
+    // A primitive is six cache lines, and a band's bin jumps through the frame's list: fetched on
+    // demand, the first read of each (a frame of 524 k small triangles) was a fifth of this loop.
+    constexpr std::size_t kAhead = 4;
+    const auto prefetch = [&](std::size_t j) {
+        const char* p = reinterpret_cast<const char*>(&pipeline.primitives[bin[j]]);
+        for (std::size_t line = 0; line < sizeof(RasterPrimitive); line += 64) __builtin_prefetch(p + line);
+    };
+    for (std::size_t j = 0; j < std::min(kAhead, bin.size()); ++j) prefetch(j);
+    for (std::size_t j = 0; j < bin.size(); ++j) {
+        if (j + kAhead < bin.size()) prefetch(j + kAhead);
+        const std::uint32_t i = bin[j];
         const RasterPrimitive& prim = pipeline.primitives[i];
         const bool sensitive = pipeline.shading != Shading::flat || prim.point;
         const PlaneMagnitudes magnitudes = sensitive ? planeMagnitudes(pipeline, prim) : PlaneMagnitudes{};
