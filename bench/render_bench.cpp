@@ -134,23 +134,31 @@ RungResult runRung(const SceneDesc& base, const std::string& backendName, const 
     SceneDesc scene = rungScene(base, segments, size);
     const Policy policy = Policy::conformant(suite::implementationPolicy(backendName));
     Renderer renderer;
-    std::array<RefImage, 3> refs;
-    std::vector<ExpandedScene> expanded;
-    std::vector<SceneDesc> scenes;
-    for (std::size_t m = 0; m < kModes.size(); ++m) {
-        scenes.push_back(scene);
-        scenes.back().shadeModel = shadeModelOf(kModes[m]);
-        expanded.push_back(expandScene(scenes.back()));
+    RefImage ref;  // one image for every mode, as a window has one
+    // One mode's scene and its expansion at a time: three expansions of a 524 k-triangle sphere
+    // held together would be a third of the rung's peak.
+    auto sceneOf = [&](std::size_t m) {
+        SceneDesc s = scene;
+        s.shadeModel = shadeModelOf(kModes[m]);
+        return s;
+    };
+    {
+        const ExpandedScene e = expandScene(sceneOf(0));
+        for (const DrawBatch& b : e.batches) r.triangles += trianglesOf(b);
     }
-    for (const DrawBatch& b : expanded[0].batches) r.triangles += trianglesOf(b);
     // The reference alone first, so that its peak is measured before GL's memory joins in.
-    for (std::size_t m = 0; m < kModes.size(); ++m) renderer.render(scenes[m], expanded[m], policy, {threads}, refs[m]);
+    for (std::size_t m = 0; m < kModes.size(); ++m) {
+        const SceneDesc s = sceneOf(m);
+        renderer.render(s, expandScene(s), policy, {threads}, ref);
+    }
     r.refPeakMiB = peakRssMiB();
     const std::unique_ptr<suite::Backend> backend = suite::makeBackend(backendName);
     for (std::size_t m = 0; m < kModes.size(); ++m) {
+        const SceneDesc s = sceneOf(m);
+        const ExpandedScene expanded = expandScene(s);
         suite::GlImage gl;
-        auto reference = [&] { renderer.render(scenes[m], expanded[m], policy, {threads}, refs[m]); };
-        auto drawGl = [&] { backend->render(scenes[m], expanded[m], gl); };
+        auto reference = [&] { renderer.render(s, expanded, policy, {threads}, ref); };
+        auto drawGl = [&] { backend->render(s, expanded, gl); };
         // The warm-up pair tells how many runs fit the budget.
         const double once = suite::elapsedMs(reference) + suite::elapsedMs(drawGl);
         const int runs = std::clamp(int(args.budgetMs / std::max(once, 1e-3)), args.minRuns, args.maxRuns);
@@ -168,7 +176,7 @@ RungResult runRung(const SceneDesc& base, const std::string& backendName, const 
         res.refSeq = suite::timeIt(runs, reference).median;
         res.glSeq = suite::timeIt(runs, drawGl).median;
         res.ratioSeq = res.refSeq / res.glSeq;
-        res.ambiguous = ambiguousPercent(refs[m]);
+        res.ambiguous = ambiguousPercent(ref);
     }
     r.peakMiB = peakRssMiB();
     r.ok = true;
