@@ -85,7 +85,7 @@ int runBless(const BlessArgs& args) {
             scene = suite::loadScene(path, args.budget);
         } catch (const suite::SceneError& e) {
             progress.clear();
-            fmt::print("{:<10} {}\n", "INPUT-ERROR", e.what());
+            fmt::print("{:<10} {}\n", "INPUT-ERROR", e.indented("    "));
             ++inputErrors;
             continue;
         }
@@ -183,7 +183,7 @@ int runGolden(const GoldenArgs& args) {
         try {
             scene = suite::loadScene(path, args.budget);
         } catch (const suite::SceneError& e) {
-            fmt::print("{:<11} {}\n", "INPUT-ERROR", e.what());
+            fmt::print("{:<11} {}\n", "INPUT-ERROR", e.indented("    "));
             ++inputErrors;
             continue;
         }

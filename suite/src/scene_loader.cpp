@@ -75,6 +75,45 @@ SceneError::SceneError(std::string file, int line, int column, std::string key, 
 SceneError::SceneError(std::string file, const std::string& message)
     : std::runtime_error(formatError(file, 0, 0, "", message)), file_(std::move(file)), message_(message) {}
 
+namespace {
+
+std::string listErrors(const std::vector<SceneError>& errors, std::size_t total) {
+    if (errors.empty()) throw std::logic_error("SceneError: no errors to combine");
+    std::string out;
+    const std::size_t listed = std::min(errors.size(), kMaxListedErrors);
+    for (std::size_t i = 0; i < listed; ++i) out += (i ? "\n" : "") + std::string(errors[i].what());
+    const std::size_t more = std::max(total, errors.size()) - listed;
+    if (more) out += fmt::format("\n{}: and {} more error{}", errors[0].file(), more, more == 1 ? "" : "s");
+    return out;
+}
+
+}  // namespace
+
+SceneError::SceneError(std::vector<SceneError> errors, std::size_t total)
+    : std::runtime_error(listErrors(errors, total)),
+      file_(errors[0].file_),
+      line_(errors[0].line_),
+      column_(errors[0].column_),
+      key_(errors[0].key_),
+      message_(errors[0].message_),
+      total_(std::max(total, errors.size())) {
+    if (errors.size() > 1 || total_ > 1) all_ = std::make_shared<const std::vector<SceneError>>(std::move(errors));
+}
+
+std::string SceneError::indented(std::string_view indent) const {
+    std::string out;
+    for (const char c : std::string_view(what())) {
+        out += c;
+        if (c == '\n') out += indent;
+    }
+    return out;
+}
+
+std::vector<SceneError> SceneError::errors() const {
+    if (all_) return *all_;
+    return {*this};
+}
+
 SceneDesc parseScene(std::string_view text, const std::string& sourceName, const SceneBudget& budget) {
     toml::table root;
     try {
@@ -87,7 +126,19 @@ SceneDesc parseScene(std::string_view text, const std::string& sourceName, const
     // A file with no key at all (empty, or only comments) is no scene: it would draw nothing and pass.
     if (root.empty())
         throw SceneError(sourceName, "expected a scene, got a file with no keys (empty or only comments)");
-    SceneDesc scene = loader::Parser(sourceName).scene(root);
+    loader::Parser parser(sourceName);
+    SceneDesc scene = parser.scene(root);
+    std::vector<SceneError> errors = parser.takeErrors();
+    if (!errors.empty()) {
+        // In file order, as a compiler lists them; errors of the same place keep the order found.
+        std::stable_sort(errors.begin(), errors.end(), [](const SceneError& a, const SceneError& b) {
+            return a.line() != b.line() ? a.line() < b.line() : a.column() < b.column();
+        });
+        if (errors.size() == 1 && parser.errorCount() == 1) throw errors[0];
+        throw SceneError(std::move(errors), parser.errorCount());
+    }
+    // The loader stops collecting here: the budget adds up every object and the effects check
+    // derives the effects of the whole scene, so both need a scene read without errors.
     loader::checkBudget(root, scene, sourceName, budget);
     checkEffects(scene, root, sourceName);
     return scene;

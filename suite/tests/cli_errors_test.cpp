@@ -47,10 +47,11 @@ std::string expectLine(const fs::path& scene) {
     return first.rfind(marker, 0) == 0 ? first.substr(marker.size()) : "";
 }
 
-// `glint render SCENE -o OUT` must fail with exit 2 and `message` (one line) on stderr, and write
-// nothing into `dir`. With `existing`, OUT exists beforehand and must keep its bytes.
+// `glint render SCENE -o OUT` must fail with exit 2 and `message` (the first of `lines` lines, one
+// per error) on stderr, and write nothing into `dir`. With `existing`, OUT exists beforehand and
+// must keep its bytes.
 void requireRefusedWithoutWriting(const std::string& scene, const std::string& message, const fs::path& dir,
-                                  bool existing = false) {
+                                  bool existing = false, std::ptrdiff_t lines = 1) {
     const fs::path out = dir / "OUT.png";
     const std::string before = "not an image: an existing file the failed render must not touch\n";
     if (existing) std::ofstream(out, std::ios::binary) << before;
@@ -58,7 +59,7 @@ void requireRefusedWithoutWriting(const std::string& scene, const std::string& m
     CAPTURE(scene, existing, r.exitCode, r.out, r.err, message);
     CHECK(r.exitCode == 2);
     CHECK_THAT(r.err, Catch::StartsWith(message));
-    CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);  // one line: the message, nothing else
+    CHECK(std::count(r.err.begin(), r.err.end(), '\n') == lines);  // the messages, nothing else
     CHECK(r.out.empty());
     if (existing) {
         CHECK(slurp(out) == before);
@@ -87,7 +88,12 @@ TEST_CASE("cli.render.every_bad_scene_exits_2_and_writes_nothing", "[unit]") {
         // ones into an empty directory, odd ones over an existing OUT.png (the loader refuses
         // before any output is opened, so both cases take the same path).
         const bool existing = (&scene - scenes.data()) % 2 == 1;
-        requireRefusedWithoutWriting(scene.string(), scene.string() + expected, dir, existing);
+        // One line per error: the first expected line and each `# expect also: ` line.
+        const std::string text = slurp(scene);
+        std::ptrdiff_t lines = 1;
+        for (std::size_t at = text.find("\n# expect also: "); at != std::string::npos; at = text.find("\n# expect also: ", at + 1))
+            ++lines;
+        requireRefusedWithoutWriting(scene.string(), scene.string() + expected, dir, existing, lines);
     }
 }
 

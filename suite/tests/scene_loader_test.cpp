@@ -547,6 +547,16 @@ TEST_CASE("suite.scene_loader.bad_scenes_fail_with_their_expected_message", "[un
         }
         CAPTURE(expected, message);
         CHECK_THAT(message, Catch::StartsWith(file.string() + expected));
+        // A file with more than one independent error lists the others on `# expect also: ` lines
+        // (at its end, so that they move no position); what() has one line per error.
+        std::vector<std::string> lines{file.string() + expected};
+        const std::string also = "# expect also: ";
+        for (std::string l; std::getline(in, l);)
+            if (l.rfind(also, 0) == 0) lines.push_back(file.string() + l.substr(also.size()));
+        std::string all;
+        for (const std::string& l : lines) all += (all.empty() ? "" : "\n") + l;
+        if (lines.size() > 1) CHECK(message == all);
+        CHECK(std::count(message.begin(), message.end(), '\n') == std::ptrdiff_t(lines.size() - 1));
     }
 }
 

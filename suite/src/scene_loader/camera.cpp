@@ -11,26 +11,32 @@ void Parser::camera(const Table& t, Camera& cam) const {
         const toml::node* n = t[k];
         if (!n) continue;
         if (projection) {
+            // Which of the two the file means is unknown: neither is read.
             const toml::node* later = before(n->source().begin, projection->source().begin) ? projection : n;
-            fail(*later, t.at(later == n ? k : projectionKey),
-                 fmt::format("expected one projection (ortho, frustum or perspective), got both `{}` and `{}`",
-                             projectionKey, k));
+            record(later->source(), t.at(later == n ? k : projectionKey),
+                   fmt::format("expected one projection (ortho, frustum or perspective), got both `{}` and `{}`",
+                               projectionKey, k));
+            projection = nullptr;
+            break;
         }
         projection = n;
         projectionKey = std::string(k);
     }
-    if (projection) {
+    // Once the parameters are read, each of their conditions is its own error.
+    const auto check = [&](bool ok, const toml::node& n, const std::string& key, const std::string& message) {
+        if (!ok) record(n.source(), key, message);
+    };
+    if (projection) collect([&] {
         const std::string key = t.at(projectionKey);
         if (projectionKey == "perspective") {
             // gluPerspective(fovy, aspect, n, f): fovy strictly inside (0, 180) or cot(fovy/2) is
             // infinite or zero; n, f as glFrustum.
             const auto v = reals(*projection, key, 3, 3, "[fovy, near, far]");
             const toml::array& a = *projection->as_array();
-            if (!(v[0] > 0 && v[0] < 180))
-                fail(a[0], indexed(key, 0), fmt::format("expected fovy in (0, 180) degrees, got {}", number(v[0])));
-            if (!(v[1] > 0)) fail(a[1], indexed(key, 1), fmt::format("expected near > 0, got {}", number(v[1])));
-            if (!(v[2] > 0)) fail(a[2], indexed(key, 2), fmt::format("expected far > 0, got {}", number(v[2])));
-            if (v[1] == v[2]) fail(a[2], indexed(key, 2), fmt::format("expected far ≠ near, got both {}", number(v[1])));
+            check(v[0] > 0 && v[0] < 180, a[0], indexed(key, 0), fmt::format("expected fovy in (0, 180) degrees, got {}", number(v[0])));
+            check(v[1] > 0, a[1], indexed(key, 1), fmt::format("expected near > 0, got {}", number(v[1])));
+            check(v[2] > 0, a[2], indexed(key, 2), fmt::format("expected far > 0, got {}", number(v[2])));
+            check(v[1] != v[2], a[2], indexed(key, 2), fmt::format("expected far ≠ near, got both {}", number(v[1])));
             cam.projection = Camera::Projection::perspective;
             cam.params = {v[0], v[1], v[2], 0, 0, 0};
         } else {
@@ -39,22 +45,25 @@ void Parser::camera(const Table& t, Camera& cam) const {
             const bool frustum = projectionKey == "frustum";
             const auto v = reals(*projection, key, 6, 6, "[left, right, bottom, top, near, far]");
             const toml::array& a = *projection->as_array();
-            if (v[0] == v[1]) fail(a[1], indexed(key, 1), fmt::format("expected right ≠ left, got both {}", number(v[0])));
-            if (v[2] == v[3]) fail(a[3], indexed(key, 3), fmt::format("expected top ≠ bottom, got both {}", number(v[2])));
-            if (frustum && !(v[4] > 0)) fail(a[4], indexed(key, 4), fmt::format("expected near > 0, got {}", number(v[4])));
-            if (frustum && !(v[5] > 0)) fail(a[5], indexed(key, 5), fmt::format("expected far > 0, got {}", number(v[5])));
-            if (v[4] == v[5]) fail(a[5], indexed(key, 5), fmt::format("expected far ≠ near, got both {}", number(v[4])));
+            check(v[0] != v[1], a[1], indexed(key, 1), fmt::format("expected right ≠ left, got both {}", number(v[0])));
+            check(v[2] != v[3], a[3], indexed(key, 3), fmt::format("expected top ≠ bottom, got both {}", number(v[2])));
+            check(!frustum || v[4] > 0, a[4], indexed(key, 4), fmt::format("expected near > 0, got {}", number(v[4])));
+            check(!frustum || v[5] > 0, a[5], indexed(key, 5), fmt::format("expected far > 0, got {}", number(v[5])));
+            check(v[4] != v[5], a[5], indexed(key, 5), fmt::format("expected far ≠ near, got both {}", number(v[4])));
             cam.projection = frustum ? Camera::Projection::frustum : Camera::Projection::ortho;
             std::copy(v.begin(), v.end(), cam.params.begin());
         }
-    }
+    });
     const toml::node* eye = t["eye"];
     const toml::node* center = t["center"];
     const toml::node* up = t["up"];
-    if (eye) cam.eye = vec3(*eye, t.at("eye"));
-    if (center) cam.center = vec3(*center, t.at("center"));
-    if (up) cam.up = vec3(*up, t.at("up"));
-    if (eye || center || up) {
+    bool frameRead = true;
+    if (eye) frameRead &= collect([&] { cam.eye = vec3(*eye, t.at("eye")); });
+    if (center) frameRead &= collect([&] { cam.center = vec3(*center, t.at("center")); });
+    if (up) frameRead &= collect([&] { cam.up = vec3(*up, t.at("up")); });
+    // The frame's checks need all three points as the file means them: not checked (and so not
+    // blamed on the defaults) when one of them failed to read.
+    if ((eye || center || up) && frameRead) {
         cam.lookAt = true;
         // gluLookAt normalizes center − eye and up × forward: both must be non-zero.
         const glm::dvec3 forward = cam.center - cam.eye;

@@ -8,6 +8,17 @@
 // converted by a typed reader that knows its key path and source position. The SceneDesc is a
 // local until the last check has passed, so a failure leaves nothing behind.
 //
+// All of a file's errors are reported, not only the first (a compiler's habit: fix them in one
+// pass). The readers stay simple: each throws its SceneError at the first thing wrong (fail,
+// expected), and the section parsers wrap each independent reading — one key's value, one array
+// element, one [[light]] key — in collect(), which records the error and lets the parser go on to
+// the next reading. Where one reading is meaningless without another (a vertex count needs every
+// vertex, a surface's keys need its kind, a look-at check needs eye, center and up), the dependent
+// one runs only when the readings it needs succeeded: the loader stops collecting there, so that
+// no error is a consequence of another. Three places stop everything after them: a TOML syntax
+// error (toml++ stops at the first; no document exists), and, in parseScene, the scene budget and
+// the effects check, which need the whole scene and run only on a file without errors.
+//
 // Internal to glint_suite: scene_loader.h is the interface.
 #pragma once
 
@@ -75,7 +86,35 @@ public:
     SceneDesc scene(const toml::table& root);
 
 private:
+public:
+    // The errors collect() recorded, in the order found (parseScene sorts them into file order).
+    [[nodiscard]] std::vector<SceneError> takeErrors() { return std::move(errors_); }
+    // Every error found; more than errors_ holds when over kMaxStoredErrors.
+    [[nodiscard]] std::size_t errorCount() const { return errorCount_; }
+
+private:
     // --- failure -------------------------------------------------------------------------------
+    // Runs `read`, one independent reading; a SceneError it throws is recorded and collect returns
+    // false, so that the caller goes on with the next reading (and skips those that need this one).
+    template <class F>
+    bool collect(F&& read) const {
+        try {
+            read();
+            return true;
+        } catch (SceneError& e) {
+            record(std::move(e));
+            return false;
+        }
+    }
+    // A scene file of 1 MiB could hold some 100 000 errors: the first kMaxStoredErrors found are
+    // kept (at most kMaxListedErrors of them are printed), the rest only counted.
+    static constexpr std::size_t kMaxStoredErrors = 1000;
+    void record(SceneError e) const {
+        if (++errorCount_ <= kMaxStoredErrors) errors_.push_back(std::move(e));
+    }
+    void record(const toml::source_region& where, const std::string& key, const std::string& message) const {
+        record(SceneError(file_, int(where.begin.line), int(where.begin.column), key, message));
+    }
     [[noreturn]] void fail(const toml::source_region& where, const std::string& key,
                            const std::string& message) const {
         throw SceneError(file_, int(where.begin.line), int(where.begin.column), key, message);
@@ -87,23 +126,27 @@ private:
         fail(n, key, fmt::format("expected {}, got {}", what, describe(n)));
     }
 
-    // Unknown keys are errors (pbrt's rule: an unused parameter is a mistake). The first unknown
-    // key in file order is reported, with the nearest admitted key when it is a near miss.
-    void checkKeys(const Table& table, std::initializer_list<std::string_view> list, std::string_view what) const {
+    // Unknown keys are errors (pbrt's rule: an unused parameter is a mistake). Each unknown key is
+    // recorded (they are independent of each other and of the known keys, which are still read),
+    // with the nearest admitted key when it is a near miss. Returns whether every key is admitted:
+    // code that reasons about which keys a table has (a transform entry's one key) must stop when
+    // not — checkKeys no longer throws (found by both fuzz targets: `{ rotatg = [...] }` was taken
+    // for a `scale` entry and dereferenced as one).
+    bool checkKeys(const Table& table, std::initializer_list<std::string_view> list, std::string_view what) const {
         const Keys allowed(list.begin(), list.size());
-        const toml::key* first = nullptr;
+        bool admitted = true;
         for (auto&& [k, v] : table.t) {
             (void)v;
             if (std::find(allowed.begin(), allowed.end(), k.str()) != allowed.end()) continue;
-            if (!first || before(k.source().begin, first->source().begin)) first = &k;
+            const std::string_view guess = nearest(k.str(), allowed);
+            const std::string hint = guess.empty() ? fmt::format(" (admitted: {})", quotedList(allowed, "`"))
+                                                   : fmt::format("; did you mean `{}`?", guess);
+            // The key is untrusted text: cut and with control characters escaped, as values are.
+            const std::string shown = escapeForTerminal(k.str(), 40);
+            record(k.source(), table.at(shown), fmt::format("expected a key of {}, got unknown key `{}`{}", what, shown, hint));
+            admitted = false;
         }
-        if (!first) return;
-        const std::string_view guess = nearest(first->str(), allowed);
-        const std::string hint = guess.empty() ? fmt::format(" (admitted: {})", quotedList(allowed, "`"))
-                                               : fmt::format("; did you mean `{}`?", guess);
-        // The key is untrusted text: cut and with control characters escaped, as values are.
-        const std::string shown = escapeForTerminal(first->str(), 40);
-        fail(first->source(), table.at(shown), fmt::format("expected a key of {}, got unknown key `{}`{}", what, shown, hint));
+        return admitted;
     }
 
     // --- scalars -------------------------------------------------------------------------------
@@ -243,17 +286,31 @@ private:
     // `objectCount`: the scene's [[object]]s, which a light with space = "object" indexes.
     LightDesc light(const Table& t, int index, std::size_t objectCount) const;
     void material(const Table& t, Material& front, Material& back) const;
-    void materialKeys(const Table& t, Material& m) const;
+    // Reads each material key of `t` once into `m` and, when given, into `also` as well.
+    void materialKeys(const Table& t, Material& m, Material* also = nullptr) const;
     void colorMaterial(const Table& t, ColorMaterial& cm) const;
     ObjectDesc object(const Table& t, const SceneDesc& scene) const;
     // [[object]]'s `material_changes`: glMaterial calls between its vertices.
     std::vector<MaterialChange> materialChanges(const toml::node& n, const std::string& key, std::size_t vertexCount) const;
-    void explicitGeometry(const Table& t, ObjectDesc& obj, bool lighting) const;
-    SurfaceDesc surface(const Table& t, ObjectDesc& obj) const;
+    // `keysKnown`: the [[object]] table has no unknown key. When it has one, a key the object
+    // lacks may be that one misspelt, so "expected X, got none" is not said (here and wherever a
+    // table's checkKeys failed): the unknown key's error is the one to fix.
+    // Returns whether the vertex count is known (every vertex read).
+    bool explicitGeometry(const Table& t, ObjectDesc& obj, bool lighting, bool keysKnown) const;
+    SurfaceDesc surface(const Table& t, ObjectDesc& obj, bool keysKnown) const;
     std::vector<TransformOp> transform(const toml::node& n, const std::string& key) const;
     Tolerance tolerance(const Table& t) const;
 
     std::string file_;
+    mutable std::vector<SceneError> errors_;
+    mutable std::size_t errorCount_ = 0;
+    // Top-level keys that [[object]]s depend on and that failed to read: an object's checks that
+    // need them (normals may be omitted only when unlit; material_changes not with phong) are
+    // skipped rather than judged against a default the file did not mean.
+    bool lightingUnknown_ = false, shadeModelUnknown_ = false;
+    // `object` is present but not an array of tables: a light's `object` index has no count to be
+    // checked against.
+    bool objectCountUnknown_ = false;
 };
 
 // budget.cpp: throws SceneError at the object that takes `scene` past `budget`.

@@ -4,6 +4,9 @@
 // Every error names the file, the line and column of the offending key or value, the dotted key
 // path (`light[2].spot_cutoff`, `object[0].normals[3]`) and what was expected:
 //     scenes/spot/x.toml:14:15: light[0].spot_cutoff: expected a spot cutoff in [0, 90] or exactly 180, got 95
+// A file's independent errors are all reported, one such line each in file order (at most
+// kMaxListedErrors, then `FILE: and N more errors`); the loader stops collecting only where an
+// error makes the rest meaningless (scene_loader/parser.h says where).
 // Errors about the file itself (missing, a directory, too large) have no line or key:
 //     scenes/x.toml: expected a scene file of at most 1048576 bytes (1 MiB), got 2097152 bytes
 //
@@ -13,19 +16,37 @@
 
 #include "glint/reference/scene.h"
 
+#include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace glint::suite {
 
-// One error in one scene file. what() is the full `file:line:col: key: message` line.
+// At most this many of a file's errors are printed; the rest are counted.
+inline constexpr std::size_t kMaxListedErrors = 20;
+
+// The errors of one scene file. what() is the full `file:line:col: key: message` line, one per
+// error when there are several (joined by '\n', no trailing newline); file(), line(), column(),
+// key() and message() are the first one's.
 class SceneError : public std::runtime_error {
 public:
     SceneError(std::string file, int line, int column, std::string key, const std::string& message);
     // An error about the file as a whole: no position, no key.
     SceneError(std::string file, const std::string& message);
+    // A file's several errors, in file order, none of them combined itself; `total` (≥ their
+    // number) also counts errors found but not kept.
+    SceneError(std::vector<SceneError> errors, std::size_t total);
+
+    // Each error kept, in file order: this one alone when the file had one.
+    [[nodiscard]] std::vector<SceneError> errors() const;
+    // All errors found (errors().size() or more).
+    [[nodiscard]] std::size_t errorCount() const { return total_; }
+    // what() with each line after the first indented by `indent`, for a line of a run's output.
+    [[nodiscard]] std::string indented(std::string_view indent) const;
 
     [[nodiscard]] const std::string& file() const { return file_; }
     [[nodiscard]] int line() const { return line_; }      // 1-based; 0 for file-level errors
@@ -38,6 +59,8 @@ private:
     int line_ = 0, column_ = 0;
     std::string key_;
     std::string message_;
+    std::shared_ptr<const std::vector<SceneError>> all_;  // null for a single error
+    std::size_t total_ = 1;
 };
 
 // Limits the loader enforces beyond GL's own ranges, so that a typo cannot ask for a 40 GB image
