@@ -155,7 +155,6 @@ std::string invocation(const CheckArgs& a) {
 struct RunTally {
     int inputErrors = 0, failures = 0, passes = 0;
     std::vector<std::string> failed;  // the first line of each, repeated at the end
-    std::vector<suite::ReportEntry> entries;
 };
 
 int runCheck(const CheckArgs& args) {
@@ -200,6 +199,8 @@ int runCheck(const CheckArgs& args) {
     std::vector<CheckItem> items;
     for (const std::string& path : scenes)
         for (const auto& [draw, name] : drawPaths(args.draw)) items.push_back({path, draw});
+    report.partial = true;
+    report.checksPlanned = items.size();
     RunTally tally;
     Progress progress(items.size());
     const auto emit = [&](std::size_t i, SceneOutcome&& o) {
@@ -210,7 +211,14 @@ int runCheck(const CheckArgs& args) {
         if (o.inputError) ++tally.inputErrors;
         else ++(suite::isSuccess(o.outcome) ? tally.passes : tally.failures);
         if (o.inputError || !suite::isSuccess(o.outcome)) tally.failed.push_back(o.text.substr(0, o.text.find('\n')));
-        if (o.entry) tally.entries.push_back(std::move(*o.entry));
+        if (o.entry) report.entries.push_back(std::move(*o.entry));
+        // The staged report grows with the run (its images are already there): a run killed now
+        // leaves the old report whole and, in the staging directory, this one marked partial.
+        if (!reportStage.empty()) {
+            report.checksDone = i + 1;
+            report.totalMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+            suite::writeHtmlReport(reportStage, report);
+        }
         if (i + 1 < items.size()) progress.show(i + 1, suite::sceneKey(items[i + 1].path));
     };
     progress.show(0, suite::sceneKey(items[0].path));
@@ -236,7 +244,7 @@ int runCheck(const CheckArgs& args) {
         renderer = run.renderer;
         glVersion = run.glVersion;
     }
-    report.entries = std::move(tally.entries);
+    report.partial = false;
     report.totalMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     if (!args.reportDir.empty()) {
         suite::writeHtmlReport(reportStage, report);
@@ -284,7 +292,7 @@ SceneOutcome checkOneScene(const CheckItem& item, const CheckSetup& setup, suite
         asWritten = suite::loadScene(path, args.budget);
     } catch (const suite::SceneError& e) {
         o.inputError = true;
-        o.text = fmt::format("{:<15} {}", "INPUT-ERROR", e.what());
+        o.text = fmt::format("{:<15} {}", "INPUT-ERROR", e.indented("    "));
         return o;
     }
     SceneDesc scene = asWritten;
@@ -369,7 +377,10 @@ void addCheckCommand(CLI::App& app, int& exitCode) {
         ->check(CLI::IsMember(suite::backendNames()));
     cmd->add_option("--framebuffer", args->framebuffer, "override every scene's framebuffer: float | rgba8")
         ->check(CLI::IsMember({"float", "rgba8"}));
-    cmd->add_option("--report", args->reportDir, "write an HTML report of every scene to DIR/index.html");
+    cmd->add_option("--report", args->reportDir,
+                    "write an HTML report of every scene to DIR/index.html; it grows, page rewritten after each scene, "
+                    "in .DIR.tmp<pid>-* beside DIR and replaces DIR when the run ends, so a killed run leaves DIR as "
+                    "it was and its partial page there");
     cmd->add_option("--json", args->jsonFile, "write the report's data as JSON to FILE (schema: suite/report/README.md)");
     cmd->add_option(
         "--junit", args->junitFile,

@@ -32,6 +32,7 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <stdexcept>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <type_traits>
 #include <unistd.h>
@@ -253,9 +254,14 @@ private:
         // Nothing buffered may be written twice, by the run and by the worker.
         std::fflush(stdout);
         std::fflush(stderr);
+        const pid_t run = ::getpid();
         const pid_t pid = ::fork();
         if (pid < 0) throw std::runtime_error(fmt::format("fork: {}", std::strerror(errno)));
         if (pid == 0) {
+            // A worker dies with its run: a run killed outright (SIGKILL, no cleanup) must not
+            // leave a worker behind, hung or still drawing. The run may have died before this line.
+            ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+            if (::getppid() != run) ::_exit(kInputError);
             // Targets 0, 1, 2 first: a source that is fd 3 is then already copied where it
             // belongs before fd 3 is written. The other workers' pipes are closed on the way: they
             // are close-on-exec, which a fork does not do, and a worker holding another's stdin

@@ -118,6 +118,7 @@ td.n{text-align:right;font-variant-numeric:tabular-nums}
 .xfail .v,.v.xfail,.flake .v,.v.flake{color:#8a6d00}.skip .v,.v.skip{color:#777}.xpass .v,.v.xpass{color:#b35c00}.error .v,.v.error,.crash .v,.v.crash,.timeout .v,.v.timeout{color:#6a1b9a}
 section{background:#fff;border:1px solid #ddd;border-radius:6px;padding:0.8em 1em;margin:1em 0}
 section.fail{border-color:#c62828}
+p.partial{background:#fff3cd;border:1px solid #b35c00;padding:0.5em 1em;font-weight:bold}
 figure{display:inline-block;margin:0 12px 6px 0;vertical-align:top}
 figcaption{font-size:12px;color:#555}
 img.px{width:256px;image-rendering:pixelated;image-rendering:crisp-edges;border:1px solid #ccc;background:#888}
@@ -400,9 +401,16 @@ std::string reportHtml(const Report& report) {
         ++counts[verdictClass(e.outcome)];
         ++byCategory[e.sceneKey.substr(0, e.sceneKey.find('/'))][verdictClass(e.outcome)];
     }
-    std::string s = "<!DOCTYPE html>\n<html lang=en><head><meta charset=utf-8><title>glint check</title>\n<style>";
+    std::string s = fmt::format("<!DOCTYPE html>\n<html lang=en><head><meta charset=utf-8><title>glint check{}</title>\n<style>",
+                                report.partial ? " (partial)" : "");
     s += kStyle;
-    s += "</style></head>\n<body data-loaded=pending>\n<h1>glint check</h1>\n";
+    s += fmt::format("</style></head>\n<body data-loaded=pending{}>\n<h1>glint check{}</h1>\n",
+                     report.partial ? " data-partial" : "", report.partial ? " (partial)" : "");
+    if (report.partial)
+        s += fmt::format("<p class=partial id=partial>Partial report: {} of {} checks done. The run had not finished when "
+                         "this page was written: it is still going, or it was stopped. A finished run replaces the "
+                         "report directory with its complete report.</p>\n",
+                         report.checksDone, report.checksPlanned);
     s += fmt::format("<p>glint {} · {} · {} · {} scenes in {:.1f} s</p>\n<p><code>{}</code></p>\n", escapeMarkup(report.glintVersion),
                      escapeMarkup(report.glStack), escapeMarkup(report.started), report.entries.size(), report.totalMs / 1000.0,
                      escapeMarkup(report.invocation));
@@ -453,7 +461,8 @@ std::string reportHtml(const Report& report) {
 
 void writeHtmlReport(const fs::path& dir, const Report& report) {
     fs::create_directories(dir);
-    writeImage(legendStrip(), (dir / "legend.png").string());
+    // Once per report directory: the page is rewritten after each scene, the legend never changes.
+    if (std::error_code ec; !fs::exists(dir / "legend.png", ec)) writeImage(legendStrip(), (dir / "legend.png").string());
     writeFileAtomically(dir / "index.html", reportHtml(report));
 }
 

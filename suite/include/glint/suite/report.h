@@ -55,6 +55,11 @@ struct Report {
     std::string started;      // UTC, ISO 8601
     double totalMs = 0;
     std::vector<ReportEntry> entries;
+    // A report written while the run goes on (glint check rewrites its staged index.html after
+    // each scene): `checksDone` of `checksPlanned` checks so far, shown as a partial report. Input
+    // errors count as done but have no entry.
+    bool partial = false;
+    std::size_t checksDone = 0, checksPlanned = 0;
 };
 
 // The entry for one check of `scene` as checked (its framebuffer may be a run's override) on
@@ -70,7 +75,9 @@ void writeReportImages(const std::filesystem::path& dir, const SceneCheck& check
 
 [[nodiscard]] std::string reportJson(const Report& report);
 [[nodiscard]] std::string reportHtml(const Report& report);
-// DIR/index.html, written atomically; the images must already be there (writeReportImages).
+// DIR/index.html, written atomically (and DIR/legend.png when missing); the images must already be
+// there (writeReportImages). Called after each scene with a partial Report, so that a run killed
+// mid-way leaves a page of what it had checked.
 void writeHtmlReport(const std::filesystem::path& dir, const Report& report);
 void writeJsonReport(const std::filesystem::path& file, const Report& report);
 // JUnit XML (report_junit.cpp): a <testsuite> per scene category, a <testcase> per check with
