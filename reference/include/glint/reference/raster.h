@@ -120,6 +120,10 @@ struct Fragment {
 // tests every centre of the bounding box, the plain loop the span bounds are checked against.
 enum class Traversal { spans, boundingBox };
 
+template <class Emit>
+void triangleInBand(const std::array<WindowVertex, 3>& v, const Grid& grid, const Window& window,
+                    const std::array<bool, 3>& internal, Emit&& emit, Traversal traversal);
+
 // Calls emit(Fragment) for every pixel of `window` that the triangle may cover, row by row.
 // internal[k]: edge k (from vertex k+1 to k+2) is shared, in the opposite direction, with another
 // triangle drawn from the same vertices (see Fragment::watertight).
@@ -130,8 +134,32 @@ void triangle(const std::array<WindowVertex, 3>& v, const Grid& grid, const Wind
     // snapping and edge functions below cannot overflow; a vertex whose clip coordinates overflowed
     // double (a projection scaling by 1e300) comes out of the clipper as ±∞ or NaN, and converting
     // that to int64 is undefined: such a triangle draws nothing.
+    //
+    // The clipper's own rounding can leave a vertex it created outside the band: with clip
+    // coordinates of 1e300 (an object scaled by 1e300), c_a + t·(c_b − c_a) cancels to a window
+    // position of ~1e270 that should have been on the band's plane. Its error bound (the clipper's
+    // δc, ClipVertex::clipErr) is then at least as large as the overshoot, so such a vertex is
+    // pulled back to the band with its error widened by the distance it moved, which keeps every
+    // pixel it could reach ambiguous and the fixed-point arithmetic in range.
     for (const WindowVertex& w : v)
         if (!std::isfinite(w.x) || !std::isfinite(w.y)) return;
+    std::array<WindowVertex, 3> banded = v;
+    for (WindowVertex& w : banded) {
+        constexpr double kBand = 0x1p21;
+        const double x = std::clamp(w.x, -kBand, kBand), y = std::clamp(w.y, -kBand, kBand);
+        if (x == w.x && y == w.y) continue;
+        w.err = std::max(w.err, std::hypot(w.x - x, w.y - y));
+        w.x = x;
+        w.y = y;
+    }
+    return triangleInBand(banded, grid, window, internal, std::forward<Emit>(emit), traversal);
+}
+
+// triangle() for vertices within the band |x|, |y| ≤ 2^21, where the int64 snapping and edge
+// functions cannot overflow.
+template <class Emit>
+void triangleInBand(const std::array<WindowVertex, 3>& v, const Grid& grid, const Window& window,
+                    const std::array<bool, 3>& internal, Emit&& emit, Traversal traversal) {
     const int b = grid.subpixelBits;
     const double scale = std::ldexp(1.0, b);  // 2^b
     std::array<std::int64_t, 3> X{}, Y{};
