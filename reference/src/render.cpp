@@ -20,7 +20,9 @@
 #include "glint/reference/raster.h"
 
 #include <algorithm>
+#include <array>
 #include <memory>
+#include <span>
 #include <stdexcept>
 #include <thread>
 #include <vector>
@@ -33,6 +35,7 @@ using pipeline::Shading;
 struct Renderer::State {
     pipeline::WorkingMemory memory;
     std::unique_ptr<runtime::Team> team;
+    RefImage low, high;  // the decision frames (pipeline/decisions.h), drawn only when needed
 };
 
 namespace {
@@ -149,6 +152,54 @@ void drawBands(const Pipeline& p, pipeline::WorkingMemory& memory, RefImage& out
     out.candidateBegin[pixelCount] = std::uint32_t(out.candidates.size());
 }
 
+// RefImage::ranges from the reference frame and the two decision frames. Their geometry is the
+// same (only vertex colours differ), so a pixel's coverage and candidates correspond one to one
+// unless a colour coincidence merged two candidates in one frame and not in another: then one range
+// spans all of the pixel's values in the three frames.
+void decisionRanges(const SceneDesc& scene, RefImage& out, const RefImage& low, const RefImage& high) {
+    const bool fixedPoint = scene.framebuffer != FramebufferFormat::float32;
+    const std::size_t n = out.coverage.size();
+    auto own = [&](const RefImage& f, std::size_t i) { return fixedPoint ? f.unrounded[i] : f.color.pixels[i]; };
+    auto candidates = [&](const RefImage& f, std::size_t i) {
+        const std::vector<glm::vec4>& all = fixedPoint ? f.unroundedCandidates : f.candidates;
+        return std::span<const glm::vec4>(all.data() + f.candidateBegin[i], f.candidateBegin[i + 1] - f.candidateBegin[i]);
+    };
+    const std::array<const RefImage*, 3> frames{&out, &low, &high};
+    for (std::size_t i = 0; i < n; ++i) {
+        const std::span<const glm::vec4> c0 = candidates(out, i), c1 = candidates(low, i), c2 = candidates(high, i);
+        const bool sameOwn = own(out, i) == own(low, i) && own(out, i) == own(high, i);
+        const bool sameCandidates = std::equal(c0.begin(), c0.end(), c1.begin(), c1.end()) &&
+                                    std::equal(c0.begin(), c0.end(), c2.begin(), c2.end());
+        if (sameOwn && sameCandidates) continue;
+        const std::uint32_t pixel = std::uint32_t(i);
+        auto box = [&](auto&& valueOf) {
+            CandidateRange r{pixel, valueOf(0), valueOf(0)};
+            for (int f = 1; f < 3; ++f) {
+                r.low = glm::min(r.low, valueOf(f));
+                r.high = glm::max(r.high, valueOf(f));
+            }
+            out.ranges.push_back(r);
+        };
+        const bool corresponding = out.coverage[i] == low.coverage[i] && out.coverage[i] == high.coverage[i] &&
+                                   c0.size() == c1.size() && c0.size() == c2.size();
+        if (corresponding) {
+            box([&](int f) { return own(*frames[std::size_t(f)], i); });
+            for (std::size_t k = 0; k < c0.size(); ++k) box([&](int f) { return candidates(*frames[std::size_t(f)], i)[k]; });
+            continue;
+        }
+        CandidateRange r{pixel, own(out, i), own(out, i)};
+        for (const RefImage* f : frames) {
+            r.low = glm::min(r.low, own(*f, i));
+            r.high = glm::max(r.high, own(*f, i));
+            for (const glm::vec4& c : candidates(*f, i)) {
+                r.low = glm::min(r.low, c);
+                r.high = glm::max(r.high, c);
+            }
+        }
+        out.ranges.push_back(r);
+    }
+}
+
 }  // namespace
 
 Renderer::Renderer() : state_(std::make_unique<State>()) {}
@@ -185,7 +236,13 @@ void Renderer::render(const SceneDesc& scene, const ExpandedScene& expanded, con
     }
     runtime::Team& team = *state_->team;
     p.team = &team;
-    try {
+    // One frame: the stages over every batch, then the bands.
+    auto frame = [&](pipeline::DecisionFrame which, RefImage& into) {
+        p.decisionFrame = which;
+        memory.primitives.clear();
+        p.batches.clear();
+        p.polygons.clear();
+        p.nextEdgeId = 0;
         for (std::size_t i = 0; i < expanded.batches.size(); ++i) {
             const DrawBatch& batch = expanded.batches[i];
             const pipeline::BatchMaterials& materials = p.batches.emplace_back(materialsOf(p, batch));
@@ -194,7 +251,18 @@ void Renderer::render(const SceneDesc& scene, const ExpandedScene& expanded, con
             pipeline::assembleBatch(p, batch, int(i), memory.shaded, memory.distinctVertices, memory.primitiveParts);
             p.nextEdgeId = pipeline::markInternalEdges(p.primitives, firstPrimitive, p.nextEdgeId, memory.edges);
         }
-        drawBands(p, memory, out);
+        drawBands(p, memory, into);
+    };
+    try {
+        frame(pipeline::DecisionFrame::reference, out);
+        out.ranges.clear();
+        // Some vertex's lighting decision can flip within GL's error: the frames at both ends of
+        // the vertices' intervals bound what GL may draw (pipeline/decisions.h).
+        if (p.flippableVertices.load() > 0) {
+            frame(pipeline::DecisionFrame::low, state_->low);
+            frame(pipeline::DecisionFrame::high, state_->high);
+            decisionRanges(scene, out, state_->low, state_->high);
+        }
     } catch (...) {
         team.rest();
         throw;

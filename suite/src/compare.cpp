@@ -61,6 +61,23 @@ Distance distance(const glm::vec4& gl, const glm::vec4& ref, double tau, double 
     return d;
 }
 
+// The same against a range of values (RefImage::ranges): each channel may lie anywhere in
+// [low, high], then τ + rounding + ulp beyond either end.
+Distance rangeDistance(const glm::vec4& gl, const CandidateRange& range, double tau, double rounding,
+                       FramebufferFormat format) {
+    Distance d{0, -std::numeric_limits<double>::infinity()};
+    for (int c = 0; c < 4; ++c) {
+        const double v = stored(gl[c], format);
+        if (std::isnan(v)) return {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
+        const double e = std::max({0.0, double(range.low[c]) - v, v - double(range.high[c])});
+        const float r = std::max(std::abs(range.low[c]), std::abs(range.high[c]));
+        const double ulp = double(std::nextafter(r, std::numeric_limits<float>::infinity()) - r);
+        d.error = std::max(d.error, e);
+        d.excess = std::max(d.excess, e - (tau + rounding + ulp));
+    }
+    return d;
+}
+
 // Background is exact: float32 bit for bit (up to the sign of zero), rgba8 level for level, the
 // reference's background rounded to nearest as GL stores it (GL-FACTS: float → unorm rounds to
 // nearest).
@@ -137,6 +154,10 @@ CompareResult compare(const RefImage& ref, const Image& gl, const PixelTolerance
         throw std::invalid_argument(fmt::format(
             "compare: {} unrounded pixels and {} unrounded candidates for {} pixels and {} candidates",
             ref.unrounded.size(), ref.unroundedCandidates.size(), n, ref.candidates.size()));
+    for (std::size_t k = 0; k < ref.ranges.size(); ++k)
+        if (ref.ranges[k].pixel >= n || (k > 0 && ref.ranges[k].pixel < ref.ranges[k - 1].pixel))
+            throw std::invalid_argument("compare: ranges are not sorted by pixel, or name a pixel outside the image");
+    std::size_t nextRange = 0;
     const double rounding = fixedPoint ? kHalfLevel + kConversionSlack : 0.0;
     const bool perPixel = tol.perPixel && ref.sensitivity.size() == n;
     r.tolerance = perPixel ? 0.0f : tol.abs;
@@ -209,6 +230,44 @@ CompareResult compare(const RefImage& ref, const Image& gl, const PixelTolerance
                 if (!(best.excess <= 0)) ++r.failing.ambiguous;
                 break;
             }
+        }
+        // A lighting decision that can flip within GL's error (RefImage::ranges): the pixel is
+        // ambiguous, and may also take any value of its ranges.
+        const std::size_t rangesBegin = nextRange;
+        while (nextRange < ref.ranges.size() && ref.ranges[nextRange].pixel == i) ++nextRange;
+        if (nextRange > rangesBegin) {
+            const bool failed = !(p.excess <= 0);
+            switch (p.coverage) {
+                case Coverage::interior:
+                    --r.pixels.interior;
+                    if (failed) --r.failing.interior;
+                    p.candidates.assign(1, f);
+                    break;
+                case Coverage::background:
+                    --r.pixels.background;
+                    if (failed) --r.failing.background;
+                    p.candidates.assign(1, p.allowedLow);
+                    break;
+                case Coverage::ambiguous:
+                    --r.pixels.ambiguous;
+                    if (failed) --r.failing.ambiguous;
+                    break;
+            }
+            p.coverage = Coverage::ambiguous;
+            ++r.pixels.ambiguous;
+            for (std::size_t k = rangesBegin; k < nextRange; ++k) {
+                const CandidateRange& range = ref.ranges[k];
+                p.candidates.push_back(range.low);
+                p.candidates.push_back(range.high);
+                const Distance d = rangeDistance(g, range, tau, rounding, tol.framebuffer);
+                if (d.excess < p.excess) {
+                    p.error = float(d.error);
+                    p.excess = float(d.excess);
+                    p.allowedLow = range.low - glm::vec4(allowed);
+                    p.allowedHigh = range.high + glm::vec4(allowed);
+                }
+            }
+            if (!(p.excess <= 0)) ++r.failing.ambiguous;
         }
         r.maxError = std::max(r.maxError, p.error);
         if (p.coverage != Coverage::background) r.tolerance = std::max(r.tolerance, p.tau);

@@ -26,6 +26,7 @@
 #include <glm/glm.hpp>
 
 #include <array>
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -41,6 +42,11 @@ namespace glint::pipeline {
 constexpr double kFloatEps = 0x1p-24;
 
 enum class Shading { flat, smooth, phong };
+
+// Which end of its interval a vertex whose lighting decision can flip is lit with (decisions.h):
+// the reference frame lights it as the reference does; the low and high frames, drawn only when
+// some vertex can flip, bound what GL may draw around it (RefImage::ranges).
+enum class DecisionFrame { reference, low, high };
 
 // A vertex's identity for shared edges (shared_edges.h): two vertices with the same id get the
 // same window position from GL, bit for bit. kCreated: made by the clipper, not yet numbered.
@@ -115,6 +121,10 @@ struct Pipeline {
     int nextEdgeId = 0;                 // shared-edge ids, unique across batches
     int threads = 1;                    // for the vertex stage, assembly and the bands
     runtime::Team* team = nullptr;      // their threads
+    DecisionFrame decisionFrame = DecisionFrame::reference;
+    // Vertices of the frame whose lighting decisions can flip within GL's error (decisions.h),
+    // counted by the vertex stage's threads.
+    mutable std::atomic<std::size_t> flippableVertices{0};
 
     // The lighting equation (§2.14.1) at one vertex or fragment. `pm`: m's precomputed
     // quantities (BatchMaterials), or null.

@@ -9,6 +9,8 @@
 // Not implemented: see vertex_stage.h.
 #include "pipeline/vertex_stage.h"
 
+#include "pipeline/decisions.h"
+
 #include "runtime/probe_table.h"
 #include "runtime/team.h"
 
@@ -18,6 +20,7 @@
 #include <array>
 #include <cmath>
 #include <cstring>
+#include <span>
 
 namespace glint::pipeline {
 namespace {
@@ -90,7 +93,52 @@ struct BatchVertexSetup {
     NormalOptions normals;
     bool clampSum;  // a fixed-point framebuffer clamps the colour sum
     VertexErrorModel errors;
+    // Gouraud lighting: the bounds of the lighting decisions (decisions.h) need the modelview and
+    // the normal transform in double.
+    bool decisions;
+    glm::dmat4 modelview;
+    Mat3<double> normalMatrixD;
+    double rescaleD;
 };
+
+// The inputs of the decision bounds at one vertex. The eye position's bound is the componentwise
+// bound of a float matrix-vector product, γ·Σ_j |m_ij v_j| with γ = 16ε (as VertexErrorModel's).
+// The normal's is not componentwise: n_eye = M⁻ᵀn needs a float inverse of the modelview, whose
+// error is relative to the matrix, and GL_NORMALIZE's rsqrt is relative to ‖n‖: each component is
+// taken to within 16ε·‖n_eye‖ plus the product's own γ·Σ_j |N_ij n_j|. A normal turned by 2^-24 rad
+// is then within its bound, and a vertex whose n·VP is 0 exactly (hard/grazing_light_plane) may be
+// lit or not.
+DecisionInputs decisionInputs(const BatchVertexSetup& setup, const Vertex& input, const glm::dvec4& eye) {
+    constexpr double gamma = 16 * kFloatEps;
+    DecisionInputs in;
+    in.eye = Vec3<double>(eye) / eye.w;
+    const glm::dvec4 v(input.position, 1.0);
+    for (int r = 0; r < 3; ++r) {
+        double sum = 0;
+        for (int c = 0; c < 4; ++c) sum += std::abs(setup.modelview[c][r] * v[c]);
+        in.eyeError[r] = gamma * sum / std::abs(eye.w);
+    }
+    Vec3<double> n = setup.normalMatrixD * Vec3<double>(input.normal);
+    double product = 0;
+    for (int r = 0; r < 3; ++r) {
+        double sum = 0;
+        for (int c = 0; c < 3; ++c) sum += std::abs(setup.normalMatrixD[c][r] * input.normal[c]);
+        product = std::max(product, gamma * sum);
+    }
+    double scale = 1;
+    if (setup.normals.rescale) scale = setup.rescaleD;
+    n *= scale;
+    if (setup.normals.normalize) {
+        const double len = glm::length(n);
+        if (len > 0) {
+            n /= len;
+            scale /= len;
+        }
+    }
+    in.normal = n;
+    in.normalError = 16 * kFloatEps * glm::length(n) + product * scale;
+    return in;
+}
 
 ShadedVertex shadeVertex(const Pipeline& pipeline, const DrawBatch& batch, const BatchMaterials& materials,
                          const BatchVertexSetup& setup, const Vertex& input) {
@@ -127,6 +175,46 @@ ShadedVertex shadeVertex(const Pipeline& pipeline, const DrawBatch& batch, const
     } else {
         front.primary = clampColor(color);
         back = front;
+    }
+    if (setup.decisions) {
+        // A vertex whose decisions can flip: counted in the reference frame, lit with its
+        // interval's end in the low and high frames (decisions.h).
+        const DecisionInputs in = decisionInputs(setup, input, eye);
+        const std::span<const Light> lights(pipeline.expanded.lightsEye);
+        // A face whose decisions cannot flip keeps its own colour at both ends.
+        auto intervalOf = [&](const Material& m, const DecisionInputs& at, const LitColor<float>& own, LitInterval& interval) {
+            if (decisionInterval(lights, s.lightModel, pipeline.policy, m, at, interval)) return true;
+            const LitColor<double> c{Vec4<double>(own.primary), Vec4<double>(own.secondary)};
+            interval = {c, c};
+            return false;
+        };
+        LitInterval fi, bi;
+        bool flips =
+            intervalOf(applyColorMaterial(materials.front, s.colorMaterial, Face::front, input.color), in, front, fi);
+        if (s.lightModel.twoSide) {
+            DecisionInputs backIn = in;
+            backIn.normal = -in.normal;
+            flips = intervalOf(applyColorMaterial(materials.back, s.colorMaterial, Face::back, input.color), backIn, back,
+                             bi) ||
+                    flips;
+        } else {
+            bi = fi;
+        }
+        if (flips) {
+            pipeline.flippableVertices.fetch_add(1, std::memory_order_relaxed);
+            // The interval's end, widened to hold the reference's own (float) colour.
+            const bool low = pipeline.decisionFrame == DecisionFrame::low;
+            auto end = [&](LitColor<float>& c, const LitInterval& i) {
+                const LitColor<double>& bound = low ? i.low : i.high;
+                const Vec4<float> p(bound.primary), q(bound.secondary);
+                c.primary = low ? glm::min(c.primary, p) : glm::max(c.primary, p);
+                c.secondary = low ? glm::min(c.secondary, q) : glm::max(c.secondary, q);
+            };
+            if (pipeline.decisionFrame != DecisionFrame::reference) {
+                end(front, fi);
+                end(back, bi);
+            }
+        }
     }
     store(a, gouraud::frontPrimary, front.primary);
     store(a, gouraud::frontSecondary, front.secondary);
@@ -190,7 +278,9 @@ void shadeVertices(const Pipeline& pipeline, const DrawBatch& batch, const Batch
     const BatchVertexSetup setup{
         normalMatrix<float>(batch.modelview), rescaleFactor<float>(batch.modelview),
         NormalOptions{s.rescaleNormal, s.normalize}, s.framebuffer == FramebufferFormat::rgba8,
-        VertexErrorModel(pipeline.expanded.projection, batch.modelview, s.width, s.height, pipeline.policy.subpixelBits)};
+        VertexErrorModel(pipeline.expanded.projection, batch.modelview, s.width, s.height, pipeline.policy.subpixelBits),
+        s.lighting && pipeline.shading != Shading::phong, batch.modelview, normalMatrix<double>(batch.modelview),
+        rescaleFactor<double>(batch.modelview)};
     findDistinctVertices(batch.vertices, batch.materialOf, *pipeline.team, vertices);
     out.resize(vertices.distinct.size());
     const Viewport viewport{s.width, s.height};

@@ -39,6 +39,17 @@ struct PixelSensitivity {
     float pow = 0;
 };
 
+// Where a vertex's lighting decision (spot cone, specular gate, a vertex on a positional light) can
+// flip within GL's error, the colours its primitives give a pixel run between two frames, one
+// with every such vertex at the low end of its lit interval and one at the high end
+// (reference/src/pipeline/decisions.h): GL may leave any value in [low, high], per channel,
+// besides what the pixel's coverage allows. Like a candidate, `low` and `high` are unrounded in a
+// fixed-point frame (clamped to [0, 1]).
+struct CandidateRange {
+    std::uint32_t pixel = 0;
+    glm::vec4 low{0.0f}, high{0.0f};
+};
+
 struct RefImage {
     Image color;                          // the reference's own choice for every pixel
     std::vector<Coverage> coverage;       // width × height
@@ -56,6 +67,9 @@ struct RefImage {
     std::vector<glm::vec4> unroundedCandidates;
     // Per pixel (width × height); empty from a RefImage made by hand: then τ is global.
     std::vector<PixelSensitivity> sensitivity;
+    // Sorted by pixel, several per pixel where it has several candidates; empty where no vertex's
+    // decision can flip (the common case).
+    std::vector<CandidateRange> ranges;
 };
 
 inline constexpr int kMaxRenderThreads = 64;

@@ -5,6 +5,9 @@
 // class of the reference (render.h):
 //   interior    |gl − ref| ≤ τ in each of the four channels;
 //   ambiguous   within τ (each channel) of at least one of the pixel's candidates;
+//   ranged      a pixel that RefImage::ranges names (a lighting decision at a vertex that GL's
+//               rounding can flip): what its class allows, or within τ of one of its ranges
+//               [low, high]; counted and reported as ambiguous;
 // (evaluated in double, with one ulp of the reference value added to τ: the reference is known to
 // its float precision only, and a 1-LSB rgba8 difference must not fail on the rounding of k/255);
 //   background  exactly the reference's background, as the framebuffer stores it.
