@@ -282,9 +282,9 @@ ErrorStats finish(const Accumulator& acc) {
     return s;
 }
 
-}  // namespace
-
-ErrorStats compareToTruth(const LitImage& image, const LitImage& truth) {
+// The statistics over the pixels both images cover, with difference(i) the colour error at pixel i.
+template <class Image, class Truth, class Difference>
+ErrorStats compareCovered(const Image& image, const Truth& truth, Difference&& difference) {
     if (image.width != truth.width || image.height != truth.height)
         throw std::invalid_argument("compareToTruth: image sizes differ");
     Accumulator acc;
@@ -294,29 +294,28 @@ ErrorStats compareToTruth(const LitImage& image, const LitImage& truth) {
             continue;
         }
         if (!truth.covered[i]) continue;
-        std::array<long double, 4> d{};
-        for (int c = 0; c < 4; ++c) d[std::size_t(c)] = LD(image.color[i][c]) - LD(truth.color[i][c]);
-        accumulate(acc, d, truth.color[i]);
+        accumulate(acc, difference(i), truth.color[i]);
     }
     return finish(acc);
 }
 
+}  // namespace
+
+ErrorStats compareToTruth(const LitImage& image, const LitImage& truth) {
+    return compareCovered(image, truth, [&](std::size_t i) {
+        std::array<long double, 4> d{};
+        for (int c = 0; c < 4; ++c) d[std::size_t(c)] = LD(image.color[i][c]) - LD(truth.color[i][c]);
+        return d;
+    });
+}
+
 ErrorStats compareToTruth(const LongImage& image, const ExtendedImage& truth) {
-    if (image.width != truth.width || image.height != truth.height)
-        throw std::invalid_argument("compareToTruth: image sizes differ");
-    Accumulator acc;
-    for (std::size_t i = 0; i < truth.color.size(); ++i) {
-        if (image.covered[i] != truth.covered[i]) {
-            ++acc.stats.coverageMismatch;
-            continue;
-        }
-        if (!truth.covered[i]) continue;
+    return compareCovered(image, truth, [&](std::size_t i) {
         std::array<long double, 4> d{};
         for (int c = 0; c < 4; ++c)
             d[std::size_t(c)] = (image.color[i][c] - LD(truth.color[i][c])) - LD(truth.residual[i][c]);
-        accumulate(acc, d, truth.color[i]);
-    }
-    return finish(acc);
+        return d;
+    });
 }
 
 }  // namespace glint
