@@ -15,7 +15,7 @@ TextureDesc ramp(TextureWrap wrap) {
     TextureDesc t;
     t.width = 4;
     t.height = 1;
-    for (std::uint8_t r : {0, 85, 170, 255}) t.texels.push_back({r, 0, 0, 255});
+    for (const int r : {0, 85, 170, 255}) t.texels.push_back({std::uint8_t(r), 0, 0, 255});
     t.wrapS = t.wrapT = wrap;
     return t;
 }
