@@ -228,22 +228,47 @@ ShadedVertex shadeVertex(const Pipeline& pipeline, const DrawBatch& batch, const
     return out;
 }
 
+// The dedup's hash of a vertex's twelve words and its material state: the words in pairs, each
+// pair's 128-bit product (after a xor with constants, so that no pair is zero) folded to 64 bits,
+// and the pairs' folds xored. The six products do not wait on one another as hashWords' chain of
+// twelve steps did (a twentieth of the frame at 131 k triangles). A plain sum of word products
+// would not do: a sign flip adds 2^63 whatever the constant, so a vertex mirrored in two words
+// (x and n_x) would collide with its mirror. Which slots the vertices take changes nothing else
+// (probe_table.h).
+std::uint64_t vertexHash(const Vertex& v, std::uint32_t material) {
+    static_assert(sizeof(Vertex) == 12 * sizeof(double), "Vertex is twelve doubles, no padding");
+    __extension__ using Wide = unsigned __int128;
+    static constexpr std::array<std::uint64_t, 12> kSalt = {
+        0x9e3779b97f4a7c15u, 0xc2b2ae3d27d4eb4fu, 0x165667b19e3779f9u, 0xd6e8feb86659fd93u,
+        0xff51afd7ed558ccdu, 0xc4ceb9fe1a85ec53u, 0x94d049bb133111ebu, 0xbf58476d1ce4e5b9u,
+        0x2545f4914f6cdd1du, 0x9fb21c651e98df25u, 0xa0761d6478bd642fu, 0xe7037ed1a0b428dbu};
+    auto fold = [](std::uint64_t a, std::uint64_t b) {
+        const Wide m = Wide(a) * Wide(b);
+        return std::uint64_t(m) ^ std::uint64_t(m >> 64);
+    };
+    const auto* bytes = reinterpret_cast<const unsigned char*>(&v);
+    auto pair = [&](std::size_t k) {
+        std::uint64_t a, b;
+        std::memcpy(&a, bytes + 8 * k, 8);
+        std::memcpy(&b, bytes + 8 * k + 8, 8);
+        return fold(a ^ kSalt[k], b ^ kSalt[k + 1]);
+    };
+    // Written out: -O2 keeps a loop over the pairs as a loop, at twice the instructions.
+    const std::uint64_t h = pair(0) ^ pair(2) ^ pair(4) ^ pair(6) ^ pair(8) ^ pair(10) ^ material;
+    return fold(h ^ 0x8ebc6af09c88c6e3u, 0x589965cc75374cc3u);
+}
+
 // `materialOf`: each vertex's material state (DrawBatch::materialOf), or empty: vertices lit with
 // different materials are distinct even where their attributes agree.
 void findDistinctVertices(const std::vector<Vertex>& vertices, const std::vector<std::uint32_t>& materialOf,
                           runtime::Team& team, DistinctVertices& found) {
-    static_assert(sizeof(Vertex) == 12 * sizeof(double), "Vertex is twelve doubles, no padding");
     const std::size_t n = vertices.size();
-    const auto material = [&](std::size_t i) { return materialOf.empty() ? std::uint32_t(0) : materialOf[i]; };
+    const std::uint32_t* const materials = materialOf.empty() ? nullptr : materialOf.data();
+    const auto material = [&](std::size_t i) { return materials ? materials[i] : std::uint32_t(0); };
     found.hashes.resize(n);
     // The hashes on all threads; the grouping, which depends on order, on this one.
     team.run(n, team.size(), 4096, [&](std::size_t, std::size_t begin, std::size_t end) {
-        for (std::size_t i = begin; i < end; ++i) {
-            std::array<std::uint64_t, 12> bits{};
-            std::memcpy(bits.data(), &vertices[i], sizeof(Vertex));
-            bits[0] ^= std::uint64_t(material(i)) << 52;  // 0 (no change) leaves the hash as it was
-            found.hashes[i] = runtime::hashWords(bits);
-        }
+        for (std::size_t i = begin; i < end; ++i) found.hashes[i] = vertexHash(vertices[i], material(i));
     });
     found.distinctOf.resize(n);
     found.distinct.clear();
