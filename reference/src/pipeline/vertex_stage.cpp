@@ -65,16 +65,18 @@ public:
         // depth buffer's rounding (2^−25, doubled for a comparison between two rounded values).
         e.depth = axis(2, 1.0) + 4 * kFloatEps + 0x1p-24;
 
-        // The exactness test.
+        // The exactness test. The float transforms only for a position that float holds and a
+        // window position on the grid: a tessellated surface's vertices are neither, and the two
+        // matrix products were a tenth of the vertex's own work.
         const glm::vec4 vf(glm::vec3(p), 1.0f);
-        const glm::vec4 c1 = pf_ * (mvf_ * vf), c2 = pmvf_ * vf;
         const glm::dvec2 winD((ndc.x + 1) * width_ / 2, (ndc.y + 1) * height_ / 2);
         auto winOf = [&](const glm::vec4& c) {
             return glm::dvec2((c.x / c.w + 1.0f) * float(width_) / 2.0f, (c.y / c.w + 1.0f) * float(height_) / 2.0f);
         };
         const bool onGrid =
             std::floor(winD.x * scale_) == winD.x * scale_ && std::floor(winD.y * scale_) == winD.y * scale_;
-        const bool exact = glm::dvec3(vf) == p && winOf(c1) == winD && winOf(c2) == winD && onGrid;
+        const bool exact =
+            glm::dvec3(vf) == p && onGrid && winOf(pf_ * (mvf_ * vf)) == winD && winOf(pmvf_ * vf) == winD;
         e.position = exact ? 0.0 : snapError_ + std::hypot(errX, errY);
         return e;
     }
