@@ -3,6 +3,7 @@
 #include "pipeline/shared_edges.h"
 
 #include <algorithm>
+#include <array>
 
 namespace glint::pipeline {
 
@@ -27,11 +28,14 @@ int markInternalEdges(std::vector<RasterPrimitive>& primitives, std::size_t firs
     };
     edges.slotOf.resize(count);
     edges.directionOf.assign(count, 0);  // 0: no edge (a point, or a triangle without area)
+    // Edge k runs from vertex k + 1 to vertex k + 2 (RasterPrimitive::internalEdge).
+    static constexpr std::array<std::array<std::size_t, 2>, 3> kEnds = {{{1, 2}, {2, 0}, {0, 1}}};
     for (std::size_t i = first; i < primitives.size(); ++i) {
         const int o = orientation(primitives[i]);
         if (primitives[i].point || o == 0) continue;
+        const std::array<std::uint32_t, 3>& ids = primitives[i].vertexId;
         for (std::size_t k = 0; k < 3; ++k) {
-            const std::uint64_t a = primitives[i].vertexId[(k + 1) % 3], b = primitives[i].vertexId[(k + 2) % 3];
+            const std::uint64_t a = ids[kEnds[k][0]], b = ids[kEnds[k][1]];
             const std::uint64_t key = (std::min(a, b) << 33) | (std::max(a, b) << 1) | (o > 0 ? 1u : 0u);
             EdgeTable::Slot& slot =
                 *edges.table.find(startOf(a, b, key), [&](const EdgeTable::Slot& s) { return s.key == key; }).slot;
