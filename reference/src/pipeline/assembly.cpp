@@ -144,7 +144,7 @@ void clipPolygon(std::vector<ClipVertex>& poly, std::vector<ClipVertex>& scratch
         scratch.clear();
         for (std::size_t i = 0; i < poly.size(); ++i) {
             const ClipVertex& a = poly[i];
-            const ClipVertex& b = poly[(i + 1) % poly.size()];
+            const ClipVertex& b = poly[i + 1 == poly.size() ? 0 : i + 1];
             const double da = glm::dot(plane, a.clip), db = glm::dot(plane, b.clip);
             if (da >= 0) scratch.push_back(a);
             if ((da >= 0) != (db >= 0)) scratch.push_back(created(a, b, plane, da, db));
@@ -252,10 +252,11 @@ struct BatchAssembly {
             if (!positiveW) continue;
 
             // Face: the sign of the polygon's window-space area (§2.14.1, eq. 2.6), per glFrontFace.
+            // (The next vertex without a modulo: an integer division per vertex, three per triangle.)
             double area = 0;
             for (std::size_t i = 0; i < clipped.size(); ++i) {
                 const raster::WindowVertex& a = clipped[i].window;
-                const raster::WindowVertex& b = clipped[(i + 1) % clipped.size()].window;
+                const raster::WindowVertex& b = clipped[i + 1 == clipped.size() ? 0 : i + 1].window;
                 area += a.x * b.y - b.x * a.y;
             }
             const bool front = s.frontFace == FrontFace::ccw ? area >= 0 : area <= 0;
