@@ -37,18 +37,28 @@ struct VertexErrors {
     double clip = 0;  // γ·Σ_j |m_ij v_j|, the largest over the four clip coordinates
 };
 
+// A matrix's rows as plain arrays, for the error bounds' sums of |m_ij v_j|: glm's m[c][r] and
+// v[c] are a switch on the index each, which -O2 kept inside those loops (a sixth of the vertex's
+// own instructions). The sums add the same terms in the same order.
+template <int C, int R> std::array<std::array<double, C>, R> rowsOf(const glm::mat<C, R, double, glm::defaultp>& m) {
+    std::array<std::array<double, C>, R> rows{};
+    for (int r = 0; r < R; ++r)
+        for (int c = 0; c < C; ++c) rows[std::size_t(r)][std::size_t(c)] = m[c][r];
+    return rows;
+}
+
 // The bound for every vertex of one batch: the matrices it needs are the batch's.
 class VertexErrorModel {
 public:
     VertexErrorModel(const glm::dmat4& projection, const glm::dmat4& modelview, int width, int height, int subpixelBits)
-        : mvp_(projection * modelview), pf_(projection), mvf_(modelview), pmvf_(pf_ * mvf_), width_(width),
+        : mvp_(projection * modelview), mvpRows_(rowsOf(mvp_)), pf_(projection), mvf_(modelview), pmvf_(pf_ * mvf_), width_(width),
           height_(height), scale_(std::ldexp(1.0, subpixelBits)), snapError_(raster::snapError(subpixelBits)) {}
 
     [[nodiscard]] VertexErrors operator()(const glm::dvec3& p, const glm::dvec4& clip) const {
-        const glm::dvec4 v(p, 1.0);
+        const std::array<double, 4> v{p.x, p.y, p.z, 1.0};
         std::array<double, 4> sum{};
-        for (int r = 0; r < 4; ++r)
-            for (int c = 0; c < 4; ++c) sum[std::size_t(r)] += std::abs(mvp_[c][r] * v[c]);
+        for (std::size_t r = 0; r < 4; ++r)
+            for (std::size_t c = 0; c < 4; ++c) sum[r] += std::abs(mvpRows_[r][c] * v[c]);
         const double gamma = 16 * kFloatEps;
         const double w = std::abs(clip.w);
         const glm::dvec3 ndc = glm::dvec3(clip) / clip.w;
@@ -83,6 +93,7 @@ public:
 
 private:
     glm::dmat4 mvp_;
+    std::array<std::array<double, 4>, 4> mvpRows_;
     glm::mat4 pf_, mvf_, pmvf_;  // float P, MV and P·MV, as GL may compose them
     int width_, height_;
     double scale_, snapError_;
@@ -101,6 +112,8 @@ struct BatchVertexSetup {
     glm::dmat4 modelview;
     Mat3<double> normalMatrixD;
     double rescaleD;
+    std::array<std::array<double, 4>, 4> modelviewRows;  // rowsOf(modelview)
+    std::array<std::array<double, 3>, 3> normalRowsD;    // rowsOf(normalMatrixD)
 };
 
 // The inputs of the decision bounds at one vertex. The eye position's bound is the componentwise
@@ -114,17 +127,20 @@ DecisionInputs decisionInputs(const BatchVertexSetup& setup, const Vertex& input
     constexpr double gamma = 16 * kFloatEps;
     DecisionInputs in;
     in.eye = Vec3<double>(eye) / eye.w;
-    const glm::dvec4 v(input.position, 1.0);
-    for (int r = 0; r < 3; ++r) {
+    const std::array<double, 4> v{input.position.x, input.position.y, input.position.z, 1.0};
+    std::array<double, 3> eyeError{};
+    for (std::size_t r = 0; r < 3; ++r) {
         double sum = 0;
-        for (int c = 0; c < 4; ++c) sum += std::abs(setup.modelview[c][r] * v[c]);
-        in.eyeError[r] = gamma * sum / std::abs(eye.w);
+        for (std::size_t c = 0; c < 4; ++c) sum += std::abs(setup.modelviewRows[r][c] * v[c]);
+        eyeError[r] = gamma * sum / std::abs(eye.w);
     }
+    in.eyeError = Vec3<double>(eyeError[0], eyeError[1], eyeError[2]);
     Vec3<double> n = setup.normalMatrixD * Vec3<double>(input.normal);
+    const std::array<double, 3> normal{input.normal.x, input.normal.y, input.normal.z};
     double product = 0;
-    for (int r = 0; r < 3; ++r) {
+    for (std::size_t r = 0; r < 3; ++r) {
         double sum = 0;
-        for (int c = 0; c < 3; ++c) sum += std::abs(setup.normalMatrixD[c][r] * input.normal[c]);
+        for (std::size_t c = 0; c < 3; ++c) sum += std::abs(setup.normalRowsD[r][c] * normal[c]);
         product = std::max(product, gamma * sum);
     }
     double scale = 1;
@@ -329,7 +345,7 @@ void shadeVertices(const Pipeline& pipeline, const DrawBatch& batch, const Batch
         NormalOptions{s.rescaleNormal, s.normalize}, s.framebuffer == FramebufferFormat::rgba8,
         VertexErrorModel(pipeline.expanded.projection, batch.modelview, s.width, s.height, pipeline.policy.subpixelBits),
         s.lighting && pipeline.shading != Shading::phong, batch.modelview, normalMatrix<double>(batch.modelview),
-        rescaleFactor<double>(batch.modelview)};
+        rescaleFactor<double>(batch.modelview), rowsOf(batch.modelview), rowsOf(normalMatrix<double>(batch.modelview))};
     findDistinctVertices(batch.vertices, batch.materialOf, *pipeline.team, vertices);
     out.resize(vertices.distinct.size());
     const Viewport viewport{s.width, s.height};
