@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <span>
 #include <stdexcept>
 #include <utility>
 
@@ -219,14 +220,15 @@ struct BatchAssembly {
         const Viewport viewport{s.width, s.height};
         const bool twoSide = s.lighting && s.lightModel.twoSide;
         std::vector<ClipVertex> poly, scratch;  // reused: one polygon at a time
-        std::vector<ClippedVertex> clipped;
+        std::vector<ClippedVertex> kept;     // the clipper's, or a whole polygon's
+        std::array<ClippedVertex, 3> triangle{};  // an unclipped triangle's
         for (std::size_t index = begin; index < end; ++index) {
             const AssembledPrimitive& p = primitives[index];
             if (batch.primitive == Primitive::points) {
                 point(p, out);
                 continue;
             }
-            clipped.clear();
+            std::span<const ClippedVertex> clipped;
             auto each = [&](auto&& f) {
                 if (p.wholePolygon) {
                     for (std::size_t i = 0; i < p.polygonSize; ++i) f(vertex(i));
@@ -234,17 +236,29 @@ struct BatchAssembly {
                     for (std::size_t i : p.vertices) f(vertex(i));
                 }
             };
-            if (!clipper) {
-                each([&](const ShadedVertex& v) { clipped.push_back({&v.vertex, v.window, v.z, v.invW, v.vertex.id}); });
+            if (!clipper && !p.wholePolygon) {
+                // A triangle no plane clips (nearly all): its vertices as the vertex stage left them,
+                // without a vector's push_backs (7 % of assembly's instructions).
+                for (std::size_t c = 0; c < 3; ++c) {
+                    const ShadedVertex& v = vertex(p.vertices[c]);
+                    triangle[c] = {&v.vertex, v.window, v.z, v.invW, v.vertex.id};
+                }
+                clipped = triangle;
+            } else if (!clipper) {
+                kept.clear();
+                each([&](const ShadedVertex& v) { kept.push_back({&v.vertex, v.window, v.z, v.invW, v.vertex.id}); });
+                clipped = kept;
             } else {
+                kept.clear();
                 poly.clear();
                 each([&](const ShadedVertex& v) { poly.push_back(v.vertex); });
                 clipPolygon(poly, scratch, guard, s.width, s.height, pipeline.policy.subpixelBits);
                 for (std::size_t j = 0; j < poly.size(); ++j) {
                     const ClipVertex& v = poly[j];
                     const std::uint32_t id = v.id != kCreated ? v.id : std::uint32_t(createdBase + 16 * index + j);
-                    clipped.push_back({&v, viewport.window(v), viewport.depth(v), 1 / v.clip.w, id});
+                    kept.push_back({&v, viewport.window(v), viewport.depth(v), 1 / v.clip.w, id});
                 }
+                clipped = kept;
             }
             if (clipped.empty()) continue;
             bool positiveW = true;
