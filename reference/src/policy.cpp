@@ -20,6 +20,9 @@ std::optional<Policy> Policy::profile(std::string_view name) {
     p.quadsFollowProvokingVertex = false;
     // llvmpipe's pow; softpipe is budgeted the same (GL-FACTS.md measured llvmpipe's error).
     p.powEvaluation = PowEvaluation::exp2Log2;
+    // Every profile here runs Mesa 22.3's fixed-function vertex program (zink too): its back light
+    // products of a per-vertex back material are red-only (ffvertex_prog.c, build_lighting).
+    p.backLightProducts = BackLightProducts::mesa22_3;
     // Fill conventions and subpixel bits as measured by detectFillConvention() and
     // GL_SUBPIXEL_BITS on Mesa 22.3.6 (suite/tests/osmesa_backend_test.cpp asserts them).
     if (name == "mesa-llvmpipe") {

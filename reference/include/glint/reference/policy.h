@@ -66,6 +66,19 @@ enum class WindowArithmetic {
                       // src/Device/Renderer.cpp), rounded to nearest even
 };
 
+// How a back light product (a_cm·a_cl, d_cm·d_cl, s_cm·s_cl of the back material) is formed when
+// the back material varies per vertex (colour material tracking the back face, or glMaterial in
+// the vertex stream) under two-sided lighting.
+enum class BackLightProducts {
+    spec,       // GL 2.1 §2.14.1 with §2.14.3's back material: every channel the back's
+    mesa22_3,   // Mesa 22.3's vertex program (src/mesa/main/ffvertex_prog.c, build_lighting): the
+                // product is a MUL with writemask X (`emit_op2(p, OPCODE_MUL, tmp, 1, ...)`) into
+                // the temporary the front face's per-vertex product of the same rank just
+                // released, so red is the back's and green, blue and alpha are that front
+                // product's. Modelled where that front product is of the same term (the light's
+                // same colour times the front material's); see pipeline/back_products.h
+};
+
 // Which edges own the pixel centres that lie exactly on them, in window coordinates (y up).
 enum class FillConvention {
     topLeft,     // D3D/most GL implementations in a y-down frame
@@ -109,6 +122,10 @@ struct Policy {
     // (src/Pipeline/SetupRoutine.cpp: x0 = Float(X0) / subPixF).
     bool planesThroughSnappedVertices = false;
     WindowArithmetic windowArithmetic = WindowArithmetic::exact;
+
+    // --- The back light products (issue #15) ---
+    // A lighting answer the spec has (not an open choice): conformant() keeps `spec`.
+    BackLightProducts backLightProducts = BackLightProducts::spec;
 
     // Profiles: "spec", "mesa-llvmpipe", "mesa-softpipe", "mesa-softpipe-fbo", "zink-lavapipe",
     // "zink-swiftshader".
