@@ -239,6 +239,27 @@ template <class T>
     return m;
 }
 
+// Policy::backLightProducts = mesa22_3 where Mesa's back product of a term takes green, blue and
+// alpha from the front product of the same term (`fromFront`: ambient, diffuse, specular; which
+// terms that is, is the caller's to say, pipeline/back_products.h): the back face's inputs with
+// those channels of a_cm·a_cl (each of the first `lights` lights), d_cm and s_cm replaced by the
+// front's, so that each product reads (back.r·l.r, front.g·l.g, front.b·l.b). The scene colour
+// e_cm + a_cm·a_cs is not a light product and stays the back's (Mesa's is a full MAD of the back
+// attributes), and so does alpha (Mesa's output alpha is the scene colour's: d_cm's).
+template <class T>
+[[nodiscard]] MaterialInputs<T> mesaBackLightProducts(MaterialInputs<T> back, const MaterialInputs<T>& front,
+                                                      std::array<bool, 3> fromFront, std::size_t lights) {
+    const auto greenBlue = [](Vec3<T>& to, const Vec3<T>& from) {
+        to.y = from.y;
+        to.z = from.z;
+    };
+    if (fromFront[0])
+        for (std::size_t i = 0; i < lights; ++i) greenBlue(back.ambient[i], front.ambient[i]);
+    if (fromFront[1]) greenBlue(back.dcm, front.dcm);
+    if (fromFront[2]) greenBlue(back.scm, front.scm);
+    return back;
+}
+
 // The terms sumOverLights() may leave out, as bits of its Mask. Each bit may be cleared only
 // where the term is exactly neutral for every input the caller passes (effects.h derives that
 // from the scene): without kSpecular, s_cm·s_cl = 0; without kPositional, every light has w = 0;
