@@ -9,6 +9,7 @@
 // Not implemented: see vertex_stage.h.
 #include "pipeline/vertex_stage.h"
 
+#include "pipeline/back_products.h"
 #include "pipeline/decisions.h"
 
 #include "runtime/probe_table.h"
@@ -99,6 +100,8 @@ struct BatchVertexSetup {
     glm::dmat4 modelview;
     Mat3<double> normalMatrixD;
     double rescaleD;
+    // Policy::backLightProducts = mesa22_3: the back terms Mesa forms from the front (back_products.h).
+    std::array<bool, 3> backFromFront{};
 };
 
 // The inputs of the decision bounds at one vertex. The eye position's bound is the componentwise
@@ -171,7 +174,9 @@ ShadedVertex shadeVertex(const Pipeline& pipeline, const DrawBatch& batch, const
         front = pipeline.light(vEye, n, fm, materials.prepared ? &materials.preparedFront : nullptr);
         if (s.lightModel.twoSide) {
             const Material bm = applyColorMaterial(materials.back, s.colorMaterial, Face::back, input.color);
-            back = pipeline.light(vEye, -n, bm, materials.prepared ? &materials.preparedBack : nullptr);
+            const std::array<bool, 3>& fromFront = setup.backFromFront;
+            if (fromFront[0] || fromFront[1] || fromFront[2]) back = lightBackMesa(pipeline, vEye, -n, bm, fm, fromFront);
+            else back = pipeline.light(vEye, -n, bm, materials.prepared ? &materials.preparedBack : nullptr);
         } else {
             back = front;
         }
@@ -297,12 +302,21 @@ raster::WindowVertex swiftshaderWindow(const glm::mat4& mvpf, const glm::dvec3& 
 void shadeVertices(const Pipeline& pipeline, const DrawBatch& batch, const BatchMaterials& materials,
                    DistinctVertices& vertices, std::vector<ShadedVertex>& out) {
     const SceneDesc& s = pipeline.scene;
-    const BatchVertexSetup setup{
+    BatchVertexSetup setup{
         normalMatrix<float>(batch.modelview), rescaleFactor<float>(batch.modelview),
         NormalOptions{s.rescaleNormal, s.normalize}, s.framebuffer == FramebufferFormat::rgba8,
         VertexErrorModel(pipeline.expanded.projection, batch.modelview, s.width, s.height, pipeline.policy.subpixelBits),
         s.lighting && pipeline.shading != Shading::phong, batch.modelview, normalMatrix<double>(batch.modelview),
         rescaleFactor<double>(batch.modelview)};
+    if (pipeline.policy.backLightProducts == BackLightProducts::mesa22_3 && s.lighting && s.lightModel.twoSide &&
+        pipeline.shading != Shading::phong) {
+        // Which of expanded.batches this is (render.cpp passes them in order): Mesa's vbo state
+        // depends on the batches before it.
+        const std::vector<DrawBatch>& all = pipeline.expanded.batches;
+        for (std::size_t index = 0; index < all.size(); ++index)
+            if (&all[index] == &batch)
+                setup.backFromFront = mesaBackFromFront(mesaPerVertexProducts(s, pipeline.expanded, index));
+    }
     findDistinctVertices(batch.vertices, batch.materialOf, *pipeline.team, vertices);
     out.resize(vertices.distinct.size());
     const Viewport viewport{s.width, s.height};
