@@ -88,6 +88,8 @@ ClipVertex lerp(const ClipVertex& a, const ClipVertex& b, double t) {
     ClipVertex r;
     r.clip = a.clip + t * (b.clip - a.clip);
     for (std::size_t i = 0; i < kAttrs; ++i) r.a[i] = float(double(a.a[i]) + t * (double(b.a[i]) - double(a.a[i])));
+    // Its colours lie between its parents': so does their error.
+    r.sensitivity = {std::max(a.sensitivity.rounding, b.sensitivity.rounding), std::max(a.sensitivity.pow, b.sensitivity.pow)};
     return r;
 }
 
@@ -204,6 +206,7 @@ struct BatchAssembly {
         prim.z = {shadedVertex.z, shadedVertex.z, shadedVertex.z};
         prim.invW = {shadedVertex.invW, shadedVertex.invW, shadedVertex.invW};
         prim.a = {v.a, v.a, v.a};
+        prim.sensitivity = v.sensitivity;
         prim.zErr = v.zErr;
         prim.flatColor = shadedVertex.flatFront;  // points always take the front colour
         // Its rows: ⌊y⌋ ± 1, clamped before the int conversion (a point off-screen may lie 1e300
@@ -289,6 +292,8 @@ struct BatchAssembly {
                     prim.invW[c] = v.invW;
                     prim.a[c] = v.vertex->a;
                     prim.vertexId[c] = v.id;
+                    prim.sensitivity.rounding = std::max(prim.sensitivity.rounding, v.vertex->sensitivity.rounding);
+                    prim.sensitivity.pow = std::max(prim.sensitivity.pow, v.vertex->sensitivity.pow);
                     prim.zErr = std::max(prim.zErr, v.vertex->zErr);
                     yMin = std::min(yMin, v.window.y - v.vertex->err);
                     yMax = std::max(yMax, v.window.y + v.vertex->err);

@@ -54,6 +54,13 @@ constexpr std::uint32_t kCreated = 0xffffffffu;
 // Vertex ids stay below 2^31, so that an edge's key fits 64 bits (assembleBatch checks).
 constexpr std::uint32_t kMaxVertexId = 0x7fffffffu;
 
+// How much GL's rounding can move a vertex's lit colour (sensitivity.h), carried to the pixels of
+// its primitives for the per-pixel τ of Gouraud shading; zero where the vertex is not lit.
+struct VertexSensitivity {
+    float rounding = 0;  // Σ of the lighting equation's terms' magnitudes (per unit relative rounding)
+    float pow = 0;       // Σ s_cm·s_cl·att·spot·max(s, 1)·x^s (per unit error in exp2's exponent)
+};
+
 struct ClipVertex {
     glm::dvec4 clip{0.0};
     Attrs a{};
@@ -61,6 +68,7 @@ struct ClipVertex {
     double zErr = 0;     // window depth error bound
     double clipErr = 0;  // bound on each clip coordinate's error (what the clipper propagates)
     std::uint32_t id = kCreated;
+    VertexSensitivity sensitivity{};
 };
 
 // A batch's materials as the fragments need them.
@@ -91,6 +99,9 @@ struct RasterPrimitive {
     int polygon = -1;  // index into Pipeline::polygons: colours by the scanline-trapezoid method
     int batch = 0;
     bool point = false;
+    // The largest over its vertices: a Gouraud colour is a convex combination of theirs, so its
+    // error is at most the largest of theirs.
+    VertexSensitivity sensitivity{};
     std::array<std::uint32_t, 3> vertexId{};  // ClipVertex::id of each vertex
     std::array<bool, 3> internalEdge{};       // edge k (vertex k+1 → k+2) shared with a neighbour
     std::array<int, 3> edgeId{-1, -1, -1};    // the shared edge's id, the same in both triangles

@@ -10,6 +10,7 @@
 #include "pipeline/vertex_stage.h"
 
 #include "pipeline/decisions.h"
+#include "pipeline/sensitivity.h"
 
 #include "runtime/probe_table.h"
 #include "runtime/team.h"
@@ -175,6 +176,17 @@ ShadedVertex shadeVertex(const Pipeline& pipeline, const DrawBatch& batch, const
         } else {
             back = front;
         }
+        // The lit colours' sensitivity for the per-pixel τ (sensitivity.h): the larger face's.
+        const std::span<const Light> lights(pipeline.expanded.lightsEye);
+        const Vec3<double> eyeD(vEye), nD(n);
+        auto sense = [&](const Material& m, const Vec3<double>& normal) {
+            const LightingSensitivity k = lightingSensitivity(lights, s.lightModel, pipeline.policy, m, eyeD, normal);
+            out.vertex.sensitivity.rounding = std::max(out.vertex.sensitivity.rounding, float(k.rounding));
+            out.vertex.sensitivity.pow = std::max(out.vertex.sensitivity.pow, float(k.pow));
+        };
+        sense(fm, nD);
+        if (s.lightModel.twoSide)
+            sense(applyColorMaterial(materials.back, s.colorMaterial, Face::back, input.color), -nD);
     } else {
         front.primary = clampColor(color);
         back = front;
