@@ -171,7 +171,8 @@ CompareResult compare(const RefImage& ref, const Image& gl, const PixelTolerance
         const double tau =
             perPixel ? std::min(double(tol.abs), double(tol.base) +
                                                      double(tol.interpolation) * ref.sensitivity[i].interpolation +
-                                                     double(tol.pow) * ref.sensitivity[i].pow)
+                                                     double(tol.pow) * ref.sensitivity[i].pow +
+                                                     double(tol.lighting) * ref.sensitivity[i].lighting)
                      : double(tol.abs);
         const float allowed = float(tau + rounding);
         WorstPixel p;
@@ -384,10 +385,19 @@ PixelTolerance deriveTolerance(const SceneDesc& scene, const EffectSet& effects,
     const double storageTerm = std::ldexp(1.0, -22);
     const double tau = lightingTerm + powTerm + interpolationTerm + storageTerm;
 
-    // Per pixel: the interpolation term from the pixel's own planes and lighting slopes, and for
-    // Phong the shininess pow term at the pixel's own x (RefImage::sensitivity).
+    // Per pixel (RefImage::sensitivity): the interpolation term from the pixel's own planes and
+    // lighting slopes; where the colour is lit per vertex or per fragment (Gouraud, Phong; not
+    // flat, whose sensitivities the reference does not record), the lighting rounding and the
+    // shininess pow term at the lit points' own values: each term's 1e-6 relative error times a
+    // bound on its magnitude from its own coefficients, attenuation and spot factor instead of 1
+    // (reference/src/pipeline/sensitivity.h), and 2e-7·max(s, 1)·x^s·s_cm·s_cl·att·spot at the
+    // point's own x instead of 2e-7·s (the exponent's error scales x^s, which is 1 only at the
+    // highlight's peak). Gouraud takes the largest over the primitive's vertices: its colour is a
+    // convex combination of theirs (barycentric or perspective-correct weights, both ≥ 0 and
+    // summing to 1), so its error is no larger than theirs.
     const double roundingPerUnit = 3.0 * policy.interpolationRoundingScale * std::ldexp(1.0, -24);
-    const double perPixelBase = lightingTerm + storageTerm + (phong ? powTerm - shininessPowTerm : powTerm);
+    const bool litPerPoint = effects.has(Effect::lighting) && !effects.has(Effect::flatShading);
+    const double perPixelBase = storageTerm + (litPerPoint ? powTerm - shininessPowTerm : lightingTerm + powTerm);
 
     const bool fixedPoint = scene.framebuffer != FramebufferFormat::float32;
     std::string reason = fixedPoint ? fmt::format("rgba8 framebuffer: GL's level k within ½ + 2^-16 + 255·τ of 255 × the "
@@ -409,8 +419,9 @@ PixelTolerance deriveTolerance(const SceneDesc& scene, const EffectSet& effects,
     PixelTolerance t{float(tau), reason, scene.framebuffer};
     t.base = float(perPixelBase);
     t.interpolation = float(anyRasterized && !effects.has(Effect::flatShading) ? roundingPerUnit : 0.0);
-    t.pow = float(phong && approximatePow ? 2e-7 : 0.0);
-    t.perPixel = t.interpolation > 0 || t.pow > 0;
+    t.pow = float(litPerPoint && approximatePow ? 2e-7 : 0.0);
+    t.lighting = float(litPerPoint ? 1e-6 : 0.0);
+    t.perPixel = t.interpolation > 0 || t.pow > 0 || t.lighting > 0;
     if (t.perPixel) {
         t.reason += fmt::format("; per pixel, from the reference's sensitivities and never above that: τ_i = {:.3g}",
                                 perPixelBase);
@@ -421,7 +432,12 @@ PixelTolerance deriveTolerance(const SceneDesc& scene, const EffectSet& effects,
                 policy.interpolationRoundingScale != 1.0 ? fmt::format(" × {:g}", policy.interpolationRoundingScale)
                                                          : std::string(),
                 phong ? ", through the lighting equation's slopes at the pixel's own n·ĥ: s·x^(s−1)" : "");
-        if (t.pow > 0) t.reason += " + 2e-7 × Σ s_cm·s_cl·max(s, 1)·x^s at the pixel's own x";
+        if (t.lighting > 0)
+            t.reason += fmt::format(" + lighting rounding 1e-6 × Σ of the lit terms' magnitudes at the {}",
+                                    phong ? "fragment" : "primitive's vertices (the largest)");
+        if (t.pow > 0)
+            t.reason += fmt::format(" + exp2/log2 pow 2e-7 × Σ s_cm·s_cl·att·spot·max(s, 1)·x^s at the {}'s own x",
+                                    phong ? "fragment" : "primitive's vertices (the largest)");
     }
     return t;
 }

@@ -66,6 +66,7 @@ public:
         PixelSensitivity& t = sensitivity_[i];
         t.interpolation = std::max(t.interpolation, s.interpolation);
         t.pow = std::max(t.pow, s.pow);
+        t.lighting = std::max(t.lighting, s.lighting);
     }
     [[nodiscard]] const PixelSensitivity& sensitivity(std::size_t i) const { return sensitivity_[i]; }
     [[nodiscard]] PixelState& operator[](std::size_t i) { return pixels_[i]; }

@@ -6,6 +6,7 @@
 //
 // Not implemented: see fragment.h.
 #include "pipeline/fragment.h"
+#include "pipeline/sensitivity.h"
 #include "pipeline/texture.h"
 
 #include "glint/reference/effects.h"
@@ -283,12 +284,19 @@ PixelSensitivity phongSensitivity(const Pipeline& pipeline, const RasterPrimitiv
     PixelSensitivity out;
     out.interpolation = float(std::min(m.color + geometry * slope, double(std::numeric_limits<float>::max())));
     out.pow = float(pow);
+    // The equation's own rounding at the fragment's point (sensitivity.h).
+    out.lighting = float(
+        lightingSensitivity(std::span<const Light>(pipeline.expanded.lightsEye), scene.lightModel, pipeline.policy,
+                            material, pos, n)
+            .rounding);
     return out;
 }
 
+// Gouraud: the colour planes' magnitude, and the lighting's sensitivities at the primitive's
+// vertices (the largest of them: the fragment's colour is a convex combination of theirs).
 PixelSensitivity fragmentSensitivity(const Pipeline& pipeline, const RasterPrimitive& prim, const raster::Fragment& f,
                                      const PlaneMagnitudes& m) {
-    if (pipeline.shading != Shading::phong) return {float(m.color), 0.0f};
+    if (pipeline.shading != Shading::phong) return {float(m.color), prim.sensitivity.pow, prim.sensitivity.rounding};
     return phongSensitivity(pipeline, prim, interpolateAttrs(pipeline, prim, f), m);
 }
 

@@ -34,9 +34,14 @@ struct PixelSensitivity {
     // through the slope of the lighting equation in them (diffuse, and s·x^(s−1) of the specular
     // term at the fragment's own x = n·ĥ).
     float interpolation = 0;
-    // Phong fragments: Σ over lights of (specular colour) · max(s, 1) · x^s, what an error ε in the
-    // exponent of exp2(s·log2 x) moves the colour by, per unit of ε.
+    // Σ over lights of (specular colour) · att · spot · max(s, 1) · x^s, what an error ε in the
+    // exponent of exp2(s·log2 x) moves the colour by, per unit of ε: Phong at the fragment's own
+    // x, Gouraud the largest over its primitive's vertices (each at its own x).
     float pow = 0;
+    // Lit fragments (Phong, and Gouraud from its vertices as `pow`): the sum of the lighting
+    // equation's terms' magnitudes, each bounded by its own coefficients, attenuation and spot
+    // factor (reference/src/pipeline/sensitivity.h), per unit of relative rounding per term.
+    float lighting = 0;
 };
 
 // Where a vertex's lighting decision (spot cone, specular gate, a vertex on a positional light) can

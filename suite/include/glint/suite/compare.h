@@ -38,9 +38,10 @@ struct PixelTolerance {
     // format stores it: rgba8 holds round(255·c)/255, float32 holds c.
     FramebufferFormat framebuffer = FramebufferFormat::float32;
     // Per pixel, from the reference's RefImage::sensitivity where it has one:
-    //   τ_i = base + interpolation · sensitivity_i.interpolation + pow · sensitivity_i.pow.
+    //   τ_i = base + interpolation · sensitivity_i.interpolation + pow · sensitivity_i.pow
+    //         + lighting · sensitivity_i.lighting, never above `abs`.
     bool perPixel = false;
-    float base = 0, interpolation = 0, pow = 0;
+    float base = 0, interpolation = 0, pow = 0, lighting = 0;
 };
 
 enum class Verdict { pass, fail, sizeMismatch };
