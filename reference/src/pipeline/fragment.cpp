@@ -171,33 +171,53 @@ constexpr std::array<PhongFragmentFn, sizeof...(M)> phongFragmentTable(std::inte
 
 // The magnitude of the terms of a primitive's attribute planes as GL evaluates them. For f with
 // values f_i at the window vertices, the plane a0 + x·∂f/∂x + y·∂f/∂y anchored at the window
-// origin has a0 = f_0 − x_0·∂f/∂x − y_0·∂f/∂y, so |a0| + |x·∂f/∂x| + |y·∂f/∂y| ≤ max|f_i| +
-// 2·(|∂f/∂x| + |∂f/∂y|)·D, D = max(W, H). Perspective-correct interpolation evaluates the planes of
-// f/w and of 1/w and divides; relative to 1/w ≥ 1/w_max their terms are w_max·(mag(f/w) +
-// max|f|·mag(1/w)).
+// origin (llvmpipe's and softpipe's setup both compute a0 = f_0 − x_0·∂f/∂x − y_0·∂f/∂y there and
+// evaluate at the fragment's own window position) has |a0| + |x·∂f/∂x| + |y·∂f/∂y| ≤ max|f_i| +
+// 2·(X·|∂f/∂x| + Y·|∂f/∂y|), X and Y bounds on |x| of the primitive's vertices and of every pixel
+// it can emit: the largest |x_i| plus its window error and one pixel (a pixel centre GL may
+// cover lies within that of the triangle), and the same in y. (It was 2·(|∂f/∂x| + |∂f/∂y|)·D,
+// D = max(W, H), before: as large as X and Y only for a primitive at the window's far corner.) Perspective-correct interpolation
+// evaluates the planes of f/w and of 1/w and divides; relative to 1/w ≥ 1/w_max their terms are
+// w_max·(mag(f/w) + max|f|·mag(1/w)).
 struct PlaneMagnitudes {
     double color = 0, normal = 0, position = 0;
 };
 
-double planeMagnitude(const RasterPrimitive& prim, const std::array<double, 3>& f, double d) {
+struct PlaneExtent {
+    double x = 0, y = 0;  // X and Y above
+};
+
+// y is taken both ways up (|y| and |H − y|): OSMesa's rows are flipped against an FBO's, and
+// which way the driver's own window y runs is not the reference's concern.
+PlaneExtent planeExtent(const RasterPrimitive& prim, int height) {
+    PlaneExtent e;
+    for (const raster::WindowVertex& w : prim.window) {
+        e.x = std::max(e.x, std::abs(w.x) + w.err + 1);
+        e.y = std::max(e.y, std::max(std::abs(w.y), std::abs(double(height) - w.y)) + w.err + 1);
+    }
+    return e;
+}
+
+double planeMagnitude(const RasterPrimitive& prim, const std::array<double, 3>& f, const PlaneExtent& extent) {
     const std::array<raster::WindowVertex, 3>& w = prim.window;
     const double x1 = w[1].x - w[0].x, y1 = w[1].y - w[0].y, x2 = w[2].x - w[0].x, y2 = w[2].y - w[0].y;
     const double det = x1 * y2 - x2 * y1;
     const double f1 = f[1] - f[0], f2 = f[2] - f[0];
+    const double fMax = std::max({std::abs(f[0]), std::abs(f[1]), std::abs(f[2])});
     // A triangle of zero area has no plane; GL draws none of its pixels or a line of them, and its
     // gradient is as large as its values' spread over a pixel.
-    const double grad = det != 0 ? (std::abs(f1 * y2 - f2 * y1) + std::abs(x1 * f2 - x2 * f1)) / std::abs(det)
-                                 : std::abs(f1) + std::abs(f2);
-    return std::max({std::abs(f[0]), std::abs(f[1]), std::abs(f[2])}) + 2 * grad * d;
+    if (det == 0) return fMax + 2 * (std::abs(f1) + std::abs(f2)) * std::max(extent.x, extent.y);
+    const double gx = std::abs(f1 * y2 - f2 * y1) / std::abs(det), gy = std::abs(x1 * f2 - x2 * f1) / std::abs(det);
+    return fMax + 2 * (gx * extent.x + gy * extent.y);
 }
 
 // The largest plane magnitude over attributes [begin, end) of `prim`.
 double attributeMagnitude(const Pipeline& pipeline, const RasterPrimitive& prim, std::size_t begin, std::size_t end) {
-    const double d = double(std::max(pipeline.scene.width, pipeline.scene.height));
+    const PlaneExtent extent = planeExtent(prim, pipeline.scene.height);
     const bool perspective =
         pipeline.shading == Shading::phong || pipeline.policy.colorInterpolation == Interpolation::perspective;
     const double wMax = 1.0 / std::min({prim.invW[0], prim.invW[1], prim.invW[2]});
-    const double invWMagnitude = perspective ? planeMagnitude(prim, prim.invW, d) : 0;
+    const double invWMagnitude = perspective ? planeMagnitude(prim, prim.invW, extent) : 0;
     double m = 0;
     for (std::size_t k = begin; k < std::min(end, pipeline.attrsUsed); ++k) {
         std::array<double, 3> f{}, fOverW{};
@@ -207,8 +227,8 @@ double attributeMagnitude(const Pipeline& pipeline, const RasterPrimitive& prim,
             fOverW[i] = f[i] * prim.invW[i];
             fMax = std::max(fMax, std::abs(f[i]));
         }
-        m = std::max(m, perspective ? wMax * (planeMagnitude(prim, fOverW, d) + fMax * invWMagnitude)
-                                    : planeMagnitude(prim, f, d));
+        m = std::max(m, perspective ? wMax * (planeMagnitude(prim, fOverW, extent) + fMax * invWMagnitude)
+                                    : planeMagnitude(prim, f, extent));
     }
     return std::isfinite(m) ? m : std::numeric_limits<double>::max();
 }
