@@ -61,3 +61,22 @@ foreach(backend egl-softpipe zink-lavapipe)
       SKIP_RETURN_CODE 3)
   endforeach()
 endforeach()
+
+# Issue 14's sharpness goal, one whole-catalogue entry per driver: every scene's largest per-pixel
+# τ within max(20 × its largest observed error, 2e-5) (tools/tau_ratio.py), float; the scenes still
+# over it are named in tools/tau_ratio_known.txt, and one named there that is no longer over fails
+# the entry too, so the list can only shrink. A few seconds each.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  foreach(backend osmesa osmesa-softpipe)
+    set(test sharpness.${backend}.tau_within_20x_observed)
+    add_test(NAME ${test}
+             COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/tau_ratio.py --glint $<TARGET_FILE:glint>
+                     --backend ${backend} --known ${PROJECT_SOURCE_DIR}/tools/tau_ratio_known.txt --fail
+                     ${CMAKE_CURRENT_SOURCE_DIR})
+    set_tests_properties(${test} PROPERTIES LABELS "conformance;sharpness;${backend}"
+                         ENVIRONMENT "LP_NUM_THREADS=1" SKIP_RETURN_CODE 3)
+  endforeach()
+else()
+  message(STATUS "python3 not found: the sharpness.*.tau_within_20x_observed entries are not registered")
+endif()

@@ -43,3 +43,25 @@ set_tests_properties(mutation.interposer.mutant_reaches_gl PROPERTIES LABELS mut
 set_tests_properties(mutation.interposer.unmutated_passes PROPERTIES LABELS mutation ENVIRONMENT LP_NUM_THREADS=1)
 set_tests_properties(mutation.interposer.unknown_mutant_stops_the_run PROPERTIES LABELS mutation
                      PASS_REGULAR_EXPRESSION "glint-mutation: GLINT_MUTANT=no.such_mutant: no such mutant")
+
+# Issue 14's negative control for the per-pixel τ: GL_SHININESS × (1 ± 2^-9), a 0.195 % change,
+# must FAIL in float on a Gouraud and on a Phong sphere, on llvmpipe and on softpipe (it failed
+# before the per-pixel pow and lighting terms too; these keep the τ from growing past it).
+foreach(backend osmesa osmesa-softpipe)
+  foreach(scene gouraud_sphere phong_sphere)
+    foreach(sign + -)
+      if(sign STREQUAL "+")
+        set(name plus)
+      else()
+        set(name minus)
+      endif()
+      set(test mutation.shininess_${name}_2pow-9.${backend}.${scene})
+      add_test(NAME ${test}
+               COMMAND ${CMAKE_COMMAND} -E env LD_PRELOAD=$<TARGET_FILE:glint_mutate> GLINT_MUTANT=ladder:shininess:${sign}9
+                       $<TARGET_FILE:glint> check ${PROJECT_SOURCE_DIR}/scenes/shading/${scene}.toml --backend ${backend}
+                       --framebuffer float)
+      set_tests_properties(${test} PROPERTIES LABELS "mutation;sharpness" ENVIRONMENT LP_NUM_THREADS=1
+                           PASS_REGULAR_EXPRESSION "FAIL +[^\n]*shading/${scene}")
+    endforeach()
+  endforeach()
+endforeach()
