@@ -20,6 +20,9 @@ std::optional<Policy> Policy::profile(std::string_view name) {
     p.quadsFollowProvokingVertex = false;
     // llvmpipe's pow; softpipe is budgeted the same (GL-FACTS.md measured llvmpipe's error).
     p.powEvaluation = PowEvaluation::exp2Log2;
+    // GL_NORMALIZE and VP as v·rsq(v·v) in float, denormals flushed (measured on llvmpipe and
+    // softpipe alike: scenes/deviations/normalize_*; zink runs the same program, its own set below).
+    p.normalization = VectorNormalization::rsqFlushToZero;
     // Fill conventions and subpixel bits as measured by detectFillConvention() and
     // GL_SUBPIXEL_BITS on Mesa 22.3.6 (suite/tests/osmesa_backend_test.cpp asserts them).
     if (name == "mesa-llvmpipe") {
@@ -27,6 +30,8 @@ std::optional<Policy> Policy::profile(std::string_view name) {
         p.colorInterpolation = Interpolation::perspective;
         p.fillConvention = FillConvention::bottomLeft;  // top-left in llvmpipe's y-down raster
         p.subpixelBits = 8;                             // FIXED_ORDER 8 (lp_rast.h)
+        // LIT's pow(0, 0) off the shininess-0 fast path (scenes/deviations/shininess_0_front_only).
+        p.zeroPowZeroUnderLit = ZeroPowZero::zero;
         return p;
     }
     // mesa-softpipe-fbo: softpipe drawing into a framebuffer object (the EGL backend), where its
@@ -56,6 +61,8 @@ std::optional<Policy> Policy::profile(std::string_view name) {
         p.quadSplit = QuadSplit::mesa;
         p.quadsFollowProvokingVertex = true;
         p.subpixelBits = 8;  // lavapipe rasterizes as llvmpipe does
+        // lavapipe's pow is llvmpipe's: 0^0 = 0 off the shininess-0 fast path (measured; SwiftShader's is 1).
+        if (name == "zink-lavapipe") p.zeroPowZeroUnderLit = ZeroPowZero::zero;
         if (name == "zink-swiftshader") {
             // Google's SwiftShader as Chromium builds it (SWIFTSHADER_LEGACY_PRECISION): vertices
             // snapped to 4 subpixel bits (src/Vulkan/VkConfig.hpp: SUBPIXEL_PRECISION_BITS), and
@@ -86,6 +93,13 @@ Policy Policy::conformant(const Policy& implementation) {
     p.subpixelBits = implementation.subpixelBits;
     p.interpolationRoundingScale = implementation.interpolationRoundingScale;
     p.powEvaluation = implementation.powEvaluation;
+    return p;
+}
+
+Policy Policy::forShininess(double front, double back, bool twoSide, bool perVertex) const {
+    Policy p = *this;
+    const bool fastPath = !perVertex && front == 0 && (!twoSide || back == 0);
+    if (!fastPath) p.zeroPowZero = zeroPowZeroUnderLit;
     return p;
 }
 

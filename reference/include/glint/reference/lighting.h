@@ -34,9 +34,33 @@
 
 namespace glint {
 
-// u ⊙ v = max(u·v, 0)
+// u ⊙ v = max(u·v, 0). A NaN dot (an infinite normal of VectorNormalization::rsqFlushToZero times
+// a zero component) gives 0, as GL's max(x, 0) does in the drivers measured; the argument order
+// makes std::max return 0 for it and changes nothing else (−0 becomes +0).
 template <class T> [[nodiscard]] T clampedDot(const Vec3<T>& u, const Vec3<T>& v) {
-    return std::max(glm::dot(u, v), T(0));
+    return std::max(T(0), glm::dot(u, v));
+}
+
+// VectorNormalization::rsqFlushToZero: v·rsq(v·v) as Mesa's fixed-function program computes it
+// (DP3, RSQ, MUL) with every operand and result below T's smallest normal flushed to zero
+// (FTZ/DAZ). v·v under 2^-126 (|v| ≲ 1.1e-19 in float) flushes to 0 and rsq(0) = +∞, so v
+// becomes ±∞ per component (NaN where one is 0); past FLT_MAX (|v| ≳ 1.8e19) v·v = ∞ and v
+// becomes 0; a square just under 2^-126 drops out of the sum, which turns v. The lighting then
+// sees what GL sees: a NaN dot clamps to 0 (clampedDot, the specular gate), +∞ saturates.
+template <class T> [[nodiscard]] T flushDenormal(T x) {
+    return std::fpclassify(x) == FP_SUBNORMAL ? std::copysign(T(0), x) : x;
+}
+template <class T> [[nodiscard]] Vec3<T> rsqNormalizeFlushToZero(const Vec3<T>& v) {
+    const Vec3<T> a(flushDenormal(v.x), flushDenormal(v.y), flushDenormal(v.z));
+    T dot = flushDenormal(a.x * a.x);
+    dot = flushDenormal(dot + flushDenormal(a.y * a.y));
+    dot = flushDenormal(dot + flushDenormal(a.z * a.z));
+    const T rsq = T(1) / std::sqrt(dot);
+    return Vec3<T>(flushDenormal(a.x * rsq), flushDenormal(a.y * rsq), flushDenormal(a.z * rsq));
+}
+
+template <class T> [[nodiscard]] Vec3<T> normalizeAs(const Vec3<T>& v, VectorNormalization how) {
+    return how == VectorNormalization::safe ? safeNormalize(v) : rsqNormalizeFlushToZero(v);
 }
 
 // cos(cutoff), exact wherever the true value is representable. By Niven's theorem the only legal
@@ -80,6 +104,12 @@ template <class T, class Arithmetic = ExactArithmetic>
     const Vec4<T> p = vec4Of<T>(light.positionEye);
     if (!light.isPositional()) return arithmetic.normalize(Vec3<T>(p));
     return arithmetic.normalize(Vec3<T>(p) / p.w - vertexEye);
+}
+
+// vpUnit() of a positional light, normalized as `how` says (Policy::normalization).
+template <class T> [[nodiscard]] Vec3<T> vpUnitAs(const Light& light, const Vec3<T>& vertexEye, VectorNormalization how) {
+    const Vec4<T> p = vec4Of<T>(light.positionEye);
+    return normalizeAs(Vec3<T>(p) / p.w - vertexEye, how);
 }
 
 // att_i = 1/(k0 + k1·d + k2·d²), d = ‖V − P‖ the *distance* (not its square: the lecture handout's
@@ -289,7 +319,9 @@ sumOverLights(std::span<const LightInputs<T>> lights, const MaterialInputs<T>& m
         const Light& light = *in.light;
         const bool positional = positionalOn && light.isPositional();
         const Vec3<T> vp = given ? arithmetic.normalize(given->vp[i])
-                           : positional ? vpUnit(light, vertexEye, arithmetic)
+                           : positional ? (policy.normalization == VectorNormalization::safe
+                                               ? vpUnit(light, vertexEye, arithmetic)
+                                               : vpUnitAs(light, vertexEye, policy.normalization))
                                         : in.vpDirectional;
         [[maybe_unused]] T scale = T(1);
         if constexpr (scaled) {
@@ -364,6 +396,7 @@ template <class T> [[nodiscard]] T rescaleFactor(const glm::dmat4& modelview) {
 struct NormalOptions {
     bool rescale = false;    // GL_RESCALE_NORMAL
     bool normalize = false;  // GL_NORMALIZE
+    VectorNormalization normalization = VectorNormalization::safe;  // how GL_NORMALIZE divides
 };
 
 // n_eye from an object-space normal. GL_NORMALIZE of a zero normal is 0/0 in GL; here the zero
@@ -373,7 +406,7 @@ template <class T>
                                 NormalOptions options) {
     Vec3<T> n = normalMat * nObject;
     if (options.rescale) n *= rescale;
-    if (options.normalize) n = safeNormalize(n);
+    if (options.normalize) n = normalizeAs(n, options.normalization);
     return n;
 }
 

@@ -74,6 +74,17 @@ enum class FillConvention {
     bottomRight,
 };
 
+// How the implementation normalizes GL_NORMALIZE's normal and the direction VP to a positional
+// light (owned by the deviations scenes, scenes/deviations/). The spec asks for the unit vector;
+// a float evaluation of v/‖v‖ loses it where v·v leaves float's normal range.
+enum class VectorNormalization {
+    safe,            // the unit vector for every finite non-zero v (vecmath.h: safeNormalize)
+    rsqFlushToZero,  // Mesa: v·rsq(v·v) in float (ffvertex_prog.c: emit_normalize_vec3, DP3 RSQ
+                     // MUL) with denormals flushed to zero (gallium's draw module sets FTZ/DAZ):
+                     // v·v below 2^-126 is 0 and rsq(0) = ∞ (v becomes ±∞, or NaN where a
+                     // component is 0); v·v past FLT_MAX is ∞ and v becomes 0 (lighting.h)
+};
+
 struct Policy {
     std::string name = "spec";
     ZeroPowZero zeroPowZero = ZeroPowZero::one;
@@ -110,6 +121,18 @@ struct Policy {
     bool planesThroughSnappedVertices = false;
     WindowArithmetic windowArithmetic = WindowArithmetic::exact;
 
+    // --- Mesa's float vector arithmetic (scenes/deviations/) ---
+    // GL_NORMALIZE of the vertex normal under fixed-function lighting (not the Phong program's,
+    // which normalizes in GLSL) and VP of a positional light.
+    VectorNormalization normalization = VectorNormalization::safe;
+    // 0^0 of the specular term, (n ⊙ ĥ)^0 at n ⊙ ĥ = 0 < n·VP, where Mesa's shininess-0 fast path
+    // is off: ffvertex_prog.c (make_state_key) sets material_shininess_is_zero, and then gives
+    // specular = s_cm·s_cl wherever n·VP > 0 without a pow, only when the front shininess is 0 and,
+    // under two-sided lighting, the back's too (neither given per vertex). Otherwise every face
+    // goes through LIT and the driver's pow: llvmpipe's exp2(0·log2 0) is 0, softpipe's powf 1.
+    // Applied by forShininess(); `zeroPowZero` stays the answer of the fast path.
+    ZeroPowZero zeroPowZeroUnderLit = ZeroPowZero::one;
+
     // Profiles: "spec", "mesa-llvmpipe", "mesa-softpipe", "mesa-softpipe-fbo", "zink-lavapipe",
     // "zink-swiftshader".
     [[nodiscard]] static std::optional<Policy> profile(std::string_view name);
@@ -122,6 +145,11 @@ struct Policy {
     // (interpolation rounding, pow evaluation, window arithmetic). A conformance run compares against this; a
     // deviation from it is recorded as an expectation and checked under the full profile.
     [[nodiscard]] static Policy conformant(const Policy& implementation);
+
+    // This policy for a frame whose materials have these shininesses: zeroPowZero replaced by
+    // zeroPowZeroUnderLit unless Mesa's shininess-0 fast path applies (front 0 and, with
+    // two-sided lighting, back 0; `perVertex`: some shininess given between vertices).
+    [[nodiscard]] Policy forShininess(double front, double back, bool twoSide, bool perVertex) const;
 };
 
 }  // namespace glint
