@@ -299,7 +299,10 @@ void shadeVertices(const Pipeline& pipeline, const DrawBatch& batch, const Batch
     const SceneDesc& s = pipeline.scene;
     const BatchVertexSetup setup{
         normalMatrix<float>(batch.modelview), rescaleFactor<float>(batch.modelview),
-        NormalOptions{s.rescaleNormal, s.normalize}, s.framebuffer == FramebufferFormat::rgba8,
+        // Policy::normalization is the fixed-function program's; the Phong program normalizes in GLSL.
+        NormalOptions{s.rescaleNormal, s.normalize,
+                      pipeline.shading == Shading::phong ? VectorNormalization::safe : pipeline.policy.normalization},
+        s.framebuffer == FramebufferFormat::rgba8,
         VertexErrorModel(pipeline.expanded.projection, batch.modelview, s.width, s.height, pipeline.policy.subpixelBits),
         s.lighting && pipeline.shading != Shading::phong, batch.modelview, normalMatrix<double>(batch.modelview),
         rescaleFactor<double>(batch.modelview)};
