@@ -225,7 +225,19 @@ void Renderer::render(const SceneDesc& scene, const ExpandedScene& expanded, con
         throw std::invalid_argument("policy: subpixel bits must be in [1, 16]");
     pipeline::WorkingMemory& memory = state_->memory;
     memory.primitives.clear();
-    Pipeline p{.scene = scene, .policy = policy, .expanded = expanded, .primitives = memory.primitives};
+    // Policy::zeroPowZeroUnderLit: whether the frame takes Mesa's shininess-0 fast path (of the
+    // fixed-function program; the Phong program's pow is GLSL's).
+    const auto perVertexShininess = [&] {
+        for (const ObjectDesc& o : scene.objects)
+            for (const MaterialChange& c : o.materialChanges)
+                if (c.shininess) return true;
+        return false;
+    };
+    const Policy lit = shadingOf(scene) == Shading::phong
+                           ? policy
+                           : policy.forShininess(scene.frontMaterial.shininess.value(), scene.backMaterial.shininess.value(),
+                                                 scene.lightModel.twoSide, perVertexShininess());
+    Pipeline p{.scene = scene, .policy = lit, .expanded = expanded, .primitives = memory.primitives};
     p.shading = shadingOf(scene);
     if (!options.generalPipeline && scene.lighting) specialize(p);
     p.threads = std::min(options.threads > 0 ? options.threads : int(std::max(1u, std::thread::hardware_concurrency())),
