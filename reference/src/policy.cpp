@@ -21,7 +21,8 @@ std::optional<Policy> Policy::profile(std::string_view name) {
     // llvmpipe's pow; softpipe is budgeted the same (GL-FACTS.md measured llvmpipe's error).
     p.powEvaluation = PowEvaluation::exp2Log2;
     // GL_NORMALIZE and VP as v·rsq(v·v) in float, denormals flushed (measured on llvmpipe and
-    // softpipe alike: scenes/deviations/normalize_*; zink runs the same program, its own set below).
+    // softpipe alike, and on zink over lavapipe and SwiftShader, which run the same program:
+    // scenes/deviations/normalize_tiny_huge, light_1e-30_from_vertex).
     p.normalization = VectorNormalization::rsqFlushToZero;
     // Fill conventions and subpixel bits as measured by detectFillConvention() and
     // GL_SUBPIXEL_BITS on Mesa 22.3.6 (suite/tests/osmesa_backend_test.cpp asserts them).
