@@ -142,9 +142,10 @@ TEST_CASE("stability.lighting.light_at_vertex", "[stability]") {
 // in float, so the naive v/√(v·v) is 0/0; safeNormalize scales by the largest component first and
 // gets (1, 2, 2)/3. Oracle: the T-rounded P normalized in long double; n = ẑ: n ⊙ VP ≈ 2/3.
 // Bound: division by the largest component (ε/2 per component), √ and division (ε each), the
-// final product: 4ε absolute. Attenuation (1, 0, 0) stays exactly 1. Kept out of scenes/hard:
-// Mesa normalizes VP as v·rsqrt(v·v) in float (ffvertex_prog.c), the naive form, so GL's
-// VP is 0·∞ there — the same NaN as at d = 0 (not drawn on GL here; inferred from the program).
+// final product: 4ε absolute. Attenuation (1, 0, 0) stays exactly 1. Mesa normalizes VP as
+// v·rsq(v·v) in float with denormals flushed (ffvertex_prog.c), so GL's VP is ∞ there and n·VP NaN
+// or ∞: measured and recorded as a verified deviation, scenes/deviations/light_1e-30_from_vertex
+// (Policy::normalization = rsqFlushToZero; the case below checks that model too).
 template <class T> Measure lightNearVertex() {
     Light light = whiteDirectional(glm::dvec3(0));
     light.positionEye = glm::dvec4(1e-30, 2e-30, 2e-30, 1.0);
@@ -162,6 +163,31 @@ template <class T> Measure lightNearVertex() {
 
 TEST_CASE("stability.lighting.light_1e-30_from_vertex", "[stability]") {
     record("stability.lighting.light_1e-30_from_vertex", lightNearVertex<float>(), lightNearVertex<double>());
+    // Mesa's VP (Policy::normalization = rsqFlushToZero): v·v = 9e-60 flushes, VP = +∞ per
+    // component; with n = ẑ, n·VP = 0·∞ + 0·∞ + ∞ = NaN, which the diffuse term clamps to 0.
+    Light light = whiteDirectional(glm::dvec3(0));
+    light.positionEye = glm::dvec4(1e-30, 2e-30, 2e-30, 1.0);
+    const Vec3<float> vp = vpUnitAs(light, Vec3<float>(0.0f), VectorNormalization::rsqFlushToZero);
+    CAPTURE(vp.x, vp.y, vp.z);
+    CHECK((std::isinf(vp.x) && vp.x > 0 && std::isinf(vp.y) && std::isinf(vp.z)));
+    CHECK(diffuseTerm(Vec3<float>(0, 0, 1), vp) == 0.0f);
+    CHECK(std::abs(diffuseTerm(Vec3<float>(0, 0, 1), vpUnit(light, Vec3<float>(0.0f))) - 2.0f / 3.0f) <= 4 * eps<float>);
+}
+
+// Policy::zeroPowZeroUnderLit: the 0^0 of a face with shininess 0 is the fast path's (zeroPowZero)
+// only when every lit face has shininess 0 (front, and back under two-sided lighting) and none is
+// given per vertex; otherwise it is LIT's. Hand-derived: the four cases below.
+TEST_CASE("stability.lighting.shininess_0_fast_path_rule", "[stability]") {
+    Policy p;
+    p.zeroPowZeroUnderLit = ZeroPowZero::zero;
+    CHECK(p.forShininess(0, 0, true, false).zeroPowZero == ZeroPowZero::one);    // fast path
+    CHECK(p.forShininess(0, 10, false, false).zeroPowZero == ZeroPowZero::one);  // back unused
+    CHECK(p.forShininess(0, 10, true, false).zeroPowZero == ZeroPowZero::zero);  // LIT on the front
+    CHECK(p.forShininess(0, 0, true, true).zeroPowZero == ZeroPowZero::zero);    // per-vertex shininess
+    CHECK(Policy::profile("mesa-llvmpipe")->zeroPowZeroUnderLit == ZeroPowZero::zero);
+    CHECK(Policy::profile("mesa-softpipe")->zeroPowZeroUnderLit == ZeroPowZero::one);
+    CHECK(Policy::conformant(*Policy::profile("mesa-llvmpipe")).forShininess(0, 10, true, false).zeroPowZero ==
+          ZeroPowZero::one);
 }
 
 // k0 = k1 = k2 = 0: att = 1/0. The limit k → 0⁺ of the clamped colour: a channel with a positive

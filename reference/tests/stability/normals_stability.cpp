@@ -61,12 +61,13 @@ TEST_CASE("stability.normals.zero_normal_normalize", "[stability]") {
 // float below ~1e-19 (denormal or zero squares) and above ~1e19 (∞): 1e-40, 1e20, 1e30 give NaN
 // or 0; at 1e-20 the squares are denormal and lose digits. Checked where it must fail.
 //
-// GL on this stack does what the naive formula does: with GL_NORMALIZE, vertex normals of length
-// 1e-40, 1e-20 and 1e20 all come out of Mesa (llvmpipe and softpipe alike, float and rgba8) as
-// "no normal" — the pixels show the ambient term only (measured: 0.1 where the spec's unit normal
-// gives up to 1.0; Mesa normalizes as n·rsqrt(n·n) in float, and n·n flushes to 0 or overflows to
-// ∞). No Policy models that, so these scenes are kept out of scenes/hard; the zero normal, where
-// GL's ambient-only result equals the defined fallback, is there (scenes/hard/zero_normals.toml).
+// GL on this stack does what the naive formula does, with denormals flushed: Mesa normalizes as
+// n·rsq(n·n) in float. Policy::normalization = rsqFlushToZero models it (the Mesa profiles), and
+// scenes/deviations/normalize_tiny_huge.toml records it as a verified deviation on every backend
+// (L = 1e-19: the normal is 6 % too long; 1e-20: +∞, saturated; 1e-40: NaN, ambient only; 1e19, 1e30: 0,
+// ambient only); stability.normals.mesa_rsq_flush_to_zero below checks the model by hand. The
+// zero normal, where GL's ambient-only result equals the defined fallback, is
+// scenes/hard/zero_normals.toml.
 template <class T> Measure scaledNormal(double length, bool naiveMustFail) {
     const Vec3<T> n(T(length), T(2 * length), T(2 * length));
     const Vec3<long double> oracle = exactUnit(wide(n));
@@ -96,6 +97,38 @@ TEST_CASE("stability.normals.length_1e-20", "[stability]") {
 
 TEST_CASE("stability.normals.length_1e20", "[stability]") {
     record("stability.normals.length_1e20", scaledNormal<float>(1e20, true), scaledNormal<double>(1e20, false));
+}
+
+// Policy::normalization = rsqFlushToZero against hand-derived float results for n = L·(1, 2, 2):
+// L = 1e-19: x² = 1e-38 < 2^-126 flushes, n·n = 8e-38, n = (1, 2, 2)/√8 (to 4ε); L = 1e-20: every
+// square flushes, rsq(0) = +∞, n = (+∞, +∞, +∞); L = 1e-40: the components flush, n = 0·∞ = NaN;
+// L = 1e20: n·n = ∞, n = 0. Under VectorNormalization::safe every L gives (1, 2, 2)/3.
+TEST_CASE("stability.normals.mesa_rsq_flush_to_zero", "[stability]") {
+    const auto mesa = [](double length) {
+        return normalEye(Mat3<float>(1.0f), 1.0f, Vec3<float>(float(length), float(2 * length), float(2 * length)),
+                         NormalOptions{false, true, VectorNormalization::rsqFlushToZero});
+    };
+    // 1e-19: n/√(0 + 4e-38 + 4e-38) = (1, 2, 2)/√8, too long by 3/√8 ≈ 1.061.
+    const float r = float(1 / std::sqrt(8.0));
+    const Vec3<float> turned = mesa(1e-19);
+    CAPTURE(turned.x, turned.y, turned.z);
+    CHECK(std::abs(turned.x - r) <= 2 * eps<float>);
+    CHECK(std::abs(turned.y - 2 * r) <= 4 * eps<float>);
+    CHECK(std::abs(turned.z - 2 * r) <= 4 * eps<float>);
+    const Vec3<float> infinite = mesa(1e-20);
+    CHECK((std::isinf(infinite.x) && infinite.x > 0 && std::isinf(infinite.y) && std::isinf(infinite.z)));
+    const Vec3<float> nan = mesa(1e-40);
+    CHECK((std::isnan(nan.x) && std::isnan(nan.y) && std::isnan(nan.z)));
+    CHECK(mesa(1e20) == Vec3<float>(0.0f));
+    CHECK(mesa(1.0).z == normalEye(Mat3<float>(1.0f), 1.0f, Vec3<float>(1, 2, 2), NormalOptions{false, true}).z);
+    // The negative side: the spec's normalization (VectorNormalization::safe) keeps (1, 2, 2)/3.
+    // (A denormal input keeps fewer digits: the oracle is the float input's own direction.)
+    for (double length : {1e-19, 1e-20, 1e-40, 1e20}) {
+        const Vec3<float> in(float(length), float(2 * length), float(2 * length));
+        const Vec3<float> safe = normalEye(Mat3<float>(1.0f), 1.0f, in, NormalOptions{false, true});
+        CAPTURE(length, safe.x, safe.y, safe.z);
+        CHECK(maxAbsDiff(safe, exactUnit(wide(in))) <= kUnitBound<float>);
+    }
 }
 
 TEST_CASE("stability.normals.length_1e30", "[stability]") {
