@@ -68,7 +68,7 @@ const std::vector<BackendSpec>& catalogue() {
          "softpipe"},
         // Lavapipe's Vulkan device calls itself llvmpipe: zink's renderer is "zink (llvmpipe …)".
         // The Vulkan loader sees every installed driver; LIBGL_ALWAYS_SOFTWARE makes zink take a
-        // CPU device.
+        // CPU device. $GLINT_LAVAPIPE_ICD, where set, names the one driver (applyEnvironment).
         {"zink-lavapipe",
          ContextKind::egl,
          {{"LIBGL_ALWAYS_SOFTWARE", "1"},
@@ -97,6 +97,15 @@ const std::vector<BackendSpec>& catalogue() {
 
 void applyEnvironment(const BackendSpec& spec) {
     std::string icd;
+    // A lavapipe other than the installed one (tools/mesa_next.sh: the unpacked Mesa's), named by
+    // its ICD file; unset, the Vulkan loader finds the installed drivers.
+    const char* lavapipe = std::getenv("GLINT_LAVAPIPE_ICD");
+    if (spec.name == "zink-lavapipe" && lavapipe && *lavapipe) {
+        if (!std::filesystem::exists(lavapipe))
+            throw BackendUnavailable(
+                fmt::format("{}: GLINT_LAVAPIPE_ICD names \"{}\", which does not exist", spec.name, lavapipe));
+        icd = lavapipe;
+    }
     if (spec.name == "zink-swiftshader") {
         icd = swiftshaderIcd();
         if (icd.empty() || !std::filesystem::exists(icd))
@@ -106,7 +115,9 @@ void applyEnvironment(const BackendSpec& spec) {
                 spec.name, icd));
     }
     for (const EnvSetting& e : spec.environment) {
-        if (!e.value) unsetenv(e.name);
+        const bool icdEntry = std::string_view(e.name) == "VK_ICD_FILENAMES" || std::string_view(e.name) == "VK_DRIVER_FILES";
+        if (icdEntry && !icd.empty()) setenv(e.name, icd.c_str(), 1);
+        else if (!e.value) unsetenv(e.name);
         else setenv(e.name, *e.value ? e.value : icd.c_str(), 1);
     }
 }
@@ -115,6 +126,20 @@ std::string lower(std::string_view s) {
     std::string out(s);
     std::transform(out.begin(), out.end(), out.begin(), [](unsigned char c) { return char(std::tolower(c)); });
     return out;
+}
+
+// Whether GL_VERSION names the Mesa release $GLINT_EXPECT_GL_VERSION asks for ("Mesa 25.0.7"; unset
+// or empty: any). Set by tools/mesa_next.sh, whose unpacked Mesa is reached through library
+// paths: a path that does not lead there falls back to the installed Mesa without a word, and
+// only GL_VERSION tells. The text must end where a version number ends ("Mesa 25.0.7" is not
+// "Mesa 25.0.70").
+bool versionIs(const std::string& version, std::string_view expected) {
+    for (std::size_t at = version.find(expected); at != std::string::npos; at = version.find(expected, at + 1)) {
+        const std::size_t end = at + expected.size();
+        if (end == version.size() || !(std::isdigit(static_cast<unsigned char>(version[end])) || version[end] == '.'))
+            return true;
+    }
+    return false;
 }
 
 bool rendererIs(const BackendSpec& spec, const std::string& renderer) {
@@ -159,6 +184,10 @@ std::unique_ptr<GlContext> makeContext(std::string_view name) {
     if (!rendererIs(spec, context->renderer()))
         throw BackendUnavailable(fmt::format("{}: GL_RENDERER is \"{}\" (GL_VERSION \"{}\"), expected {}", spec.name,
                                              context->renderer(), context->version(), spec.expected));
+    if (const char* want = std::getenv("GLINT_EXPECT_GL_VERSION"); want && *want && !versionIs(context->version(), want))
+        throw BackendUnavailable(fmt::format("{}: GL_VERSION is \"{}\" (GL_RENDERER \"{}\"), expected {} "
+                                             "(GLINT_EXPECT_GL_VERSION)",
+                                             spec.name, context->version(), context->renderer(), want));
     return context;
 }
 

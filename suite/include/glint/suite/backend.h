@@ -68,9 +68,11 @@ public:
 
 // A backend of backendNames(). Each sets its driver's environment (GALLIUM_DRIVER,
 // LIBGL_ALWAYS_SOFTWARE, VK_ICD_FILENAMES) before the process's first context, and after creating
-// the context reads GL_RENDERER and refuses one that is not the driver asked for. Throws
-// BackendUnavailable when the context cannot be created, when GL_RENDERER does not name the driver
-// (the message quotes it), or when this process already created a context of another backend;
+// the context reads GL_RENDERER and refuses one that is not the driver asked for, and, where
+// $GLINT_EXPECT_GL_VERSION is set ("Mesa 25.0.7"), a GL_VERSION that does not name that release.
+// Throws BackendUnavailable when the context cannot be created, when GL_RENDERER does not name the
+// driver or GL_VERSION the release (the message quotes both), or when this process already
+// created a context of another backend;
 // std::invalid_argument for an unknown name.
 [[nodiscard]] std::unique_ptr<Backend> makeBackend(std::string_view name);
 // The names makeBackend knows, in the order the CLI lists them.
