@@ -144,6 +144,7 @@ std::string invocation(const CheckArgs& a) {
     if (!a.reportDir.empty()) s += " --report " + suite::shellQuote(a.reportDir);
     if (!a.jsonFile.empty()) s += " --json " + suite::shellQuote(a.jsonFile);
     if (!a.junitFile.empty()) s += " --junit " + suite::shellQuote(a.junitFile);
+    if (!a.expectationsDir.empty()) s += " --expectations-dir " + suite::shellQuote(a.expectationsDir);
     for (const std::string& f : a.expectationFiles) s += " --expectations " + suite::shellQuote(f);
     if (!a.perturbScene.empty()) s += " --perturb-gl " + suite::shellQuote(a.perturbScene);
     if (a.draw != "immediate") s += " --draw " + a.draw;
@@ -161,9 +162,17 @@ int runCheck(const CheckArgs& args) {
     const auto t0 = std::chrono::steady_clock::now();
     CheckSetup setup;
     setup.args = args;
-    // The backend's own file, then each --expectations file (which must exist).
+    // The backend's own file (in --expectations-dir, which must exist, instead of
+    // suite/expectations/), then each --expectations file (which must exist).
     try {
-        setup.expectations = suite::loadExpectations(suite::expectationsPath(args.backend));
+        if (!args.expectationsDir.empty() && !fs::is_directory(args.expectationsDir)) {
+            fmt::print(stderr, "glint check: {}: expected an expectations directory, got no such directory\n",
+                       args.expectationsDir);
+            return kInputError;
+        }
+        setup.expectations = suite::loadExpectations(
+            args.expectationsDir.empty() ? suite::expectationsPath(args.backend)
+                                         : (fs::path(args.expectationsDir) / (args.backend + ".toml")).string());
         for (const std::string& file : args.expectationFiles) {
             if (!fs::is_regular_file(file)) {
                 fmt::print(stderr, "glint check: {}: expected an expectations file, got no such file\n", file);
@@ -391,6 +400,9 @@ void addCheckCommand(CLI::App& app, int& exitCode) {
                     "add the entries of FILE (repeatable) to the backend's suite/expectations/<backend>.toml: "
                     "[[deviation]], [[fail]] (XFAIL; XPASS-stale fails the run), [[flake]] (FLAKE), [[skip]] (SKIP)")
         ->allow_extra_args(false);
+    cmd->add_option("--expectations-dir", args->expectationsDir,
+                    "read the backend's file as DIR/<backend>.toml instead of suite/expectations/<backend>.toml "
+                    "(another Mesa's set: suite/expectations/mesa-25/, which tools/run mesa-next uses)");
     cmd->add_option("--draw", args->draw,
                     "how GL is handed the geometry: immediate (glBegin/glEnd, the default) | arrays (glDrawArrays) | "
                     "elements (glDrawElements on shared vertices) | vbo (buffer objects, glDrawRangeElements) | all, "

@@ -23,6 +23,7 @@ struct CheckArgs {
     std::vector<std::string> paths{"scenes"};
     std::string backend = "osmesa", framebuffer, reportDir, jsonFile, junitFile, goldenDir;
     std::vector<std::string> expectationFiles;  // --expectations, beside the backend's own file
+    std::string expectationsDir;                // --expectations-dir: where the backend's own file is
     std::string perturbScene;                   // test hook, hidden: see PerturbedBackend
     std::string draw = "immediate";             // --draw: a DrawPath, or all four
     suite::SceneBudget budget;                  // --max-primitives
