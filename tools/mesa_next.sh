@@ -26,9 +26,10 @@
 # Exit status: 0 every check passed or met its expectation; 1 a check failed; 2 bad usage;
 # 3 Mesa 25.0.7 is not here and could not be fetched (no network, archive unreachable, --no-fetch).
 set -euo pipefail
-cd "$(dirname "$0")/.."
-
-readonly dir=build/mesa-next
+# Paths are absolute: `env CMD` runs in the caller's directory, SCENES are the caller's.
+root=$(cd "$(dirname "$0")/.." && pwd)
+readonly root
+readonly dir=$root/build/mesa-next
 readonly mesa_version=25.0.7-2~bpo12+1
 readonly expect_gl="Mesa 25.0.7"
 readonly source_line="deb [signed-by=/usr/share/keyrings/debian-archive-keyring.gpg] http://deb.debian.org/debian bookworm-backports main"
@@ -36,8 +37,8 @@ readonly source_line="deb [signed-by=/usr/share/keyrings/debian-archive-keyring.
 # libgbm1), the DRI loader stubs, and lavapipe for zink-lavapipe.
 readonly roots=(libosmesa6 libegl-mesa0 libgl1-mesa-dri libgbm1 mesa-vulkan-drivers)
 readonly backends=(osmesa osmesa-softpipe egl-llvmpipe egl-softpipe zink-lavapipe)
-readonly glint=${GLINT:-build/default/tools/glint}
-readonly lib=$PWD/$dir/root/usr/lib/x86_64-linux-gnu
+readonly glint=${GLINT:-$root/build/default/tools/glint}
+readonly lib=$dir/root/usr/lib/x86_64-linux-gnu
 
 unavailable() {
   echo "mesa-next: $*" >&2
@@ -45,7 +46,7 @@ unavailable() {
 }
 
 apt_opts() {
-  local a=$PWD/$dir/apt
+  local a=$dir/apt
   echo -o "Dir::Etc::SourceList=$a/sources.list" -o Dir::Etc::SourceParts=/dev/null \
        -o "Dir::State::Lists=$a/lists" -o "Dir::Cache=$a/cache" -o Debug::NoLocking=1 \
        -o "APT::Sandbox::User=$(id -un)"
@@ -109,8 +110,8 @@ mesa_env() {
   export LD_LIBRARY_PATH=$lib${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}
   export LIBGL_DRIVERS_PATH=$lib/dri
   export GBM_BACKENDS_PATH=$lib/gbm
-  export __EGL_VENDOR_LIBRARY_FILENAMES=$PWD/$dir/manifests/50_mesa.json
-  export GLINT_LAVAPIPE_ICD=$PWD/$dir/manifests/lvp_icd.json
+  export __EGL_VENDOR_LIBRARY_FILENAMES=$dir/manifests/50_mesa.json
+  export GLINT_LAVAPIPE_ICD=$dir/manifests/lvp_icd.json
   export GLINT_EXPECT_GL_VERSION=$expect_gl
 }
 
@@ -132,7 +133,7 @@ fi
 fetch=1
 if [[ ${1:-} == --no-fetch ]]; then fetch=0; shift; fi
 scenes=("$@")
-((${#scenes[@]})) || scenes=(scenes)
+((${#scenes[@]})) || scenes=("$root/scenes")
 
 t0=$(date +%s)
 if ((fetch)); then unpack; fi
@@ -140,7 +141,7 @@ mesa_env
 echo "mesa-next: $(cut -d' ' -f1,2 <"$dir/root/.glint-packages" | tr '\n' ' ')" >&2
 
 for b in "${backends[@]}"; do
-  dropped=$(comm -23 <(entries "suite/expectations/$b.toml") <(entries "suite/expectations/mesa-25/$b.toml"))
+  dropped=$(comm -23 <(entries "$root/suite/expectations/$b.toml") <(entries "$root/suite/expectations/mesa-25/$b.toml"))
   [[ -z $dropped ]] || sed "s|^|mesa-next: $b: a Mesa 22.3 expectation not carried to 25.0.7 (must pass): |" <<<"$dropped"
 done
 
@@ -151,11 +152,12 @@ for b in "${backends[@]}"; do
   for fb in float rgba8; do
     json=$dir/results/$b.$fb.json
     rc=0
+    rm -f "$json"
     "$glint" check "${scenes[@]}" --backend "$b" --framebuffer "$fb" --draw all \
-      --expectations-dir suite/expectations/mesa-25 --json "$json" >"$dir/results/$b.$fb.log" 2>&1 || rc=$?
-    if ((rc == 3)); then
+      --expectations-dir "$root/suite/expectations/mesa-25" --json "$json" >"$dir/results/$b.$fb.log" 2>&1 || rc=$?
+    if ((rc != 0 && rc != 1)) || [[ ! -f $json ]]; then
       tail -n 3 "$dir/results/$b.$fb.log" >&2
-      rows+=("$(printf '%-16s %-6s unavailable (exit 3)' "$b" "$fb")")
+      rows+=("$(printf '%-16s %-6s exit %s, no verdicts (%s)' "$b" "$fb" "$rc" "$dir/results/$b.$fb.log")")
       status=1
       continue
     fi
