@@ -251,6 +251,20 @@ void triangleInBand(const std::array<WindowVertex, 3>& v, const Grid& grid, cons
             sq[k] = (dy * ax - dx * ay) * invAreaFixed;
         }
     }
+    // Per edge, the constants of the pixel loop in arrays of their own: the fixed-point function
+    // steps by −dy·2^b per column, and the loop reads nothing else of Edge (kept in memory, the
+    // struct's fields were reloaded and the step recomputed at every pixel).
+    std::array<std::int64_t, 3> step{};
+    std::array<double, 3> eDdy{}, eDx0{}, eInvLen{}, eErr{};
+    std::array<bool, 3> eOwns{};
+    for (std::size_t k = 0; k < 3; ++k) {
+        step[k] = e[k].dy << b;
+        eDdy[k] = e[k].ddy;
+        eDx0[k] = e[k].dx0;
+        eInvLen[k] = e[k].invLen;
+        eErr[k] = e[k].err;
+        eOwns[k] = e[k].owns;
+    }
     for (int y = y0; y <= y1; ++y) {
         const std::int64_t py = (std::int64_t(y) << b) + half;
         const double cy = y + 0.5;
@@ -285,18 +299,21 @@ void triangleInBand(const std::array<WindowVertex, 3>& v, const Grid& grid, cons
             bool watertight = !degenerateFixed;
             int uncertainEdges = 0, lastUncertain = -1;
             std::array<double, 3> ed{};
-            std::array<std::int64_t, 3> here = ef;
-            for (std::size_t k = 0; k < 3; ++k) ef[k] -= e[k].dy << b;
+            // All three edges, without an early exit: a centre outside one edge is rare within the
+            // span bounds, and the straight-line code is cheaper than the branch per edge. Unrolled,
+            // so that ef, ed and the constants stay in registers (-O2 kept them in memory).
+#pragma GCC unroll 3
             for (std::size_t k = 0; k < 3; ++k) {
-                const Edge& g = e[k];
+                const std::int64_t here = ef[k];
+                ef[k] -= step[k];
                 // The side of this edge is meaningful even when the snapped triangle has no area.
-                const bool inside = here[k] > 0 || (here[k] == 0 && g.owns);
-                ed[k] = rowTerm[k] - g.ddy * (cx - g.dx0);
+                const bool inside = here > 0 || (here == 0 && eOwns[k]);
+                ed[k] = rowTerm[k] - eDdy[k] * (cx - eDx0[k]);
                 bool c = inside, m = inside;
-                if (g.err > 0) {
-                    const double dist = ed[k] * g.invLen;
-                    c = inside && dist > g.err;
-                    m = inside || dist > -g.err;
+                if (eErr[k] > 0) {
+                    const double dist = ed[k] * eInvLen[k];
+                    c = inside && dist > eErr[k];
+                    m = inside || dist > -eErr[k];
                 }
                 covered = covered && inside;
                 certain = certain && c;
@@ -306,7 +323,6 @@ void triangleInBand(const std::array<WindowVertex, 3>& v, const Grid& grid, cons
                     lastUncertain = int(k);
                 }
                 maybe = maybe && m;
-                if (!maybe) break;
             }
             if (!maybe) continue;
             Fragment f;
