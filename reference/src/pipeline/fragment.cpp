@@ -13,6 +13,8 @@
 
 #include <array>
 #include <limits>
+#include <optional>
+#include <type_traits>
 #include <utility>
 
 namespace glint::pipeline {
@@ -298,13 +300,27 @@ PixelSensitivity fragmentSensitivity(const Pipeline& pipeline, const RasterPrimi
 // colour when a certain fragment drawn before it is surely no farther (z_f − e_f ≥ z_g + e_g), or
 // one drawn after it is surely nearer (z_g + e_g < z_f − e_f); everything else stays a candidate.
 // The reference's own result is the exact depth test over the fragments it covers.
-void processFragment(const Pipeline& pipeline, const RasterPrimitive& prim, const raster::Fragment& f,
-                     BandPixels& band, PixelState& px) {
+// Inlined into the rasterizer's loop, once with and once without a texture (the batch's, or
+// null): a call per fragment with the fragment passed through memory was a sixth of its cost.
+template <bool Textured>
+[[gnu::always_inline]] inline void processFragment(const Pipeline& pipeline, const RasterPrimitive& prim,
+                                                   const TextureDesc* texture, const raster::Fragment& f,
+                                                   BandPixels& band, PixelState& px) {
     // Relative to z_0, so that a constant depth interpolates exactly (coplanar ties stay ties).
     const double z = prim.z[0] + f.lambda[1] * (prim.z[1] - prim.z[0]) + f.lambda[2] * (prim.z[2] - prim.z[0]);
     const double e = prim.zErr;
-    const std::optional<TextureDesc>& batchTexture = pipeline.expanded.batches[std::size_t(prim.batch)].texture;
-    const TextureDesc* texture = batchTexture ? &*batchTexture : nullptr;
+    struct NoTexels {};
+    [[maybe_unused]] std::conditional_t<Textured, TexelChoice, NoTexels> texels;
+    // Lambdas here were left out of line (a call per fragment again): always inlined by hand.
+    const auto shade = [&]() __attribute__((always_inline)) {
+        if constexpr (Textured) return texturedFragment(pipeline, prim, f, *texture, texels);
+        else return shadeFragment(pipeline, prim, f);
+    };
+    const auto pushAll = [&](const glm::vec4& color) __attribute__((always_inline)) {
+        band.push(px, {color, z - double(float(e))});
+        if constexpr (Textured)
+            for (const glm::vec4& other : texels.others) band.push(px, {other, z - double(float(e))});
+    };
     if (pipeline.scene.depthTest) {
         const bool refPasses = f.covered && z < px.refDepth;
         const bool candidate = z - e < px.certainMin && z - e < 1.0;
@@ -331,9 +347,7 @@ void processFragment(const Pipeline& pipeline, const RasterPrimitive& prim, cons
             px.certainMin = pairBound;
         }
         if (!refPasses && !candidate) return;
-        TexelChoice texels;
-        const glm::vec4 color = texture ? texturedFragment(pipeline, prim, f, *texture, texels)
-                                        : shadeFragment(pipeline, prim, f);
+        const glm::vec4 color = shade();
         if (refPasses) {
             px.refDepth = z;
             px.refColor = color;
@@ -345,17 +359,14 @@ void processFragment(const Pipeline& pipeline, const RasterPrimitive& prim, cons
             px.certainMin = std::min(px.certainMin, z + e);
             if (z + e < 1.0) px.backgroundPossible = false;
         }
-        band.push(px, {color, z - double(float(e))});
-        for (const glm::vec4& other : texels.others) band.push(px, {other, z - double(float(e))});
+        pushAll(color);
         return;
     }
     if (!f.certain) {
         if (f.watertight) px.watertightHit = true;
         else px.nearOpenEdge = true;
     }
-    TexelChoice texels;
-    const glm::vec4 color =
-        texture ? texturedFragment(pipeline, prim, f, *texture, texels) : shadeFragment(pipeline, prim, f);
+    const glm::vec4 color = shade();
     if (f.covered) {
         px.refColor = color;
         px.refSet = true;
@@ -364,8 +375,7 @@ void processFragment(const Pipeline& pipeline, const RasterPrimitive& prim, cons
         band.eraseIf(px, [](const Candidate&) { return true; });
         px.backgroundPossible = false;
     }
-    band.push(px, {color, z - double(float(e))});
-    for (const glm::vec4& other : texels.others) band.push(px, {other, z - double(float(e))});
+    pushAll(color);
 }
 
 }  // namespace
@@ -392,13 +402,20 @@ void rasterizeBand(const Pipeline& pipeline, const std::vector<std::uint32_t>& b
         const RasterPrimitive& prim = pipeline.primitives[i];
         const bool sensitive = pipeline.shading != Shading::flat || prim.point;
         const PlaneMagnitudes magnitudes = sensitive ? planeMagnitudes(pipeline, prim) : PlaneMagnitudes{};
-        auto emit = [&](const raster::Fragment& f) {
-            const std::size_t at = std::size_t(f.y - window.yBegin) * width + std::size_t(f.x);
-            processFragment(pipeline, prim, f, pixels, pixels[at]);
-            if (sensitive) pixels.addSensitivity(at, fragmentSensitivity(pipeline, prim, f, magnitudes));
+        const std::optional<TextureDesc>& batchTexture = pipeline.expanded.batches[std::size_t(prim.batch)].texture;
+        const auto draw = [&](auto textured) {
+            constexpr bool kTextured = decltype(textured)::value;
+            auto emit = [&](const raster::Fragment& f) {
+                const std::size_t at = std::size_t(f.y - window.yBegin) * width + std::size_t(f.x);
+                processFragment<kTextured>(pipeline, prim, kTextured ? &*batchTexture : nullptr, f, pixels,
+                                           pixels[at]);
+                if (sensitive) pixels.addSensitivity(at, fragmentSensitivity(pipeline, prim, f, magnitudes));
+            };
+            if (prim.point) raster::point(prim.window[0], window, emit);
+            else raster::triangle(prim.window, grid, window, prim.internalEdge, emit);
         };
-        if (prim.point) raster::point(prim.window[0], window, emit);
-        else raster::triangle(prim.window, grid, window, prim.internalEdge, emit);
+        if (batchTexture) draw(std::true_type{});
+        else draw(std::false_type{});
     }
 }
 
