@@ -61,3 +61,17 @@ foreach(backend egl-softpipe zink-lavapipe)
       SKIP_RETURN_CODE 3)
   endforeach()
 endforeach()
+
+# Mesa 25.0.7 (tools/run mesa-next): the scenes whose verdicts or GL images differ from 22.3.6's,
+# on the five backends, float and rgba8, every draw path, against suite/expectations/mesa-25/. It
+# fetches nothing (--no-fetch): where build/mesa-next/ holds no unpacked Mesa (CI, a fresh
+# checkout) it is exit 3, a skip that says to run tools/run mesa-next.
+add_test(NAME mesa_next.changed_scenes
+         COMMAND env GLINT=$<TARGET_FILE:glint> ${CMAKE_SOURCE_DIR}/tools/mesa_next.sh --no-fetch
+                 ${CMAKE_CURRENT_SOURCE_DIR}/material/back_color_material_back.toml
+                 ${CMAKE_CURRENT_SOURCE_DIR}/material/back_color_material_front.toml
+                 ${CMAKE_CURRENT_SOURCE_DIR}/material_changes/back_face.toml
+                 ${CMAKE_CURRENT_SOURCE_DIR}/phong/two_side_color_material.toml
+                 ${CMAKE_CURRENT_SOURCE_DIR}/lighting/attenuation_constant.toml
+                 ${CMAKE_CURRENT_SOURCE_DIR}/hard/vertex_at_light.toml)
+set_tests_properties(mesa_next.changed_scenes PROPERTIES LABELS mesa-next SKIP_RETURN_CODE 3 PROCESSORS 2)
