@@ -14,6 +14,7 @@
 #include <catch2/catch.hpp>
 
 #include <filesystem>
+#include <regex>
 
 using namespace glint;
 using namespace glint::suite;
@@ -126,4 +127,31 @@ TEST_CASE("cli.check.wrong_driver_is_refused_with_the_renderer_it_got", "[unit]"
     CAPTURE(missing.out);
     CHECK(missing.exitCode == 3);
     CHECK_THAT(missing.out, Catch::Contains("/nonexistent/icd.json"));
+}
+
+// GLINT_EXPECT_GL_VERSION (tools/mesa_next.sh's guard against library paths that miss the unpacked
+// Mesa): a release that is not the one loaded is refused with exit 3 and the GL_VERSION it got, on
+// OSMesa and on EGL; the loaded release itself is accepted; a shorter prefix of it ("Mesa 22.3" of
+// "Mesa 22.3.6") is not a release and is refused.
+TEST_CASE("cli.check.wrong_gl_version_is_refused_with_the_version_it_got", "[unit]") {
+    const std::string scene = std::string(GLINT_SOURCE_DIR) + "/scenes/lighting/diffuse.toml";
+    for (const char* name : {"osmesa", "egl-llvmpipe"}) {
+        CAPTURE(name);
+        const ProcessResult wrong =
+            runGlint({"check", scene, "--backend", name}, {"GLINT_EXPECT_GL_VERSION=Mesa 0.0.0"});
+        CAPTURE(wrong.out, wrong.err);
+        CHECK(wrong.exitCode == 3);
+        CHECK_THAT(wrong.out, Catch::Contains("GL_VERSION is \"") && Catch::Contains("expected Mesa 0.0.0"));
+        std::smatch m;
+        const std::string text = wrong.out;
+        REQUIRE(std::regex_search(text, m, std::regex(R"(Mesa (\d+)\.(\d+)\.(\d+))")));
+        const std::string release = m.str(0), prefix = "Mesa " + m.str(1) + "." + m.str(2);
+        CAPTURE(release);
+        const ProcessResult right = runGlint({"check", scene, "--backend", name}, {"GLINT_EXPECT_GL_VERSION=" + release});
+        CAPTURE(right.out, right.err);
+        CHECK(right.exitCode == 0);
+        const ProcessResult partial = runGlint({"check", scene, "--backend", name}, {"GLINT_EXPECT_GL_VERSION=" + prefix});
+        CAPTURE(partial.out);
+        CHECK(partial.exitCode == 3);
+    }
 }
