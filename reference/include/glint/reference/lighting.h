@@ -45,7 +45,7 @@ template <class T> [[nodiscard]] T clampedDot(const Vec3<T>& u, const Vec3<T>& v
 // (DP3, RSQ, MUL) with every operand and result below T's smallest normal flushed to zero
 // (FTZ/DAZ). v·v under 2^-126 (|v| ≲ 1.1e-19 in float) flushes to 0 and rsq(0) = +∞, so v
 // becomes ±∞ per component (NaN where one is 0); past FLT_MAX (|v| ≳ 1.8e19) v·v = ∞ and v
-// becomes 0; a square just under 2^-126 drops out of the sum, which turns v. The lighting then
+// becomes 0; a square under 2^-126 drops out of the sum, which lengthens v. The lighting then
 // sees what GL sees: a NaN dot clamps to 0 (clampedDot, the specular gate), +∞ saturates.
 template <class T> [[nodiscard]] T flushDenormal(T x) {
     return std::fpclassify(x) == FP_SUBNORMAL ? std::copysign(T(0), x) : x;
