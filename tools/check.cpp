@@ -178,7 +178,16 @@ int runCheck(const CheckArgs& args) {
                 fmt::print(stderr, "glint check: {}: expected an expectations file, got no such file\n", file);
                 return kInputError;
             }
-            setup.expectations.add(suite::loadExpectations(file));
+            suite::Expectations more = suite::loadExpectations(file);
+            // A delta's base is a backend's whole set: added beside the backend's own, it would repeat it.
+            if (!more.base.empty()) {
+                fmt::print(stderr,
+                           "glint check: {}: expected a file of entries, got a delta over {}; name its directory "
+                           "with --expectations-dir\n",
+                           file, more.base);
+                return kInputError;
+            }
+            setup.expectations.add(more);
         }
     } catch (const suite::ExpectationsError& e) {
         fmt::print(stderr, "glint check: {}\n", e.what());
@@ -402,7 +411,8 @@ void addCheckCommand(CLI::App& app, int& exitCode) {
         ->allow_extra_args(false);
     cmd->add_option("--expectations-dir", args->expectationsDir,
                     "read the backend's file as DIR/<backend>.toml instead of suite/expectations/<backend>.toml "
-                    "(another Mesa's set: suite/expectations/mesa-25/, which tools/run mesa-next uses)");
+                    "(another Mesa's set: suite/expectations/mesa-25/, which tools/run mesa-next uses; a file "
+                    "there may be a delta over its base, README.md \"Mesa 25.0.7\")");
     cmd->add_option("--draw", args->draw,
                     "how GL is handed the geometry: immediate (glBegin/glEnd, the default) | arrays (glDrawArrays) | "
                     "elements (glDrawElements on shared vertices) | vbo (buffer objects, glDrawRangeElements) | all, "

@@ -20,8 +20,10 @@
 # (exit 3) a GL_VERSION that is not Mesa 25.0.7.
 #
 # Expectations: suite/expectations/mesa-25/<backend>.toml replaces suite/expectations/<backend>.toml
-# (glint check --expectations-dir). Entries of the Mesa 22.3 files that the Mesa 25 files leave out
-# are printed before the run: the run then shows them to pass on 25.0.7.
+# (glint check --expectations-dir); each is a delta over that 22.3 file (base = "../<backend>.toml"):
+# its [[removed]] tables name the 22.3 entries Mesa 25 does not need, with the fix cited, and its own
+# entries are Mesa 25's (README.md, "Mesa 25.0.7"). The removals that no entry of the delta restates
+# are printed before the run: the run then shows them to pass on 25.0.7 (or to meet another entry).
 #
 # Exit status: 0 every check passed or met its expectation; 1 a check failed; 2 bad usage;
 # 3 Mesa 25.0.7 is not here and could not be fetched (no network, archive unreachable, --no-fetch).
@@ -115,14 +117,20 @@ mesa_env() {
   export GLINT_EXPECT_GL_VERSION=$expect_gl
 }
 
-# "scene [kind] framebuffer draw backend" of every entry of an expectations file.
-entries() {
-  [[ -f $1 ]] || return 0
-  awk '/^\[\[/ {if (k) print s, k, fb, d; k=$0; s=""; fb="any"; d="any"}
-       /^scene *=/ {s=$0; sub(/^[^"]*"/, "", s); sub(/".*/, "", s)}
-       /^framebuffer *=/ {fb=$0; sub(/^[^"]*"/, "", fb); sub(/".*/, "", fb)}
-       /^draw(_path)? *=/ {d=$0; sub(/^[^"]*"/, "", d); sub(/".*/, "", d)}
-       END {if (k) print s, k, fb, d}' "$1" | sort
+# "scene [[kind]] framebuffer draw_path" of each [[removed]] table of a delta that no entry of the
+# delta restates (an entry with its scene, framebuffer, draw, draw_path and backend).
+removals() {
+  awk 'function flush() {
+         if (t == "removed") removed[n++] = s " [[" k "]] " fb " " d "|" s " " fb " " dm " " d " " be
+         else if (t != "") added[s " " fb " " dm " " d " " be] = 1
+       }
+       /^\[\[/ {flush(); t = $0; gsub(/[][]/, "", t); s = ""; k = ""; fb = "any"; dm = "any"; d = "any"; be = "any"}
+       /^(scene|kind|framebuffer|draw|draw_path|backend) *=/ {
+         v = $0; sub(/^[^"]*"/, "", v); sub(/".*/, "", v); f = $1
+         if (f == "scene") s = v; else if (f == "kind") k = v; else if (f == "framebuffer") fb = v
+         else if (f == "draw") dm = v; else if (f == "draw_path") d = v; else be = v
+       }
+       END {flush(); for (i = 0; i < n; i++) { split(removed[i], r, "|"); if (!(r[2] in added)) print r[1] } }' "$1" | sort
 }
 
 if [[ ${1:-} == env ]]; then
@@ -141,8 +149,8 @@ mesa_env
 echo "mesa-next: $(cut -d' ' -f1,2 <"$dir/root/.glint-packages" | tr '\n' ' ')" >&2
 
 for b in "${backends[@]}"; do
-  dropped=$(comm -23 <(entries "$root/suite/expectations/$b.toml") <(entries "$root/suite/expectations/mesa-25/$b.toml"))
-  [[ -z $dropped ]] || sed "s|^|mesa-next: $b: a Mesa 22.3 expectation not carried to 25.0.7 (must pass): |" <<<"$dropped"
+  dropped=$(removals "$root/suite/expectations/mesa-25/$b.toml")
+  [[ -z $dropped ]] || sed "s|^|mesa-next: $b: a Mesa 22.3 expectation the 25.0.7 delta removes (must pass): |" <<<"$dropped"
 done
 
 mkdir -p "$dir/results"

@@ -13,6 +13,17 @@
 // checked), `draw` ("triangles" | "points": a scene with an object drawn that way) and `backend`
 // narrow the checks it applies to. An unknown key, kind or scene is an ExpectationsError with
 // `file:line:col`.
+//
+// A delta (suite/expectations/mesa-25/: another Mesa's set) is such a file with a top-level
+// `base = "PATH"` (a full file, relative to the delta's directory) and [[removed]] tables, each
+// naming one entry of the base by its `kind` ("deviation" | "fail" | "flake" | "skip"), `scene` and
+// scope (`framebuffer`, `draw`, `draw_path`, `backend`: all of the entry's, none more), with the
+// `reason` the other Mesa no longer needs it and the `source` that shows it (the fix, cited). Its
+// set is its own entries, then the base's less the removed: of two entries of one kind that cover a
+// check, the delta's applies. A removal that names no entry of the base (or one removed already)
+// and an entry of the delta with the scope of a base entry it does not remove (whatever the kinds:
+// one of the two would never apply) are ExpectationsErrors with `file:line:col`; to change a base
+// entry, remove it and add the new one.
 #pragma once
 
 #include "glint/reference/scene.h"
@@ -51,8 +62,9 @@ struct Expectation {
 };
 
 struct Expectations {
-    std::vector<std::string> files;  // the files read, in order
+    std::vector<std::string> files;  // the files the entries come from, in entry order (a delta, then its base)
     std::vector<Expectation> entries;
+    std::string base;                // loaded from a delta: its base file; empty otherwise
     // The entry that applies to this check: a skip first, then a deviation, a fail, a flake (the
     // first of a kind in file order); nullptr if none.
     [[nodiscard]] const Expectation* find(const SceneDesc& scene, const std::string& backend) const;
@@ -64,10 +76,15 @@ struct Expectations {
 [[nodiscard]] std::filesystem::path defaultScenesDir();
 
 // Throws ExpectationsError with file:line:col on a malformed file or an entry whose scene is not
-// below `scenesDir`; an absent file is no expectations. Policy names are validated against
+// below `scenesDir`, or a delta that does not apply to its base; an absent file is no expectations. Policy names are validated against
 // Policy::profileNames(), backends against backendNames().
 [[nodiscard]] Expectations loadExpectations(const std::string& path,
                                             const std::filesystem::path& scenesDir = defaultScenesDir());
+
+// An entry's kind and scope as a delta's [[removed]] table names it: `[[fail]] scene = "...", draw_path = "vbo"`.
+[[nodiscard]] std::string describe(const Expectation& e);
+// Whether two entries have the same scene and scope (their kinds aside).
+[[nodiscard]] bool sameScope(const Expectation& a, const Expectation& b);
 
 // suite/expectations/<backend>.toml in the source tree.
 [[nodiscard]] std::string expectationsPath(const std::string& backend);
