@@ -55,12 +55,29 @@ static_assert(sizeof(PixelState) == 64);
 // by its extra's `more`, in the order they were pushed.
 class BandPixels {
 public:
+    // Every pixel back to its initial state. Lazily: resolveBand hands each pixel back cleared as
+    // it reads it (take), which saves a pass over the band's 64 bytes a pixel; only a band not
+    // resolved since (or of another size) is cleared here.
     void reset(std::size_t n) {
-        pixels_.resize(n);
-        std::fill(pixels_.begin(), pixels_.end(), PixelState{});
-        sensitivity_.assign(n, PixelSensitivity{});
+        if (!clean_ || pixels_.size() != n) {
+            pixels_.resize(n);
+            std::fill(pixels_.begin(), pixels_.end(), PixelState{});
+            sensitivity_.assign(n, PixelSensitivity{});
+        }
+        clean_ = false;
         extras_.clear();
     }
+    // Pixel i's state and sensitivity for the last time before the next reset, leaving both in
+    // their initial state; its extra (candidate(), candidateCount()) stays readable until then.
+    [[nodiscard]] PixelState take(std::size_t i, PixelSensitivity& sensitivity) {
+        const PixelState px = pixels_[i];
+        pixels_[i] = PixelState{};
+        sensitivity = sensitivity_[i];
+        sensitivity_[i] = PixelSensitivity{};
+        return px;
+    }
+    // Every pixel that fragments can have reached since reset was taken: the band is clean.
+    void markTaken() { clean_ = true; }
     // The largest sensitivity of the fragments drawn at pixel i (render.h: PixelSensitivity).
     void addSensitivity(std::size_t i, const PixelSensitivity& s) {
         PixelSensitivity& t = sensitivity_[i];
@@ -97,7 +114,18 @@ public:
         }
         pushAnother(px, c);
     }
+    // The common pixel has at most its first candidate: decided here, inline.
     template <class Pred> void eraseIf(PixelState& px, Pred pred) {
+        if (!px.hasFirst) return;  // no candidates, and an extra's `more` is then empty
+        if (px.extra < 0) {
+            if (pred(px.first)) px.hasFirst = false;
+            return;
+        }
+        eraseIfExtra(px, pred);
+    }
+
+private:
+    template <class Pred> [[gnu::noinline]] void eraseIfExtra(PixelState& px, Pred pred) {
         const std::size_t total = candidateCount(px);
         std::vector<Candidate>* more = px.extra >= 0 ? &extras_[std::size_t(px.extra)].more : nullptr;
         std::size_t w = 0;
@@ -112,7 +140,6 @@ public:
         if (more) more->resize(w > 0 ? w - 1 : 0);
     }
 
-private:
     std::vector<PixelSensitivity> sensitivity_;
     // Out of line: most pixels get one candidate, and push() inlined whole made each fragment a call.
     [[gnu::noinline]] void pushAnother(PixelState& px, const Candidate& c) {
@@ -131,6 +158,7 @@ private:
 
     std::vector<PixelState> pixels_;
     std::vector<PixelExtra> extras_;
+    bool clean_ = false;  // every pixel in its initial state (all taken since the last reset)
 };
 
 }  // namespace glint::pipeline

@@ -13,6 +13,7 @@
 #include "glint/reference/lighting.h"
 
 #include <array>
+#include <cstring>
 #include <limits>
 #include <optional>
 #include <type_traits>
@@ -109,17 +110,43 @@ constexpr std::array<PhongFragmentFn, sizeof...(M)> phongFragmentTable(std::inte
                                                      const raster::Fragment& f) {
     if (prim.polygon >= 0) return scanlineAttrs(pipeline.polygons[std::size_t(prim.polygon)], f.x + 0.5, f.y + 0.5);
     Attrs a{};
-    std::array<double, 3> mu = f.lambda;
+    // In named scalars, not an array: -O2 kept the array in memory.
+    double mu0 = f.lambda[0], mu1 = f.lambda[1], mu2 = f.lambda[2];
     const bool perspective =
         pipeline.shading == Shading::phong || pipeline.policy.colorInterpolation == Interpolation::perspective;
     if (perspective) {
         // λ_i/w_i normalized: barycentrics in clip space (§3.5.1, eq. 3.6).
+        mu0 *= prim.invW[0];
+        mu1 *= prim.invW[1];
+        mu2 *= prim.invW[2];
         double sum = 0;
-        for (std::size_t i = 0; i < 3; ++i) sum += (mu[i] *= prim.invW[i]);
-        for (double& m : mu) m /= sum;
+        sum += mu0;
+        sum += mu1;
+        sum += mu2;
+        mu0 /= sum;
+        mu1 /= sum;
+        mu2 /= sum;
     }
-    // The specialized pipeline skips the attributes that are zero (or unused) everywhere.
-    for (std::size_t k = 0; k < pipeline.attrsUsed; ++k)
+    const std::array<double, 3> mu{mu0, mu1, mu2};
+    // The specialized pipeline skips the attributes that are zero (or unused) everywhere. Two
+    // attributes at a time in SSE2-sized vectors: each lane is the scalar expression's own chain
+    // of IEEE operations (widen, multiply, add in the same order, narrow), so the values are bit
+    // for bit those of the scalar loop.
+    using Float2 = float __attribute__((vector_size(8)));
+    using Double2 = double __attribute__((vector_size(16)));
+    const Double2 m0 = {mu0, mu0}, m1 = {mu1, mu1}, m2 = {mu2, mu2};
+    const std::size_t used = pipeline.attrsUsed, pairs = used / 2 * 2;
+    for (std::size_t k = 0; k < pairs; k += 2) {
+        Float2 f0, f1, f2;
+        std::memcpy(&f0, &prim.a[0][k], sizeof f0);
+        std::memcpy(&f1, &prim.a[1][k], sizeof f1);
+        std::memcpy(&f2, &prim.a[2][k], sizeof f2);
+        const Double2 v = m0 * __builtin_convertvector(f0, Double2) + m1 * __builtin_convertvector(f1, Double2) +
+                          m2 * __builtin_convertvector(f2, Double2);
+        const Float2 r = __builtin_convertvector(v, Float2);
+        std::memcpy(&a[k], &r, sizeof r);
+    }
+    for (std::size_t k = pairs; k < used; ++k)
         a[k] = float(mu[0] * prim.a[0][k] + mu[1] * prim.a[1][k] + mu[2] * prim.a[2][k]);
     return a;
 }
@@ -439,15 +466,34 @@ void rasterizeBand(const Pipeline& pipeline, const std::vector<std::uint32_t>& b
                                            pixels[at]);
                 if (sensitive) pixels.addSensitivity(at, fragmentSensitivity(pipeline, prim, f, magnitudes));
             };
+            // The surely covered runs: the same per fragment, with the fragment's classification
+            // known here (covered and certain, no shared edge), so that its tests fold away. A
+            // Gouraud fragment's sensitivity is its primitive's (fragmentSensitivity reads the
+            // fragment only for Phong): taken once per run.
+            auto emitInterior = [&](const raster::InteriorSpan& span) {
+                const std::size_t row = std::size_t(span.y - window.yBegin) * width;
+                const bool perFragment = sensitive && pipeline.shading == Shading::phong;
+                const PixelSensitivity spanSensitivity = sensitive && !perFragment
+                                                             ? fragmentSensitivity(pipeline, prim, span.fragment(span.xBegin), magnitudes)
+                                                             : PixelSensitivity{};
+                for (int x = span.xBegin; x <= span.xEnd; ++x) {
+                    const raster::Fragment f = span.fragment(x);
+                    const std::size_t at = row + std::size_t(x);
+                    processFragment<kTextured>(pipeline, prim, kTextured ? &*batchTexture : nullptr, f, pixels,
+                                               pixels[at]);
+                    if (perFragment) pixels.addSensitivity(at, fragmentSensitivity(pipeline, prim, f, magnitudes));
+                    else if (sensitive) pixels.addSensitivity(at, spanSensitivity);
+                }
+            };
             if (prim.point) raster::point(prim.window[0], window, emit);
-            else raster::triangle(prim.window, grid, window, prim.internalEdge, emit);
+            else raster::triangleSpans(prim.window, grid, window, prim.internalEdge, emit, emitInterior);
         };
         if (batchTexture) draw(std::true_type{});
         else draw(std::false_type{});
     }
 }
 
-void resolveBand(const Pipeline& pipeline, const BandPixels& pixels, std::size_t first, std::size_t count,
+void resolveBand(const Pipeline& pipeline, BandPixels& pixels, std::size_t first, std::size_t count,
                  glm::vec4 background, RefImage& out, std::vector<glm::vec4>& candidates,
                  std::vector<glm::vec4>& unroundedCandidates) {
     const FramebufferFormat fb = pipeline.scene.framebuffer;
@@ -457,12 +503,11 @@ void resolveBand(const Pipeline& pipeline, const BandPixels& pixels, std::size_t
     // Distinct values before rounding (rgba8; float: the values themselves), and what each stores.
     std::vector<glm::vec4> distinct, distinctStored;
     for (std::size_t j = 0; j < count; ++j) {
-        const PixelState& px = pixels[j];
         const std::size_t i = first + j;
+        const PixelState px = pixels.take(j, out.sensitivity[i]);
         const glm::vec4 ownUnrounded = px.refSet ? glm::clamp(px.refColor, 0.0f, 1.0f) : backgroundUnrounded;
         const glm::vec4 own = px.refSet ? quantize(px.refColor, fb) : background;
         out.color.pixels[i] = own;
-        out.sensitivity[i] = pixels.sensitivity(j);
         if (fixedPoint) out.unrounded[i] = ownUnrounded;
         out.candidateBegin[i] = std::uint32_t(candidates.size());
         // The common cases first: nothing may cover it, or exactly one fragment must.
@@ -496,6 +541,7 @@ void resolveBand(const Pipeline& pipeline, const BandPixels& pixels, std::size_t
             out.coverage[i] = px.refSet ? Coverage::interior : Coverage::background;
         }
     }
+    pixels.markTaken();
 }
 
 }  // namespace glint::pipeline

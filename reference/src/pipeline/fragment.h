@@ -38,8 +38,9 @@ void rasterizeBand(const Pipeline& pipeline, const std::vector<std::uint32_t>& b
 // The band's pixels, from pixel index `first` of the image on, into out.color and out.coverage,
 // with the candidates of its ambiguous pixels appended to `candidates` and their offsets in it in
 // out.candidateBegin; for a fixed-point frame also the unrounded values (out.unrounded, and
-// `unroundedCandidates` parallel to `candidates`).
-void resolveBand(const Pipeline& pipeline, const BandPixels& pixels, std::size_t first, std::size_t count,
+// `unroundedCandidates` parallel to `candidates`). `count` covers every pixel of the window
+// rasterizeBand drew; they are left reset (BandPixels::take), ready for the next band.
+void resolveBand(const Pipeline& pipeline, BandPixels& pixels, std::size_t first, std::size_t count,
                  glm::vec4 background, RefImage& out, std::vector<glm::vec4>& candidates,
                  std::vector<glm::vec4>& unroundedCandidates);
 

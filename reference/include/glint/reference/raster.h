@@ -120,9 +120,65 @@ struct Fragment {
 // tests every centre of the bounding box, the plain loop the span bounds are checked against.
 enum class Traversal { spans, boundingBox };
 
-template <class Emit>
+// A run of centres in one row, [xBegin, xEnd], that the triangle surely covers: every fragment
+// there has covered and certain true, watertight false and sharedEdge −1, so that a caller can
+// process them without looking at those fields (triangleSpans). fragment(x) is the very Fragment
+// the pixel-by-pixel loop makes at x, lambda computed by the same expressions.
+struct InteriorSpan {
+    enum class Planes { edges, snapped, none };
+    int y = 0, xBegin = 0, xEnd = -1;
+    Planes planes = Planes::edges;
+    // Planes::edges: λ_k = (rowTerm_k − ddy_k·(c_x − dx0_k))·invArea; Planes::snapped: λ_k =
+    // sx_k·c_x + sy_k·c_y + sq_k; Planes::none: 1/3 each.
+    std::array<double, 3> rowTerm{}, ddy{}, dx0{};
+    double invArea = 0;
+    std::array<double, 3> sx{}, sy{}, sq{};
+
+    [[nodiscard]] std::array<double, 3> lambdaAt(int x) const {
+        const double cx = x + 0.5;
+        switch (planes) {
+        case Planes::edges:
+            return {(rowTerm[0] - ddy[0] * (cx - dx0[0])) * invArea, (rowTerm[1] - ddy[1] * (cx - dx0[1])) * invArea,
+                    (rowTerm[2] - ddy[2] * (cx - dx0[2])) * invArea};
+        case Planes::snapped:
+            return {sx[0] * cx + sy[0] * (y + 0.5) + sq[0], sx[1] * cx + sy[1] * (y + 0.5) + sq[1],
+                    sx[2] * cx + sy[2] * (y + 0.5) + sq[2]};
+        case Planes::none: break;
+        }
+        return {1.0 / 3, 1.0 / 3, 1.0 / 3};
+    }
+    [[nodiscard]] Fragment fragment(int x) const {
+        Fragment f;
+        f.x = x;
+        f.y = y;
+        f.covered = true;
+        f.certain = true;
+        f.lambda = lambdaAt(x);
+        return f;
+    }
+};
+
+template <class Emit, class EmitInterior>
 void triangleInBand(const std::array<WindowVertex, 3>& v, const Grid& grid, const Window& window,
-                    const std::array<bool, 3>& internal, Emit&& emit, Traversal traversal);
+                    const std::array<bool, 3>& internal, Emit&& emit, EmitInterior&& emitInterior,
+                    bool interiorSpans, Traversal traversal);
+
+// triangle()'s vertices pulled back to the band |x|, |y| ≤ 2^21 (their error bounds widened by
+// the distance), or false for a vertex that is not finite: such a triangle draws nothing.
+[[nodiscard]] inline bool bandVertices(const std::array<WindowVertex, 3>& v, std::array<WindowVertex, 3>& banded) {
+    for (const WindowVertex& w : v)
+        if (!std::isfinite(w.x) || !std::isfinite(w.y)) return false;
+    banded = v;
+    for (WindowVertex& w : banded) {
+        constexpr double kBand = 0x1p21;
+        const double x = std::clamp(w.x, -kBand, kBand), y = std::clamp(w.y, -kBand, kBand);
+        if (x == w.x && y == w.y) continue;
+        w.err = std::max(w.err, std::hypot(w.x - x, w.y - y));
+        w.x = x;
+        w.y = y;
+    }
+    return true;
+}
 
 // Calls emit(Fragment) for every pixel of `window` that the triangle may cover, row by row.
 // internal[k]: edge k (from vertex k+1 to k+2) is shared, in the opposite direction, with another
@@ -141,25 +197,33 @@ void triangle(const std::array<WindowVertex, 3>& v, const Grid& grid, const Wind
     // δc, ClipVertex::clipErr) is then at least as large as the overshoot, so such a vertex is
     // pulled back to the band with its error widened by the distance it moved, which keeps every
     // pixel it could reach ambiguous and the fixed-point arithmetic in range.
-    for (const WindowVertex& w : v)
-        if (!std::isfinite(w.x) || !std::isfinite(w.y)) return;
-    std::array<WindowVertex, 3> banded = v;
-    for (WindowVertex& w : banded) {
-        constexpr double kBand = 0x1p21;
-        const double x = std::clamp(w.x, -kBand, kBand), y = std::clamp(w.y, -kBand, kBand);
-        if (x == w.x && y == w.y) continue;
-        w.err = std::max(w.err, std::hypot(w.x - x, w.y - y));
-        w.x = x;
-        w.y = y;
-    }
-    return triangleInBand(banded, grid, window, internal, std::forward<Emit>(emit), traversal);
+    std::array<WindowVertex, 3> banded{};
+    if (!bandVertices(v, banded)) return;
+    // Traversal::spans hands the surely covered runs to emit pixel by pixel, as Fragments made by
+    // InteriorSpan::fragment; Traversal::boundingBox classifies every centre, the plain loop.
+    const auto expand = [&](const InteriorSpan& span) {
+        for (int x = span.xBegin; x <= span.xEnd; ++x) emit(span.fragment(x));
+    };
+    triangleInBand(banded, grid, window, internal, emit, expand, traversal == Traversal::spans, traversal);
+}
+
+// triangle() with its surely covered runs handed to emitInterior(const InteriorSpan&) as whole
+// runs instead of to emit: the same fragments in the same order (row by row, x rising), so that
+// a caller can process the common case without classification. Traversal::spans.
+template <class Emit, class EmitInterior>
+void triangleSpans(const std::array<WindowVertex, 3>& v, const Grid& grid, const Window& window,
+                   const std::array<bool, 3>& internal, Emit&& emit, EmitInterior&& emitInterior) {
+    std::array<WindowVertex, 3> banded{};
+    if (!bandVertices(v, banded)) return;
+    triangleInBand(banded, grid, window, internal, emit, emitInterior, true, Traversal::spans);
 }
 
 // triangle() for vertices within the band |x|, |y| ≤ 2^21, where the int64 snapping and edge
 // functions cannot overflow.
-template <class Emit>
+template <class Emit, class EmitInterior>
 void triangleInBand(const std::array<WindowVertex, 3>& v, const Grid& grid, const Window& window,
-                    const std::array<bool, 3>& internal, Emit&& emit, Traversal traversal) {
+                    const std::array<bool, 3>& internal, Emit&& emit, EmitInterior&& emitInterior,
+                    bool interiorSpans, Traversal traversal) {
     const int b = grid.subpixelBits;
     const double scale = std::ldexp(1.0, b);  // 2^b
     std::array<std::int64_t, 3> X{}, Y{};
@@ -284,62 +348,136 @@ void triangleInBand(const std::array<WindowVertex, 3>& v, const Grid& grid, cons
                 }
             }
         }
-        // Per row: each edge's fixed-point function at the first centre (it then steps by
-        // −dy·2^b, exactly) and the row's part of its double function.
-        std::array<std::int64_t, 3> ef{};
+        // Per row: the row's part of each edge's double function.
         std::array<double, 3> rowTerm{};
-        for (std::size_t k = 0; k < 3; ++k) {
+        for (std::size_t k = 0; k < 3; ++k) rowTerm[k] = e[k].ddx * (cy - e[k].dy0);
+        // Each edge's fixed-point function at centre x (it steps by −dy·2^b per column, exactly).
+        const auto fixedAt = [&](std::size_t k, int x) {
             const Edge& g = e[k];
-            ef[k] = g.dx * (py - g.y0) - g.dy * (((std::int64_t(xa) << b) + half) - g.x0);
-            rowTerm[k] = g.ddx * (cy - g.dy0);
+            return g.dx * (py - g.y0) - g.dy * (((std::int64_t(x) << b) + half) - g.x0);
+        };
+        // The surely covered run [ca, cb] of the row (empty: ca > cb), handed to emitInterior.
+        // A centre is certain when it passes, for every edge, the fixed-point test and (err > 0)
+        // the double test dist > err, the loop's predicate below. Each of these tests is monotone
+        // in x along a row: the fixed-point function is exact and linear in x, and the double one
+        // is a chain of rounded subtractions and products by constants, each monotone in its
+        // argument. So the certain centres of a row form one run, and a run whose two ends are
+        // certain is certain throughout. The ends are estimated from the span bounds taken
+        // inwards (E ≥ +M, which implies both tests up to rounding) and then checked by the exact
+        // predicate; an end that fails is moved inwards a little, and the run is dropped if it
+        // still fails (its centres then go through the loop like the others).
+        int ca = xb + 1, cb = xb;
+        if (interiorSpans && !degenerateFixed && xa <= xb) {
+            const auto certainAt = [&](int x) {
+                const double cx = x + 0.5;
+                for (std::size_t k = 0; k < 3; ++k) {
+                    const std::int64_t here = fixedAt(k, x);
+                    if (!(here > 0 || (here == 0 && eOwns[k]))) return false;
+                    if (eErr[k] > 0 && !((rowTerm[k] - eDdy[k] * (cx - eDx0[k])) * eInvLen[k] > eErr[k]))
+                        return false;
+                }
+                return true;
+            };
+            int ia = xa, ib = xb;
+            for (std::size_t k = 0; k < 3 && ia <= ib; ++k) {
+                const Edge& g = e[k];
+                const double rhs = g.ddx * (cy - g.dy0) - margin[k];
+                if (std::isnan(rhs)) {
+                    ib = ia - 1;
+                } else if (g.ddy > 0) {
+                    ib = std::min(ib, floorBound(rhs * g.invDdy + g.dx0 - 0.5, xa - 1, xb));
+                } else if (g.ddy < 0) {
+                    ia = std::max(ia, ceilBound(rhs * g.invDdy + g.dx0 - 0.5, xa, xb + 1));
+                } else if (rhs < 0) {
+                    ib = ia - 1;
+                }
+            }
+            bool okA = ia <= ib && certainAt(ia);
+            if (!okA && ia < ib) okA = certainAt(++ia);
+            bool okB = okA && (ib == ia || certainAt(ib));
+            if (okA && !okB && ia < ib - 1) okB = certainAt(--ib);
+            if (okA && okB) {
+                ca = ia;
+                cb = ib;
+            }
         }
-        for (int x = xa; x <= xb; ++x) {
-            const double cx = x + 0.5;
-            bool covered = !degenerateFixed, certain = !degenerateFixed, maybe = true;
-            bool watertight = !degenerateFixed;
-            int uncertainEdges = 0, lastUncertain = -1;
-            std::array<double, 3> ed{};
-            // All three edges, without an early exit: a centre outside one edge is rare within the
-            // span bounds, and the straight-line code is cheaper than the branch per edge. Unrolled,
-            // so that ef, ed and the constants stay in registers (-O2 kept them in memory).
+        int x = xa;
+        while (x <= xb) {
+            if (x == ca) {
+                InteriorSpan span;
+                span.y = y;
+                span.xBegin = ca;
+                span.xEnd = cb;
+                if (snappedPlanes) {
+                    span.planes = InteriorSpan::Planes::snapped;
+                    span.sx = sx;
+                    span.sy = sy;
+                    span.sq = sq;
+                } else if (haveArea) {
+                    span.planes = InteriorSpan::Planes::edges;
+                    span.rowTerm = rowTerm;
+                    span.ddy = eDdy;
+                    span.dx0 = eDx0;
+                    span.invArea = invArea;
+                } else {
+                    span.planes = InteriorSpan::Planes::none;
+                }
+                emitInterior(span);
+                x = cb + 1;
+                continue;
+            }
+            const int end = x < ca ? ca - 1 : xb;
+            std::array<std::int64_t, 3> ef{};
+            for (std::size_t k = 0; k < 3; ++k) ef[k] = fixedAt(k, x);
+            for (; x <= end; ++x) {
+                const double cx = x + 0.5;
+                bool covered = !degenerateFixed, certain = !degenerateFixed, maybe = true;
+                bool watertight = !degenerateFixed;
+                int uncertainEdges = 0, lastUncertain = -1;
+                std::array<double, 3> ed{};
+                // All three edges, without an early exit: a centre outside one edge is rare within
+                // the span bounds, and the straight-line code is cheaper than the branch per edge.
+                // Unrolled, so that ef, ed and the constants stay in registers (-O2 kept them in
+                // memory).
 #pragma GCC unroll 3
-            for (std::size_t k = 0; k < 3; ++k) {
-                const std::int64_t here = ef[k];
-                ef[k] -= step[k];
-                // The side of this edge is meaningful even when the snapped triangle has no area.
-                const bool inside = here > 0 || (here == 0 && eOwns[k]);
-                ed[k] = rowTerm[k] - eDdy[k] * (cx - eDx0[k]);
-                bool c = inside, m = inside;
-                if (eErr[k] > 0) {
-                    const double dist = ed[k] * eInvLen[k];
-                    c = inside && dist > eErr[k];
-                    m = inside || dist > -eErr[k];
+                for (std::size_t k = 0; k < 3; ++k) {
+                    const std::int64_t here = ef[k];
+                    ef[k] -= step[k];
+                    // The side of this edge is meaningful even when the snapped triangle has no area.
+                    const bool inside = here > 0 || (here == 0 && eOwns[k]);
+                    ed[k] = rowTerm[k] - eDdy[k] * (cx - eDx0[k]);
+                    bool c = inside, m = inside;
+                    if (eErr[k] > 0) {
+                        const double dist = ed[k] * eInvLen[k];
+                        c = inside && dist > eErr[k];
+                        m = inside || dist > -eErr[k];
+                    }
+                    covered = covered && inside;
+                    certain = certain && c;
+                    watertight = watertight && (c || (internal[k] && m));
+                    if (!c) {
+                        ++uncertainEdges;
+                        lastUncertain = int(k);
+                    }
+                    maybe = maybe && m;
                 }
-                covered = covered && inside;
-                certain = certain && c;
-                watertight = watertight && (c || (internal[k] && m));
-                if (!c) {
-                    ++uncertainEdges;
-                    lastUncertain = int(k);
+                if (!maybe) continue;
+                Fragment f;
+                f.x = x;
+                f.y = y;
+                f.covered = covered;
+                f.certain = certain;
+                f.watertight = watertight && !certain;
+                f.sharedEdge = f.watertight && uncertainEdges == 1 ? lastUncertain : -1;
+                if (snappedPlanes) {
+                    for (std::size_t k = 0; k < 3; ++k) f.lambda[k] = sx[k] * cx + sy[k] * (y + 0.5) + sq[k];
+                } else if (haveArea) {
+                    f.lambda = {ed[0] * invArea, ed[1] * invArea, ed[2] * invArea};
+                } else {
+                    f.lambda = {1.0 / 3, 1.0 / 3, 1.0 / 3};
                 }
-                maybe = maybe && m;
+                emit(f);
             }
-            if (!maybe) continue;
-            Fragment f;
-            f.x = x;
-            f.y = y;
-            f.covered = covered;
-            f.certain = certain;
-            f.watertight = watertight && !certain;
-            f.sharedEdge = f.watertight && uncertainEdges == 1 ? lastUncertain : -1;
-            if (snappedPlanes) {
-                for (std::size_t k = 0; k < 3; ++k) f.lambda[k] = sx[k] * cx + sy[k] * (y + 0.5) + sq[k];
-            } else if (haveArea) {
-                f.lambda = {ed[0] * invArea, ed[1] * invArea, ed[2] * invArea};
-            } else {
-                f.lambda = {1.0 / 3, 1.0 / 3, 1.0 / 3};
-            }
-            emit(f);
         }
     }
 }
