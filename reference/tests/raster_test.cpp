@@ -299,3 +299,74 @@ TEST_CASE("reference.raster.floor_and_ceil_bounds_match_the_libm_ones", "[unit]"
         }
     }
 }
+
+TEST_CASE("reference.raster.interior_spans_are_the_certain_runs_of_the_pixel_loop", "[unit]") {
+    // triangleSpans hands a row's surely covered run to its second callback whole; expanded with
+    // InteriorSpan::fragment, the fragments, in order, are the bounding-box loop's field for field
+    // (large triangles, so that most fragments are in runs; exact and inexact vertices, both fills
+    // and grids, snapped planes). Negative control: each run widened by one pixel at one end
+    // reaches a centre the loop does not call certain (or emit), which the comparison catches.
+    std::mt19937_64 rng(20261215);
+    std::uniform_real_distribution<double> pos(-20.0, 220.0), unit(0.0, 1.0);
+    const raster::Window window{200, 200, 13, 187};
+    std::size_t inRuns = 0, fragments = 0, widenedCaught = 0, widenedTried = 0;
+    for (int i = 0; i < 600; ++i) {
+        std::array<raster::WindowVertex, 3> t{};
+        for (std::size_t k = 0; k < 3; ++k) {
+            t[k].x = pos(rng);
+            t[k].y = pos(rng);
+            if (i % 5 == 4) {  // on the grid of pixel centres and edges
+                t[k].x = std::round(2 * t[k].x) / 2;
+                t[k].y = std::round(2 * t[k].y) / 2;
+            }
+            t[k].err = unit(rng) < 0.3 ? 0.0 : std::pow(10.0, -4 + 3.5 * unit(rng));
+        }
+        const raster::Grid grid{i % 3 == 0 ? 4 : 8, i % 2 == 0 ? FillConvention::topLeft : FillConvention::bottomLeft,
+                                i % 4 == 1};
+        const std::array<bool, 3> internal{unit(rng) < 0.5, unit(rng) < 0.5, unit(rng) < 0.5};
+        const std::size_t inRunsBefore = inRuns;
+        std::vector<raster::Fragment> box, spans, widened;
+        int skipX = -1, skipY = -1;  // the centre a widened run took over from the loop
+        raster::triangle(t, grid, window, internal, [&](const raster::Fragment& f) { box.push_back(f); },
+                         raster::Traversal::boundingBox);
+        raster::triangleSpans(
+            t, grid, window, internal,
+            [&](const raster::Fragment& f) {
+                spans.push_back(f);
+                if (f.x != skipX || f.y != skipY) widened.push_back(f);
+            },
+            [&](const raster::InteriorSpan& run) {
+                REQUIRE(run.xBegin <= run.xEnd);
+                for (int x = run.xBegin; x <= run.xEnd; ++x) spans.push_back(run.fragment(x));
+                inRuns += std::size_t(run.xEnd - run.xBegin + 1);
+                // The widened run: one more centre on the right, as if it were certain too.
+                for (int x = run.xBegin; x <= run.xEnd + 1; ++x) widened.push_back(run.fragment(x));
+                skipX = run.xEnd + 1;
+                skipY = run.y;
+            });
+        INFO("triangle " << i << ": (" << t[0].x << "," << t[0].y << ") (" << t[1].x << "," << t[1].y << ") ("
+                         << t[2].x << "," << t[2].y << ")");
+        const auto same = [](const std::vector<raster::Fragment>& a, const std::vector<raster::Fragment>& b) {
+            if (a.size() != b.size()) return false;
+            for (std::size_t f = 0; f < a.size(); ++f)
+                if (a[f].x != b[f].x || a[f].y != b[f].y || a[f].covered != b[f].covered ||
+                    a[f].certain != b[f].certain || a[f].watertight != b[f].watertight ||
+                    a[f].sharedEdge != b[f].sharedEdge || a[f].lambda != b[f].lambda)
+                    return false;
+            return true;
+        };
+        REQUIRE(same(spans, box));
+        if (inRunsBefore != inRuns) {
+            ++widenedTried;
+            if (!same(widened, box)) ++widenedCaught;
+        }
+        fragments += box.size();
+    }
+    CAPTURE(inRuns, fragments, widenedTried, widenedCaught);
+    CHECK(fragments > 1000000);
+    CHECK(inRuns > fragments * 8 / 10);  // the runs are the common case
+    CHECK(widenedTried > 300);
+    // Not every widening is caught: a run may stop short of the last certain centre (its ends
+    // are estimated conservatively), and then the widened run is still right.
+    CHECK(widenedCaught > widenedTried / 2);
+}

@@ -105,17 +105,16 @@ constexpr std::array<PhongFragmentFn, sizeof...(M)> phongFragmentTable(std::inte
     return {&phongFragmentSpecialized<M>...};
 }
 
-// The fragment's interpolated attributes (smooth and Phong shading).
-[[gnu::always_inline]] inline Attrs interpolateAttrs(const Pipeline& pipeline, const RasterPrimitive& prim,
-                                                     const raster::Fragment& f) {
-    if (prim.polygon >= 0) return scanlineAttrs(pipeline.polygons[std::size_t(prim.polygon)], f.x + 0.5, f.y + 0.5);
-    Attrs a{};
+// The weights of the vertices' attributes at a fragment: its screen-space barycentrics, or for
+// perspective-correct interpolation λ_i/w_i normalized, barycentrics in clip space (§3.5.1, eq. 3.6).
+using Weights = std::array<double, 3>;
+[[gnu::always_inline]] inline Weights interpolationWeights(const Pipeline& pipeline, const RasterPrimitive& prim,
+                                                           const raster::Fragment& f) {
     // In named scalars, not an array: -O2 kept the array in memory.
     double mu0 = f.lambda[0], mu1 = f.lambda[1], mu2 = f.lambda[2];
     const bool perspective =
         pipeline.shading == Shading::phong || pipeline.policy.colorInterpolation == Interpolation::perspective;
     if (perspective) {
-        // λ_i/w_i normalized: barycentrics in clip space (§3.5.1, eq. 3.6).
         mu0 *= prim.invW[0];
         mu1 *= prim.invW[1];
         mu2 *= prim.invW[2];
@@ -127,7 +126,46 @@ constexpr std::array<PhongFragmentFn, sizeof...(M)> phongFragmentTable(std::inte
         mu1 /= sum;
         mu2 /= sum;
     }
-    const std::array<double, 3> mu{mu0, mu1, mu2};
+    return {mu0, mu1, mu2};
+}
+
+// Attributes [at, at + 4) at a fragment as interpolateAttrs leaves them (0 from attrsUsed on),
+// without the rest: a Gouraud fragment reads two such colours of its 18 attributes.
+[[gnu::always_inline]] inline glm::vec4 interpolate4(const Pipeline& pipeline, const RasterPrimitive& prim,
+                                                     const Weights& mu, std::size_t at) {
+    const std::size_t used = pipeline.attrsUsed;
+    if (at >= used) return glm::vec4(0.0f);
+    if (at + 4 > used) {
+        glm::vec4 out(0.0f);
+        for (std::size_t k = at; k < used; ++k)
+            out[int(k - at)] = float(mu[0] * prim.a[0][k] + mu[1] * prim.a[1][k] + mu[2] * prim.a[2][k]);
+        return out;
+    }
+    // As interpolateAttrs's pairs, bit for bit.
+    using Float2 = float __attribute__((vector_size(8)));
+    using Double2 = double __attribute__((vector_size(16)));
+    const Double2 m0 = {mu[0], mu[0]}, m1 = {mu[1], mu[1]}, m2 = {mu[2], mu[2]};
+    float out[4];
+    for (std::size_t j = 0; j < 4; j += 2) {
+        Float2 f0, f1, f2;
+        std::memcpy(&f0, &prim.a[0][at + j], sizeof f0);
+        std::memcpy(&f1, &prim.a[1][at + j], sizeof f1);
+        std::memcpy(&f2, &prim.a[2][at + j], sizeof f2);
+        const Double2 v = m0 * __builtin_convertvector(f0, Double2) + m1 * __builtin_convertvector(f1, Double2) +
+                          m2 * __builtin_convertvector(f2, Double2);
+        const Float2 r = __builtin_convertvector(v, Float2);
+        std::memcpy(&out[j], &r, sizeof r);
+    }
+    return glm::vec4(out[0], out[1], out[2], out[3]);
+}
+
+// The fragment's interpolated attributes (smooth and Phong shading).
+[[gnu::always_inline]] inline Attrs interpolateAttrs(const Pipeline& pipeline, const RasterPrimitive& prim,
+                                                     const raster::Fragment& f) {
+    if (prim.polygon >= 0) return scanlineAttrs(pipeline.polygons[std::size_t(prim.polygon)], f.x + 0.5, f.y + 0.5);
+    Attrs a{};
+    const Weights mu = interpolationWeights(pipeline, prim, f);
+    const double mu0 = mu[0], mu1 = mu[1], mu2 = mu[2];
     // The specialized pipeline skips the attributes that are zero (or unused) everywhere. Two
     // attributes at a time in SSE2-sized vectors: each lane is the scalar expression's own chain
     // of IEEE operations (widen, multiply, add in the same order, narrow), so the values are bit
@@ -171,6 +209,14 @@ constexpr std::array<PhongFragmentFn, sizeof...(M)> phongFragmentTable(std::inte
                                                       const raster::Fragment& f) {
     if (pipeline.shading == Shading::flat || prim.point) {
         if (!(prim.point && pipeline.shading == Shading::phong)) return prim.flatColor;
+    }
+    if (pipeline.shading == Shading::smooth && prim.polygon < 0) {
+        // litFragment's Gouraud colours, interpolated alone.
+        const Weights mu = interpolationWeights(pipeline, prim, f);
+        LitColor<float> c;
+        c.primary = interpolate4(pipeline, prim, mu, prim.back ? gouraud::backPrimary : gouraud::frontPrimary);
+        c.secondary = interpolate4(pipeline, prim, mu, prim.back ? gouraud::backSecondary : gouraud::frontSecondary);
+        return toVec4(colorSum(c, pipeline.fixedPointFramebuffer()));
     }
     const Attrs a = interpolateAttrs(pipeline, prim, f);
     return toVec4(colorSum(litFragment(pipeline, prim, a), pipeline.fixedPointFramebuffer()));
@@ -505,7 +551,9 @@ void resolveBand(const Pipeline& pipeline, BandPixels& pixels, std::size_t first
     for (std::size_t j = 0; j < count; ++j) {
         const std::size_t i = first + j;
         const PixelState px = pixels.take(j, out.sensitivity[i]);
-        const glm::vec4 ownUnrounded = px.refSet ? glm::clamp(px.refColor, 0.0f, 1.0f) : backgroundUnrounded;
+        // Read only for a fixed-point frame.
+        const glm::vec4 ownUnrounded =
+            !fixedPoint ? glm::vec4(0.0f) : px.refSet ? glm::clamp(px.refColor, 0.0f, 1.0f) : backgroundUnrounded;
         const glm::vec4 own = px.refSet ? quantize(px.refColor, fb) : background;
         out.color.pixels[i] = own;
         if (fixedPoint) out.unrounded[i] = ownUnrounded;
