@@ -366,8 +366,11 @@ void triangleInBand(const std::array<WindowVertex, 3>& v, const Grid& grid, cons
         // inwards (E ≥ +M, which implies both tests up to rounding) and then checked by the exact
         // predicate; an end that fails is moved inwards a little, and the run is dropped if it
         // still fails (its centres then go through the loop like the others).
+        // Rows shorter than kMinRow skip it: finding and checking a run's ends costs about what
+        // a few pixels of the loop do (a 131 k-triangle sphere at 512² got slower with every row).
+        constexpr int kMinRow = 6;
         int ca = xb + 1, cb = xb;
-        if (interiorSpans && !degenerateFixed && xa <= xb) {
+        if (interiorSpans && !degenerateFixed && xb - xa + 1 >= kMinRow) {
             const auto certainAt = [&](int x) {
                 const double cx = x + 0.5;
                 for (std::size_t k = 0; k < 3; ++k) {
