@@ -140,11 +140,14 @@ constexpr std::array<PhongFragmentFn, sizeof...(M)> phongFragmentTable(std::inte
     return pipeline.phongFn ? pipeline.phongFn(pipeline, prim, a) : phongFragment(pipeline, prim, a);
 }
 
+// `attrs`: the fragment's attributes where the caller interpolated them already (Phong, whose
+// sensitivity needs them too), else null.
 [[gnu::always_inline]] inline glm::vec4 shadeFragment(const Pipeline& pipeline, const RasterPrimitive& prim,
-                                                      const raster::Fragment& f) {
+                                                      const raster::Fragment& f, const Attrs* attrs) {
     if (pipeline.shading == Shading::flat || prim.point) {
         if (!(prim.point && pipeline.shading == Shading::phong)) return prim.flatColor;
     }
+    if (attrs) return toVec4(colorSum(litFragment(pipeline, prim, *attrs), pipeline.fixedPointFramebuffer()));
     const Attrs a = interpolateAttrs(pipeline, prim, f);
     return toVec4(colorSum(litFragment(pipeline, prim, a), pipeline.fixedPointFramebuffer()));
 }
@@ -154,8 +157,8 @@ constexpr std::array<PhongFragmentFn, sizeof...(M)> phongFragmentTable(std::inte
 // each other texel GL may select there.
 [[gnu::noinline]] glm::vec4 texturedFragment(const Pipeline& pipeline, const RasterPrimitive& prim,
                                              const raster::Fragment& f, const TextureDesc& texture,
-                                             TexelChoice& texels) {
-    const Attrs a = interpolateAttrs(pipeline, prim, f);
+                                             TexelChoice& texels, const Attrs* attrs) {
+    const Attrs a = attrs ? *attrs : interpolateAttrs(pipeline, prim, f);
     const LitColor<float> c = litFragment(pipeline, prim, a);
     const TexcoordBound tc = texcoordAt(pipeline, prim, f, a);
     texels = selectTexels(texture, tc.s, tc.t, tc.errS, tc.errT);
@@ -253,11 +256,10 @@ double maxProduct(const Color& a, const Color& b) {
     return std::max({std::abs(a.r * b.r), std::abs(a.g * b.g), std::abs(a.b * b.b)});
 }
 
-// A Phong fragment's sensitivity, by first-order propagation at its own attributes: an error δ in
-// the interpolated normal moves n̂ by δ/‖n‖, one in the position moves VP̂, VP̂_e and ĥ by δ/‖VP‖
-// (the nearest positional light or, for the local viewer, the eye); the colour then moves by the
-// slope of each lit term: d_cm·d_cl for n̂ ⊙ VP̂, s·x^(s−1)·s_cm·s_cl for (n̂ ⊙ ĥ)^s (its own x, not
-// the worst case x = 1), e·c^(e−1) for the spot factor c^e, each times the light's other factors.
+// A Phong fragment's sensitivity, by first-order propagation at its own attributes, `a` as the
+// shading interpolated them: an error δ in the interpolated normal moves n̂ by δ/‖n‖, one in the
+// position moves VP̂, VP̂_e and ĥ by δ/‖VP‖ (the nearest positional light or, for the local viewer,
+// the eye); the colour then moves by the lighting's slope in them (sensitivity.h).
 PixelSensitivity phongSensitivity(const Pipeline& pipeline, const RasterPrimitive& prim, const Attrs& a,
                                   const PlaneMagnitudes& m) {
     const SceneDesc& scene = pipeline.scene;
@@ -271,55 +273,22 @@ PixelSensitivity phongSensitivity(const Pipeline& pipeline, const RasterPrimitiv
         const Color current(a[phong::color], a[phong::color + 1], a[phong::color + 2], a[phong::color + 3]);
         material = applyColorMaterial(material, scene.colorMaterial, prim.back ? Face::back : Face::front, current);
     }
-    const double s = material.shininess.value();
-    const bool local = scene.lightModel.localViewer;
-    const Vec3<double> vpe = vpEye<double>(pos, local);
-    double distance = local ? glm::length(pos) : std::numeric_limits<double>::infinity();
-    double slope = 0, pow = 0;
-    for (const Light& l : pipeline.expanded.lightsEye) {
-        const Vec3<double> vp = vpUnit<double>(l, pos);
-        if (l.isPositional())
-            distance = std::min(distance, glm::length(Vec3<double>(l.positionEye) / l.positionEye.w - pos));
-        const double att = attenuation<double>(l, pos);
-        const double spot = spotFactor<double>(l, vp, pipeline.policy);
-        const double kd = maxProduct(material.diffuse, l.diffuse), ks = maxProduct(material.specular, l.specular);
-        const double nl = glm::dot(n, vp);
-        double x = 0;
-        if (nl > 0) {
-            slope += kd * att * spot;
-            if (ks > 0 && s > 0) {
-                x = std::max(glm::dot(n, halfVector<double>(vp, vpe)), 0.0);
-                // s < 1: x^(s−1) grows without bound as x → 0; GL's x is known to ~2^-10 there.
-                slope += ks * att * spot * s * std::pow(s < 1 ? std::max(x, 0x1p-10) : x, s - 1);
-                pow += ks * att * spot * std::max(s, 1.0) * std::pow(x, s);
-            }
-        }
-        const double e = l.spotExponent.value();
-        if (!l.spotCutoff.isOmni() && spot > 0 && e > 0) {
-            const double c = std::clamp(-glm::dot(vp, glm::normalize(Vec3<double>(l.spotDirectionEye))), 0.0, 1.0);
-            slope += (kd * std::max(nl, 0.0) + ks * std::pow(x, s) + maxProduct(material.ambient, l.ambient)) * att *
-                     e * std::pow(c, e - 1);
-        }
-    }
-    const double geometry = std::max(nLength > 0 ? m.normal / nLength : std::numeric_limits<double>::max(),
-                                     distance > 0 ? m.position / distance : std::numeric_limits<double>::max());
+    const PhongSensitivity p = pipeline::phongSensitivity(std::span<const Light>(pipeline.expanded.lightsEye),
+                                                          scene.lightModel, pipeline.policy, material, pos, n);
+    const double geometry =
+        std::max(nLength > 0 ? m.normal / nLength : std::numeric_limits<double>::max(),
+                 p.distance > 0 ? m.position / p.distance : std::numeric_limits<double>::max());
     PixelSensitivity out;
-    out.interpolation = float(std::min(m.color + geometry * slope, double(std::numeric_limits<float>::max())));
-    out.pow = float(pow);
-    // The equation's own rounding at the fragment's point (sensitivity.h).
-    out.lighting = float(
-        lightingSensitivity(std::span<const Light>(pipeline.expanded.lightsEye), scene.lightModel, pipeline.policy,
-                            material, pos, n)
-            .rounding);
+    out.interpolation = float(std::min(m.color + geometry * p.slope, double(std::numeric_limits<float>::max())));
+    out.pow = float(p.pow);
+    out.lighting = float(p.rounding);  // the equation's own rounding at the fragment's point
     return out;
 }
 
 // Gouraud: the colour planes' magnitude, and the lighting's sensitivities at the primitive's
 // vertices (the largest of them: the fragment's colour is a convex combination of theirs).
-PixelSensitivity fragmentSensitivity(const Pipeline& pipeline, const RasterPrimitive& prim, const raster::Fragment& f,
-                                     const PlaneMagnitudes& m) {
-    if (pipeline.shading != Shading::phong) return {float(m.color), prim.sensitivity.pow, prim.sensitivity.rounding};
-    return phongSensitivity(pipeline, prim, interpolateAttrs(pipeline, prim, f), m);
+PixelSensitivity gouraudSensitivity(const RasterPrimitive& prim, const PlaneMagnitudes& m) {
+    return {float(m.color), prim.sensitivity.pow, prim.sensitivity.rounding};
 }
 
 // --- Depth test and candidates -------------------------------------------------------------------
@@ -333,7 +302,7 @@ PixelSensitivity fragmentSensitivity(const Pipeline& pipeline, const RasterPrimi
 template <bool Textured>
 [[gnu::always_inline]] inline void processFragment(const Pipeline& pipeline, const RasterPrimitive& prim,
                                                    const TextureDesc* texture, const raster::Fragment& f,
-                                                   BandPixels& band, PixelState& px) {
+                                                   const Attrs* attrs, BandPixels& band, PixelState& px) {
     // Relative to z_0, so that a constant depth interpolates exactly (coplanar ties stay ties).
     const double z = prim.z[0] + f.lambda[1] * (prim.z[1] - prim.z[0]) + f.lambda[2] * (prim.z[2] - prim.z[0]);
     const double e = prim.zErr;
@@ -341,8 +310,8 @@ template <bool Textured>
     [[maybe_unused]] std::conditional_t<Textured, TexelChoice, NoTexels> texels;
     // Lambdas here were left out of line (a call per fragment again): always inlined by hand.
     const auto shade = [&]() __attribute__((always_inline)) {
-        if constexpr (Textured) return texturedFragment(pipeline, prim, f, *texture, texels);
-        else return shadeFragment(pipeline, prim, f);
+        if constexpr (Textured) return texturedFragment(pipeline, prim, f, *texture, texels, attrs);
+        else return shadeFragment(pipeline, prim, f, attrs);
     };
     const auto pushAll = [&](const glm::vec4& color) __attribute__((always_inline)) {
         band.push(px, {color, z - double(float(e))});
@@ -435,9 +404,16 @@ void rasterizeBand(const Pipeline& pipeline, const std::vector<std::uint32_t>& b
             constexpr bool kTextured = decltype(textured)::value;
             auto emit = [&](const raster::Fragment& f) {
                 const std::size_t at = std::size_t(f.y - window.yBegin) * width + std::size_t(f.x);
-                processFragment<kTextured>(pipeline, prim, kTextured ? &*batchTexture : nullptr, f, pixels,
-                                           pixels[at]);
-                if (sensitive) pixels.addSensitivity(at, fragmentSensitivity(pipeline, prim, f, magnitudes));
+                const TextureDesc* texture = kTextured ? &*batchTexture : nullptr;
+                if (pipeline.shading == Shading::phong) {
+                    // Interpolated once, for the shading and its sensitivity.
+                    const Attrs a = interpolateAttrs(pipeline, prim, f);
+                    processFragment<kTextured>(pipeline, prim, texture, f, &a, pixels, pixels[at]);
+                    pixels.addSensitivity(at, phongSensitivity(pipeline, prim, a, magnitudes));
+                    return;
+                }
+                processFragment<kTextured>(pipeline, prim, texture, f, nullptr, pixels, pixels[at]);
+                if (sensitive) pixels.addSensitivity(at, gouraudSensitivity(prim, magnitudes));
             };
             if (prim.point) raster::point(prim.window[0], window, emit);
             else raster::triangle(prim.window, grid, window, prim.internalEdge, emit);

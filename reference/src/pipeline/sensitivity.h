@@ -85,4 +85,80 @@ inline LightingSensitivity lightingSensitivity(std::span<const Light> lights, co
     return out;
 }
 
+// A Phong fragment's three sensitivities in one pass over the lights (render.h: PixelSensitivity),
+// at its own point: `eye` its interpolated eye position, `n` its renormalized normal with the
+// face's sign applied, `material` the one it is lit with. `slope` is what an error of one unit in
+// n̂ (or in the directions VP̂, ĥ) moves the colour by, per unit: the slope of each lit term, d_cm·d_cl
+// for n̂ ⊙ VP̂, s·x^(s−1)·s_cm·s_cl for (n̂ ⊙ ĥ)^s at its own x (not the worst case x = 1),
+// e·c^(e−1) for the spot factor c^e, each times the light's other factors; `pow` and `rounding`
+// are lightingSensitivity()'s, evaluated together with it. `distance` is the nearest positional
+// light's (or, for the local viewer, the eye's) distance from `eye`, what an error in the position
+// turns the directions by.
+struct PhongSensitivity {
+    double slope = 0;
+    double pow = 0;
+    double rounding = 0;
+    double distance = std::numeric_limits<double>::infinity();
+};
+
+inline PhongSensitivity phongSensitivity(std::span<const Light> lights, const LightModel& model,
+                                         const Policy& policy, const Material& m, const Vec3<double>& eye,
+                                         const Vec3<double>& n) {
+    PhongSensitivity out;
+    out.rounding = std::max({std::abs(m.emission.r), std::abs(m.emission.g), std::abs(m.emission.b)}) +
+                   maxChannelProduct(m.ambient, model.ambient);
+    const double s = m.shininess.value();
+    // ‖n̂‖: 1 but for rounding; the rounding term bounds n̂ ⊙ VP̂ by max(‖n̂‖, 1).
+    const double nLength = glm::length(n);
+    const bool local = model.localViewer;
+    const Vec3<double> vpe = vpEye<double>(eye, local);
+    if (local) out.distance = glm::length(eye);
+    const bool blinn = policy.specularModel == SpecularModel::blinnHalfway;
+    for (const Light& l : lights) {
+        const Vec3<double> vp = vpUnit<double>(l, eye);
+        if (l.isPositional())
+            out.distance = std::min(out.distance, glm::length(Vec3<double>(l.positionEye) / l.positionEye.w - eye));
+        const double att = attenuation<double>(l, eye);
+        const double spot = spotFactor<double>(l, vp, policy);
+        const double ka = maxChannelProduct(m.ambient, l.ambient);
+        const double kd = maxChannelProduct(m.diffuse, l.diffuse), ks = maxChannelProduct(m.specular, l.specular);
+        const double nl = glm::dot(n, vp);
+        // n·ĥ wherever a specular term can be lit; the rounding term takes r ⊙ VP̂_e instead
+        // under the classic Phong model.
+        const double nh = ks > 0 ? glm::dot(n, halfVector<double>(vp, vpe)) : 0.0;
+        const double xAny = ks > 0 ? (blinn ? std::max(0.0, nh) : clampedDot(reflectionVector(n, vp), vpe)) : 0.0;
+        // The slope and pow terms take the specular term where GL lights it (n ⊙ VP > 0).
+        const double x = nl > 0 && ks > 0 && s > 0 ? std::max(nh, 0.0) : 0.0;
+        const double xs = std::pow(x, s);
+        if (nl > 0) {
+            out.slope += kd * att * spot;
+            if (ks > 0 && s > 0) {
+                // s < 1: x^(s−1) grows without bound as x → 0; GL's x is known to ~2^-10 there.
+                out.slope += ks * att * spot * s * std::pow(s < 1 ? std::max(x, 0x1p-10) : x, s - 1);
+                out.pow += ks * att * spot * std::max(s, 1.0) * xs;
+            }
+        }
+        const double e = l.spotExponent.value();
+        if (!l.spotCutoff.isOmni() && spot > 0 && e > 0) {
+            const double c = std::clamp(-glm::dot(vp, glm::normalize(Vec3<double>(l.spotDirectionEye))), 0.0, 1.0);
+            out.slope += (kd * std::max(nl, 0.0) + ks * xs + ka) * att * e * std::pow(c, e - 1);
+        }
+        // The rounding term, as lightingSensitivity() counts it: the spot factor without its cutoff
+        // and the specular term whether or not the gate is open.
+        const bool spotted = !l.spotCutoff.isOmni() && (l.isPositional() || policy.spotOnDirectional);
+        double spotAny = 1;
+        if (spotted) spotAny = lightingPow(clampedDot(-vp, safeNormalize(vec3Of<double>(l.spotDirectionEye))), e, policy);
+        const double scale = att * spotAny;
+        if (!(scale > 0)) continue;  // 0 exactly: nothing of this light reaches the colour
+        const double specular = ks > 0 ? ks * (xAny > 1 ? std::pow(xAny, s) : 1.0) : 0.0;  // ks·max(x, 1)^s
+        const double light = scale * (ka + kd * std::max(nLength, 1.0) + specular);
+        int factors = 1;
+        if (l.isPositional() && !l.attenuation.isDefault()) ++factors;
+        if (!l.spotCutoff.isOmni()) ++factors;
+        out.rounding += factors * light;
+    }
+    if (!std::isfinite(out.rounding)) out.rounding = std::numeric_limits<double>::max();
+    return out;
+}
+
 }  // namespace glint::pipeline
