@@ -252,14 +252,11 @@ PlaneMagnitudes planeMagnitudes(const Pipeline& pipeline, const RasterPrimitive&
     return m;
 }
 
-double maxProduct(const Color& a, const Color& b) {
-    return std::max({std::abs(a.r * b.r), std::abs(a.g * b.g), std::abs(a.b * b.b)});
-}
-
-// A Phong fragment's sensitivity, by first-order propagation at its own attributes, `a` as the
-// shading interpolated them: an error δ in the interpolated normal moves n̂ by δ/‖n‖, one in the
-// position moves VP̂, VP̂_e and ĥ by δ/‖VP‖ (the nearest positional light or, for the local viewer,
-// the eye); the colour then moves by the lighting's slope in them (sensitivity.h).
+// A Phong fragment's sensitivity at its own attributes, `a` as the shading interpolated them:
+// each component of the normal and of the position is known to interpolationRoundingPerUnit()
+// times its planes' magnitude, so the vectors to √3 times that; sensitivity.h bounds how far
+// errors of that size can move the colour (not to first order only: sound at the highlight's
+// peak too), returned per unit of the comparator's interpolation term.
 PixelSensitivity phongSensitivity(const Pipeline& pipeline, const RasterPrimitive& prim, const Attrs& a,
                                   const PlaneMagnitudes& m) {
     const SceneDesc& scene = pipeline.scene;
@@ -273,13 +270,17 @@ PixelSensitivity phongSensitivity(const Pipeline& pipeline, const RasterPrimitiv
         const Color current(a[phong::color], a[phong::color + 1], a[phong::color + 2], a[phong::color + 3]);
         material = applyColorMaterial(material, scene.colorMaterial, prim.back ? Face::back : Face::front, current);
     }
+    const double perUnit = interpolationRoundingPerUnit(pipeline.policy);
+    const double vectorPerUnit = std::sqrt(3.0) * perUnit;
     const PhongSensitivity p = pipeline::phongSensitivity(std::span<const Light>(pipeline.expanded.lightsEye),
-                                                          scene.lightModel, pipeline.policy, material, pos, n);
-    const double geometry =
-        std::max(nLength > 0 ? m.normal / nLength : std::numeric_limits<double>::max(),
-                 p.distance > 0 ? m.position / p.distance : std::numeric_limits<double>::max());
+                                                          scene.lightModel, pipeline.policy, material, pos, n, nLength,
+                                                          vectorPerUnit * m.normal, vectorPerUnit * m.position);
+    // The current colour's planes move the colour only through colour material: the general
+    // pipeline interpolates them regardless (`materials.prepared` is the specialized pipeline's).
+    const double color = scene.colorMaterial.enabled ? m.color : 0.0;
+    const double geometry = perUnit > 0 ? p.change / perUnit : 0.0;
     PixelSensitivity out;
-    out.interpolation = float(std::min(m.color + geometry * p.slope, double(std::numeric_limits<float>::max())));
+    out.interpolation = float(std::min(color + geometry, double(std::numeric_limits<float>::max())));
     out.pow = float(p.pow);
     out.lighting = float(p.rounding);  // the equation's own rounding at the fragment's point
     return out;
