@@ -32,8 +32,11 @@ bool sameBits(const RefImage& a, const RefImage& b) {
     auto same = [](const auto& u, const auto& v) {
         return u.size() == v.size() && (u.empty() || std::memcmp(u.data(), v.data(), u.size() * sizeof(u[0])) == 0);
     };
+    // The tolerance's inputs too: the per-pixel sensitivities, the unrounded values and ranges.
     return same(a.color.pixels, b.color.pixels) && same(a.coverage, b.coverage) &&
-           same(a.candidateBegin, b.candidateBegin) && same(a.candidates, b.candidates);
+           same(a.candidateBegin, b.candidateBegin) && same(a.candidates, b.candidates) &&
+           same(a.sensitivity, b.sensitivity) && same(a.unrounded, b.unrounded) &&
+           same(a.unroundedCandidates, b.unroundedCandidates) && same(a.ranges, b.ranges);
 }
 
 }  // namespace
