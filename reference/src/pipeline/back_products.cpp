@@ -17,6 +17,7 @@
 #include <glm/glm.hpp>
 
 #include <span>
+#include <vector>
 
 namespace glint::pipeline {
 namespace {
@@ -52,9 +53,10 @@ struct Varying {
     bool color = false, material = false;
 };
 
-// The vbo state through batches 0..`batch`, as the harness's calls drive it; what is per-vertex
-// in `batch`'s draw.
-Varying varyingInputs(const SceneDesc& scene, const ExpandedScene& expanded, std::size_t batch) {
+// The vbo state through the batches, as the harness's calls drive it: what is per-vertex in each
+// batch's draw, for batches 0 … min(last, count − 1) (one replay for all of them).
+std::vector<Varying> varyingInputs(const SceneDesc& scene, const ExpandedScene& expanded, std::size_t last) {
+    std::vector<Varying> out;
     VertexFormat f;
     std::size_t stored = 0;   // vertices in vbo's buffer (vert_count)
     bool unflushed = false;   // FLUSH_STORED_VERTICES pending: a glEnd since the last flush
@@ -72,8 +74,7 @@ Varying varyingInputs(const SceneDesc& scene, const ExpandedScene& expanded, std
         stored = 0;  // the upgrade drew them
         attribute = true;
     };
-    Varying v;
-    for (std::size_t j = 0; j <= batch && j < expanded.batches.size(); ++j) {
+    for (std::size_t j = 0; j <= last && j < expanded.batches.size(); ++j) {
         const DrawBatch& b = expanded.batches[j];
         const bool arrayElements = !b.materialOf.empty();  // glBegin + glArrayElement off immediate
         const bool glBeginEnd = scene.drawPath == DrawPath::immediate || arrayElements;
@@ -86,24 +87,21 @@ Varying varyingInputs(const SceneDesc& scene, const ExpandedScene& expanded, std
         if (!glBeginEnd) {
             // glDraw*: FLUSH_FOR_DRAW, then the arrays (colour only when per-vertex).
             flush();
-            v = {b.perVertexColor, false};
+            out.push_back({b.perVertexColor, false});
             continue;
         }
         if (!f.position) f = {};  // _mesa_Begin: attributes from outside glBegin/glEnd only
         f.color = f.color || b.perVertexColor;
         f.material = f.material || arrayElements;
-        v = {f.color, f.material};
+        out.push_back({f.color, f.material});
         f.position = true;
         stored += b.vertices.size();
         unflushed = true;
     }
-    return v;
+    return out;
 }
 
-}  // namespace
-
-PerVertexProducts mesaPerVertexProducts(const SceneDesc& scene, const ExpandedScene& expanded, std::size_t batch) {
-    const Varying v = varyingInputs(scene, expanded, batch);
+PerVertexProducts productsOf(const SceneDesc& scene, const Varying& v) {
     PerVertexProducts p;
     const std::array<bool, 3> front = trackedTerms(scene.colorMaterial, Face::front);
     const std::array<bool, 3> back = trackedTerms(scene.colorMaterial, Face::back);
@@ -112,6 +110,20 @@ PerVertexProducts mesaPerVertexProducts(const SceneDesc& scene, const ExpandedSc
         p.back[t] = back[t] ? v.color : v.material;
     }
     return p;
+}
+
+}  // namespace
+
+PerVertexProducts mesaPerVertexProducts(const SceneDesc& scene, const ExpandedScene& expanded, std::size_t batch) {
+    const std::vector<Varying> v = varyingInputs(scene, expanded, batch);
+    // A batch past the last: the last batch's state, as the replay through all of them left it.
+    return productsOf(scene, v.empty() ? Varying{} : v.back());
+}
+
+std::vector<PerVertexProducts> mesaPerVertexProducts(const SceneDesc& scene, const ExpandedScene& expanded) {
+    std::vector<PerVertexProducts> out;
+    for (const Varying& v : varyingInputs(scene, expanded, expanded.batches.size())) out.push_back(productsOf(scene, v));
+    return out;
 }
 
 std::array<bool, 3> mesaBackFromFront(const PerVertexProducts& products) {

@@ -33,6 +33,7 @@
 
 #include <array>
 #include <cstddef>
+#include <vector>
 
 namespace glint::pipeline {
 
@@ -50,6 +51,9 @@ struct PerVertexProducts {
 // previous batch's vertex format (carriedVertexFormat()).
 [[nodiscard]] PerVertexProducts mesaPerVertexProducts(const SceneDesc& scene, const ExpandedScene& expanded,
                                                       std::size_t batch);
+// The same for every batch, in order, from one replay (the vertex stage's, once per frame: a replay
+// per batch would be quadratic in the batches).
+[[nodiscard]] std::vector<PerVertexProducts> mesaPerVertexProducts(const SceneDesc& scene, const ExpandedScene& expanded);
 
 // The back terms whose product Mesa takes green, blue and alpha of from the front product of the
 // same term: the k-th per-vertex back term where the k-th per-vertex front term is the same term.
