@@ -25,6 +25,7 @@
 #include <span>
 #include <stdexcept>
 #include <thread>
+#include <utility>
 #include <vector>
 
 namespace glint {
@@ -35,6 +36,7 @@ using pipeline::Shading;
 struct Renderer::State {
     pipeline::WorkingMemory memory;
     std::unique_ptr<runtime::Team> team;
+    std::vector<std::uint32_t> binCursors;  // drawBands' binning: per chunk of primitives and band
     RefImage low, high;  // the decision frames (pipeline/decisions.h), drawn only when needed
 };
 
@@ -88,20 +90,49 @@ pipeline::BatchMaterials materialsOf(const Pipeline& p, const DrawBatch& batch) 
 // state, so the result does not depend on which thread took it or how many there are.
 constexpr int kBand = 16;
 
-void drawBands(const Pipeline& p, pipeline::WorkingMemory& memory, RefImage& out) {
+// Each band's primitives, in submission order, on all threads: each chunk of the primitives
+// counts what it adds to each band, and then writes its own from where the chunks before it end
+// (`cursors`: per chunk and band).
+void binPrimitives(const Pipeline& p, int bands, std::vector<std::vector<std::uint32_t>>& bins,
+                   std::vector<std::uint32_t>& cursors) {
+    const int H = p.scene.height;
+    bins.resize(std::size_t(std::max(bands, 0)));
+    if (bands <= 0) return;
+    const std::size_t n = p.primitives.size(), nb = std::size_t(bands);
+    constexpr std::size_t kMinChunk = 8192;
+    const std::size_t chunks = std::clamp<std::size_t>(n / kMinChunk, 1, std::size_t(std::max(p.threads, 1)));
+    cursors.assign(chunks * nb, 0);
+    auto eachBand = [&](std::size_t begin, std::size_t end, auto&& f) {
+        for (std::size_t i = begin; i < end; ++i) {
+            const pipeline::RasterPrimitive& prim = p.primitives[i];
+            if (prim.yMax < 0 || prim.yMin >= H) continue;
+            const int b0 = std::max(0, prim.yMin) / kBand, b1 = std::min(H - 1, prim.yMax) / kBand;
+            for (int b = b0; b <= b1; ++b) f(std::size_t(b), i);
+        }
+    };
+    p.team->run(n, int(chunks), kMinChunk, [&](std::size_t c, std::size_t begin, std::size_t end) {
+        std::uint32_t* const count = cursors.data() + c * nb;
+        eachBand(begin, end, [&](std::size_t b, std::size_t) { ++count[b]; });
+    });
+    for (std::size_t b = 0; b < nb; ++b) {
+        std::uint32_t at = 0;
+        for (std::size_t c = 0; c < chunks; ++c) at += std::exchange(cursors[c * nb + b], at);
+        bins[b].resize(at);
+    }
+    p.team->run(n, int(chunks), kMinChunk, [&](std::size_t c, std::size_t begin, std::size_t end) {
+        std::uint32_t* const cursor = cursors.data() + c * nb;
+        eachBand(begin, end, [&](std::size_t b, std::size_t i) { bins[b][cursor[b]++] = std::uint32_t(i); });
+    });
+}
+
+void drawBands(const Pipeline& p, pipeline::WorkingMemory& memory, std::vector<std::uint32_t>& binCursors,
+               RefImage& out) {
     const SceneDesc& scene = p.scene;
     const int W = scene.width, H = scene.height;
     const raster::Grid grid{p.policy.subpixelBits, p.policy.fillConvention, p.policy.planesThroughSnappedVertices};
     const int bands = (H + kBand - 1) / kBand;
     std::vector<std::vector<std::uint32_t>>& bins = memory.bins;
-    bins.resize(std::size_t(std::max(bands, 0)));
-    for (std::vector<std::uint32_t>& bin : bins) bin.clear();
-    for (std::size_t i = 0; i < p.primitives.size(); ++i) {
-        const pipeline::RasterPrimitive& prim = p.primitives[i];
-        if (prim.yMax < 0 || prim.yMin >= H) continue;
-        const int b0 = std::max(0, prim.yMin) / kBand, b1 = std::min(H - 1, prim.yMax) / kBand;
-        for (int b = b0; b <= b1; ++b) bins[std::size_t(b)].push_back(std::uint32_t(i));
-    }
+    binPrimitives(p, bands, bins, binCursors);
 
     out.color.width = W;
     out.color.height = H;
@@ -224,7 +255,6 @@ void Renderer::render(const SceneDesc& scene, const ExpandedScene& expanded, con
     if (policy.subpixelBits < 1 || policy.subpixelBits > 16)
         throw std::invalid_argument("policy: subpixel bits must be in [1, 16]");
     pipeline::WorkingMemory& memory = state_->memory;
-    memory.primitives.clear();
     // Policy::zeroPowZeroUnderLit: whether the frame takes Mesa's shininess-0 fast path (of the
     // fixed-function program; the Phong program's pow is GLSL's).
     const auto perVertexShininess = [&] {
@@ -248,22 +278,30 @@ void Renderer::render(const SceneDesc& scene, const ExpandedScene& expanded, con
     }
     runtime::Team& team = *state_->team;
     p.team = &team;
+    // Policy::backLightProducts: one replay of Mesa's vbo state for all batches and frames.
+    const std::vector<std::array<bool, 3>> backFromFront = pipeline::backFromFrontOfBatches(p);
     // One frame: the stages over every batch, then the bands.
     auto frame = [&](pipeline::DecisionFrame which, RefImage& into) {
         p.decisionFrame = which;
-        memory.primitives.clear();
         p.batches.clear();
         p.polygons.clear();
         p.nextEdgeId = 0;
+        // The list keeps its length from the frame before, cut to this frame's at the end: what
+        // assembly overwrites needs no construction (assembleBatch).
+        std::size_t used = 0;
         for (std::size_t i = 0; i < expanded.batches.size(); ++i) {
             const DrawBatch& batch = expanded.batches[i];
             const pipeline::BatchMaterials& materials = p.batches.emplace_back(materialsOf(p, batch));
-            const std::size_t firstPrimitive = p.primitives.size();
-            pipeline::shadeVertices(p, batch, materials, memory.distinctVertices, memory.shaded);
-            pipeline::assembleBatch(p, batch, int(i), memory.shaded, memory.distinctVertices, memory.primitiveParts);
-            p.nextEdgeId = pipeline::markInternalEdges(p.primitives, firstPrimitive, p.nextEdgeId, memory.edges);
+            const std::size_t firstPrimitive = used;
+            pipeline::shadeVertices(p, batch, materials, backFromFront.empty() ? std::array<bool, 3>{} : backFromFront[i],
+                                    memory.distinctVertices, memory.shaded);
+            used = pipeline::assembleBatch(p, batch, int(i), memory.shaded, memory.distinctVertices, used,
+                                           memory.primitiveParts);
+            p.nextEdgeId = pipeline::markInternalEdges(p.primitives, firstPrimitive, used, p.nextEdgeId, memory.edges,
+                                                       team, p.threads);
         }
-        drawBands(p, memory, into);
+        memory.primitives.resize(used);
+        drawBands(p, memory, state_->binCursors, into);
     };
     try {
         frame(pipeline::DecisionFrame::reference, out);

@@ -8,10 +8,14 @@
 
 #include "runtime/team.h"
 
+#include "glint/reference/render.h"
+
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <span>
 #include <stdexcept>
 #include <utility>
@@ -195,12 +199,12 @@ struct BatchAssembly {
     // Input vertex i, shaded.
     [[nodiscard]] const ShadedVertex& vertex(std::size_t i) const { return shaded[vertices.distinctOf[i]]; }
 
-    void point(const AssembledPrimitive& p, std::vector<RasterPrimitive>& out) const {
+    template <class Sink> void point(const AssembledPrimitive& p, Sink&& next) const {
         const ShadedVertex& shadedVertex = vertex(p.vertices[0]);
         const ClipVertex& v = shadedVertex.vertex;
         // A point is discarded when its vertex is outside the clip volume (§2.12).
         if (!(v.clip.w > 0) || v.clip.z < -v.clip.w || v.clip.z > v.clip.w) return;
-        RasterPrimitive& prim = out.emplace_back();
+        RasterPrimitive& prim = next();
         prim.point = true;
         prim.batch = batchIndex;
         prim.window = {shadedVertex.window, shadedVertex.window, shadedVertex.window};
@@ -217,8 +221,9 @@ struct BatchAssembly {
         prim.yMax = row + 1;
     }
 
-    // Primitives [begin, end) into `out`, in order. `poly`, `scratch` and `clipped` are working space.
-    void run(std::size_t begin, std::size_t end, std::vector<RasterPrimitive>& out) const {
+    // Primitives [begin, end), in order, each into the value-initialized RasterPrimitive that
+    // next() returns.
+    template <class Sink> void run(std::size_t begin, std::size_t end, Sink&& next) const {
         const SceneDesc& s = pipeline.scene;
         const Viewport viewport{s.width, s.height};
         const bool twoSide = s.lighting && s.lightModel.twoSide;
@@ -228,7 +233,7 @@ struct BatchAssembly {
         for (std::size_t index = begin; index < end; ++index) {
             const AssembledPrimitive& p = primitives[index];
             if (batch.primitive == Primitive::points) {
-                point(p, out);
+                point(p, next);
                 continue;
             }
             std::span<const ClippedVertex> clipped;
@@ -294,7 +299,7 @@ struct BatchAssembly {
             // The clipped polygon is convex: a fan from its first vertex covers it exactly once.
             for (std::size_t k = 1; k + 1 < clipped.size(); ++k) {
                 const std::array<std::size_t, 3> fan = {0, k, k + 1};
-                RasterPrimitive& prim = out.emplace_back();
+                RasterPrimitive& prim = next();
                 prim.batch = batchIndex;
                 prim.back = useBack;
                 prim.flatColor = flat;
@@ -324,8 +329,9 @@ struct BatchAssembly {
 
 }  // namespace
 
-void assembleBatch(Pipeline& pipeline, const DrawBatch& batch, int batchIndex, const std::vector<ShadedVertex>& shaded,
-                   const DistinctVertices& vertices, std::vector<std::vector<RasterPrimitive>>& parts) {
+std::size_t assembleBatch(Pipeline& pipeline, const DrawBatch& batch, int batchIndex,
+                          const std::vector<ShadedVertex>& shaded, const DistinctVertices& vertices, std::size_t used,
+                          std::vector<std::vector<RasterPrimitive>>& parts) {
     const SceneDesc& s = pipeline.scene;
     // Window coordinates stay within ±2^20 pixels: fixed point below 2^28, edge products below 2^59.
     const double guard = std::ldexp(1.0, 21) / std::max(s.width, s.height) - 1;
@@ -343,31 +349,61 @@ void assembleBatch(Pipeline& pipeline, const DrawBatch& batch, int batchIndex, c
         throw std::length_error("render: a batch has too many vertices");
     // Inside the clip volume and the guard band, no plane clips anything: the vertices' own window
     // values serve.
-    const BatchAssembly assembly{pipeline, batch,  batchIndex,        shaded, vertices, primitives,
-                                 guard,    clipping || guard < 1, createdBase};
+    const bool clipper = clipping || guard < 1;
+    const BatchAssembly assembly{pipeline, batch, batchIndex, shaded, vertices, primitives, guard, clipper, createdBase};
 
     // Primitives are independent but for whole polygons, which append to pipeline.polygons: those
     // batches, and small ones, are assembled by this thread alone; the others in contiguous
-    // chunks, one per thread, concatenated in order.
+    // chunks, one per thread, in order.
     const bool wholePolygons = std::any_of(primitives.begin(), primitives.end(),
                                            [](const AssembledPrimitive& p) { return p.wholePolygon; });
     std::vector<RasterPrimitive>& out = pipeline.primitives;
-    // One triangle each unless clipped. Grown geometrically: reserving exactly what each batch
-    // adds made a scene of many one-triangle batches copy the whole list per batch (quadratic).
-    if (out.capacity() < out.size() + primitives.size())
-        out.reserve(std::max(out.size() + primitives.size(), 2 * out.capacity()));
     const std::size_t chunks =
         wholePolygons ? 1 : std::clamp<std::size_t>(primitives.size() / 1024, 1, std::size_t(pipeline.threads));
-    if (chunks == 1) {
-        assembly.run(0, primitives.size(), out);
-        return;
+    // Grows the list to hold `count` from `used` on. Only elements past its size are constructed
+    // (the render keeps the list's length from frame to frame, render.cpp), and its capacity grows
+    // geometrically: reserving exactly what each batch adds made a scene of many one-triangle
+    // batches copy the whole list per batch (quadratic).
+    auto room = [&](std::size_t count) {
+        if (out.size() < used + count) out.resize(used + count);
+    };
+    if (!clipper && !wholePolygons) {
+        // At most one primitive each: every chunk writes its own in place, from its first
+        // primitive's position on, and the chunks close up behind the first (which moves
+        // nothing unless some were culled or discarded).
+        room(primitives.size());
+        std::array<std::size_t, kMaxRenderThreads> begins{}, counts{};
+        pipeline.team->run(primitives.size(), int(chunks), 1024, [&](std::size_t c, std::size_t begin, std::size_t end) {
+            RasterPrimitive* const first = out.data() + used + begin;
+            RasterPrimitive* at = first;
+            assembly.run(begin, end, [&]() -> RasterPrimitive& { return *std::construct_at(at++); });
+            begins[c] = begin;
+            counts[c] = std::size_t(at - first);
+        });
+        std::size_t end = used + counts[0];
+        for (std::size_t c = 1; c < chunks; ++c) {
+            const auto from = out.begin() + std::ptrdiff_t(used + begins[c]);
+            if (end != used + begins[c]) std::copy(from, from + std::ptrdiff_t(counts[c]), out.begin() + std::ptrdiff_t(end));
+            end += counts[c];
+        }
+        return end;
     }
-    parts.resize(chunks - 1);
-    for (std::vector<RasterPrimitive>& part : parts) part.clear();
-    pipeline.team->run(primitives.size(), int(chunks), 1, [&](std::size_t c, std::size_t begin, std::size_t end) {
-        assembly.run(begin, end, c == 0 ? out : parts[c - 1]);
+    // Clipping can make several primitives of one: each chunk into its own list, then all of them
+    // into place, each chunk's by its own thread.
+    parts.resize(std::max(parts.size(), chunks));
+    pipeline.team->run(primitives.size(), int(chunks), 1024, [&](std::size_t c, std::size_t begin, std::size_t end) {
+        std::vector<RasterPrimitive>& part = parts[c];
+        part.clear();
+        assembly.run(begin, end, [&]() -> RasterPrimitive& { return part.emplace_back(); });
     });
-    for (const std::vector<RasterPrimitive>& part : parts) out.insert(out.end(), part.begin(), part.end());
+    std::array<std::size_t, kMaxRenderThreads + 1> offsets{};
+    for (std::size_t c = 0; c < chunks; ++c) offsets[c + 1] = offsets[c] + parts[c].size();
+    room(offsets[chunks]);
+    pipeline.team->run(chunks, int(chunks), 1, [&](std::size_t, std::size_t begin, std::size_t end) {
+        for (std::size_t c = begin; c < end; ++c)
+            std::copy(parts[c].begin(), parts[c].end(), out.begin() + std::ptrdiff_t(used + offsets[c]));
+    });
+    return used + offsets[chunks];
 }
 
 }  // namespace glint::pipeline

@@ -31,10 +31,14 @@ struct AssembledPrimitive {
 [[nodiscard]] std::vector<AssembledPrimitive> assemble(Primitive mode, std::size_t n, const SceneDesc& scene,
                                                        const Policy& policy, bool clipping);
 
-// The batch's primitives, clipped, face-determined and culled, appended to pipeline.primitives in
-// submission order (a whole polygon also to pipeline.polygons). `shaded` and `vertices` are the
-// vertex stage's (shadeVertices); `parts` is working space.
-void assembleBatch(Pipeline& pipeline, const DrawBatch& batch, int batchIndex, const std::vector<ShadedVertex>& shaded,
-                   const DistinctVertices& vertices, std::vector<std::vector<RasterPrimitive>>& parts);
+// The batch's primitives, clipped, face-determined and culled, written in submission order to
+// pipeline.primitives from `used` on (a whole polygon also to pipeline.polygons); returns the end
+// of what it wrote. The list is grown as needed but never shrunk: what lies past its `used` (a
+// former frame's primitives, kept so that they need not be constructed again) is overwritten, and
+// the caller cuts the list to its used length once the frame's batches are done. `shaded` and
+// `vertices` are the vertex stage's (shadeVertices); `parts` is working space.
+[[nodiscard]] std::size_t assembleBatch(Pipeline& pipeline, const DrawBatch& batch, int batchIndex,
+                                        const std::vector<ShadedVertex>& shaded, const DistinctVertices& vertices,
+                                        std::size_t used, std::vector<std::vector<RasterPrimitive>>& parts);
 
 }  // namespace glint::pipeline

@@ -2,18 +2,21 @@
 // share snapped vertices). Not implemented: see shared_edges.h.
 #include "pipeline/shared_edges.h"
 
+#include "runtime/team.h"
+
 #include <algorithm>
 #include <array>
 
 namespace glint::pipeline {
 
-int markInternalEdges(std::vector<RasterPrimitive>& primitives, std::size_t first, int nextId, EdgeTable& edges) {
+int markInternalEdges(std::vector<RasterPrimitive>& primitives, std::size_t first, std::size_t end, int nextId,
+                      EdgeTable& edges, runtime::Team& team, int threads) {
     auto orientation = [](const RasterPrimitive& p) {
         const auto& w = p.window;
         const double a = (w[1].x - w[0].x) * (w[2].y - w[0].y) - (w[1].y - w[0].y) * (w[2].x - w[0].x);
         return a > 0 ? 1 : a < 0 ? -1 : 0;
     };
-    const std::size_t count = 3 * (primitives.size() - first);
+    const std::size_t triangles = end - first, count = 3 * triangles;
     edges.table.reset(count + 1);
     // Where an edge's probe starts. A mesh numbers its vertices in the order it is drawn, and its
     // triangles are drawn in that order too: starting at 4·(smaller id) keeps the slots a run of
@@ -23,43 +26,84 @@ int markInternalEdges(std::vector<RasterPrimitive>& primitives, std::size_t firs
     // hash, since their local starts would pile up on a few slots. Which slot an edge gets
     // changes nothing else (probe_table.h).
     const std::uint64_t localIds = edges.table.capacity() / 4;
-    auto startOf = [&](std::uint64_t a, std::uint64_t b, std::uint64_t key) {
-        return std::max(a, b) < localIds ? 4 * std::min(a, b) + (key & 3) : runtime::hashKey(key);
+    auto startOf = [&](std::uint64_t key) {
+        const std::uint64_t a = key >> 33, b = (key >> 1) & 0xffffffffu;  // the smaller id, the larger
+        return b < localIds ? 4 * a + (key & 3) : runtime::hashKey(key);
     };
     edges.slotOf.resize(count);
-    edges.directionOf.assign(count, 0);  // 0: no edge (a point, or a triangle without area)
+    edges.directionOf.resize(count);
     // Edge k runs from vertex k + 1 to vertex k + 2 (RasterPrimitive::internalEdge).
     static constexpr std::array<std::array<std::size_t, 2>, 3> kEnds = {{{1, 2}, {2, 0}, {0, 1}}};
-    for (std::size_t i = first; i < primitives.size(); ++i) {
-        const int o = orientation(primitives[i]);
-        if (primitives[i].point || o == 0) continue;
-        const std::array<std::uint32_t, 3>& ids = primitives[i].vertexId;
-        for (std::size_t k = 0; k < 3; ++k) {
-            const std::uint64_t a = ids[kEnds[k][0]], b = ids[kEnds[k][1]];
-            const std::uint64_t key = (std::min(a, b) << 33) | (std::max(a, b) << 1) | (o > 0 ? 1u : 0u);
-            EdgeTable::Slot& slot =
-                *edges.table.find(startOf(a, b, key), [&](const EdgeTable::Slot& s) { return s.key == key; }).slot;
+    constexpr std::size_t kMinChunk = 4096;
+    const std::size_t chunks = std::clamp<std::size_t>(triangles / kMinChunk, 1, std::size_t(std::max(threads, 1)));
+    // The keys, on all threads.
+    team.run(triangles, int(chunks), kMinChunk, [&](std::size_t, std::size_t begin, std::size_t stop) {
+        for (std::size_t t = begin; t < stop; ++t) {
+            const RasterPrimitive& prim = primitives[first + t];
+            const int o = prim.point ? 0 : orientation(prim);
+            for (std::size_t k = 0; k < 3; ++k) {
+                const std::size_t e = 3 * t + k;
+                const std::uint64_t a = prim.vertexId[kEnds[k][0]], b = prim.vertexId[kEnds[k][1]];
+                // 0: no edge (a point, or a triangle without area)
+                edges.directionOf[e] = o == 0 ? 0 : a < b ? 1 : 2;
+                edges.slotOf[e].key = (std::min(a, b) << 33) | (std::max(a, b) << 1) | (o > 0 ? 1u : 0u);
+            }
+        }
+    });
+    // The insertions, in order: a slot's id is the first edge that found it.
+    for (std::size_t e = 0; e < count; ++e) {
+        const std::uint8_t direction = edges.directionOf[e];
+        if (direction == 0) continue;
+        const std::uint64_t key = edges.slotOf[e].key;
+        const auto found = edges.table.find(startOf(key), [&](const EdgeTable::Slot& s) { return s.key == key; });
+        EdgeTable::Slot& slot = *found.slot;
+        if (found.fresh) {
             slot.key = key;
-            const std::uint8_t direction = a < b ? 1 : 2;
-            slot.directions |= direction;
-            const std::size_t e = 3 * (i - first) + k;
-            edges.slotOf[e] = &slot;
-            edges.directionOf[e] = direction;
+            slot.id = int(e);
         }
+        slot.directions |= direction;
+        edges.slotOf[e].slot = &slot;
     }
-    for (std::size_t i = first; i < primitives.size(); ++i) {
-        RasterPrimitive& prim = primitives[i];
-        if (edges.directionOf[3 * (i - first)] == 0) continue;
-        for (std::size_t k = 0; k < 3; ++k) {
-            const std::size_t e = 3 * (i - first) + k;
-            EdgeTable::Slot& slot = *edges.slotOf[e];
-            prim.internalEdge[k] = (slot.directions & (3 - edges.directionOf[e])) != 0;  // drawn the other way too
-            if (!prim.internalEdge[k]) continue;
-            if (slot.id < 0) slot.id = nextId++;
-            prim.edgeId[k] = slot.id;
+    // An edge is internal when its slot was drawn the other way too; each chunk counts the shared
+    // edges whose first edge it holds, which numbers them in order across the chunks.
+    auto internal = [&](std::size_t e) { return (edges.slotOf[e].slot->directions & (3 - edges.directionOf[e])) != 0; };
+    edges.firstEdges.assign(chunks + 1, 0);
+    team.run(triangles, int(chunks), kMinChunk, [&](std::size_t c, std::size_t begin, std::size_t stop) {
+        std::uint32_t firsts = 0;
+        for (std::size_t t = begin; t < stop; ++t) {
+            if (edges.directionOf[3 * t] == 0) continue;
+            RasterPrimitive& prim = primitives[first + t];
+            for (std::size_t k = 0; k < 3; ++k) {
+                const std::size_t e = 3 * t + k;
+                prim.internalEdge[k] = internal(e);
+                firsts += prim.internalEdge[k] && edges.slotOf[e].slot->id == int(e);
+            }
         }
-    }
-    return nextId;
+        edges.firstEdges[c + 1] = firsts;
+    });
+    for (std::size_t c = 0; c < chunks; ++c) edges.firstEdges[c + 1] += edges.firstEdges[c];
+    // The first edges' ids, then the others' from their first (in this chunk or one before).
+    team.run(triangles, int(chunks), kMinChunk, [&](std::size_t c, std::size_t begin, std::size_t stop) {
+        int id = nextId + int(edges.firstEdges[c]);
+        for (std::size_t t = begin; t < stop; ++t) {
+            if (edges.directionOf[3 * t] == 0) continue;
+            RasterPrimitive& prim = primitives[first + t];
+            for (std::size_t k = 0; k < 3; ++k)
+                if (prim.internalEdge[k] && edges.slotOf[3 * t + k].slot->id == int(3 * t + k)) prim.edgeId[k] = id++;
+        }
+    });
+    team.run(triangles, int(chunks), kMinChunk, [&](std::size_t, std::size_t begin, std::size_t stop) {
+        for (std::size_t t = begin; t < stop; ++t) {
+            if (edges.directionOf[3 * t] == 0) continue;
+            RasterPrimitive& prim = primitives[first + t];
+            for (std::size_t k = 0; k < 3; ++k) {
+                if (!prim.internalEdge[k]) continue;
+                const std::size_t f = std::size_t(edges.slotOf[3 * t + k].slot->id);
+                if (f != 3 * t + k) prim.edgeId[k] = primitives[first + f / 3].edgeId[f % 3];
+            }
+        }
+    });
+    return nextId + int(edges.firstEdges[chunks]);
 }
 
 }  // namespace glint::pipeline

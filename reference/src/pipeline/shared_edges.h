@@ -14,6 +14,10 @@
 #include <cstdint>
 #include <vector>
 
+namespace glint::runtime {
+class Team;
+}
+
 namespace glint::pipeline {
 
 // The edges of a batch's triangles, kept between batches and frames (a batch has tens of
@@ -24,7 +28,7 @@ namespace glint::pipeline {
 struct EdgeTable {
     struct Slot {
         std::uint64_t key = 0;  // smaller id · 2^33 + larger id · 2 + (orientation > 0)
-        int id = -1;            // the shared edge's id, once it is known to be shared
+        int id = -1;            // the first of the batch's edges (3·i + k) that is this one
         std::uint8_t directions = 0;  // 1: drawn from the smaller id to the larger; 2: back
         std::uint16_t generation = 0;
     };
@@ -32,11 +36,17 @@ struct EdgeTable {
     // Larger than the batch's directed edges, so never full; a mesh draws each edge twice, which
     // keeps it about a third full (a soup of separate triangles fills it more).
     runtime::ProbeTable<Slot> table;
-    std::vector<Slot*> slotOf;              // per edge of each triangle: the k-th edge at 3·i + k
+    // Per edge of each triangle, the k-th edge at 3·i + k: its key, then its slot.
+    union KeyOrSlot {
+        std::uint64_t key;
+        Slot* slot;
+    };
+    std::vector<KeyOrSlot> slotOf;
     std::vector<std::uint8_t> directionOf;  // 1 or 2 as Slot::directions; 0: the triangle has no edges
+    std::vector<std::uint32_t> firstEdges;  // per chunk of triangles: its edges that number a shared edge
 };
 
-// Marks the internal edges (RasterPrimitive::internalEdge, edgeId) of primitives[first …], one
+// Marks the internal edges (RasterPrimitive::internalEdge, edgeId) of primitives[first, end), one
 // batch's. An edge is internal when another drawn triangle of the same batch has the same two
 // vertices in the opposite direction: GL computes a vertex once per glVertex, and equal object
 // positions transform to equal window positions, so both triangles snap the edge's ends
@@ -44,8 +54,10 @@ struct EdgeTable {
 // (ClipVertex::id): a vertex the clipper made is shared only by the triangles of its polygon.
 //
 // Returns the next unused edge id: ids are unique across the whole scene, so that a pixel never
-// pairs fragments of two batches.
-[[nodiscard]] int markInternalEdges(std::vector<RasterPrimitive>& primitives, std::size_t first, int nextId,
-                                    EdgeTable& edges);
+// pairs fragments of two batches. Shared edges are numbered in the order of their first edge
+// (3·i + k). Only the table's insertions run on this thread; the keys before them and the marks
+// after them run on up to `threads` of `team`, with the same result for any count.
+[[nodiscard]] int markInternalEdges(std::vector<RasterPrimitive>& primitives, std::size_t first, std::size_t end,
+                                    int nextId, EdgeTable& edges, runtime::Team& team, int threads);
 
 }  // namespace glint::pipeline

@@ -293,44 +293,106 @@ std::uint64_t vertexHash(const Vertex& v, std::uint32_t material) {
     return fold(h ^ 0x8ebc6af09c88c6e3u, 0x589965cc75374cc3u);
 }
 
+// Groups items 0 … n − 1 by value, given their hashes and `equal`, on up to `threads` threads
+// (vertices.chunks is working space): rank[i] is the number of i's value, values numbered in the
+// order of their first items, and firsts lists each value's first item in that order, as
+// runtime::groupByKey on one thread would find them. Each chunk groups its own items; this thread
+// then groups the chunks' firsts in chunk order (a value's first item overall is the first of its
+// chunk, and the chunks and their firsts are in item order), and the chunks renumber their items.
+template <class Equal>
+void groupInOrder(runtime::Team& team, int threads, std::size_t n, const std::vector<std::uint64_t>& hashes,
+                  DistinctVertices& work, Equal equal, std::vector<std::uint32_t>& rank,
+                  std::vector<std::uint32_t>& firsts) {
+    rank.resize(n);
+    constexpr std::size_t kMinChunk = 8192;
+    const std::size_t chunks = std::clamp<std::size_t>(n / kMinChunk, 1, std::size_t(std::clamp(threads, 1, team.size())));
+    if (work.chunks.size() < chunks) work.chunks.resize(chunks);
+    auto findIn = [&](runtime::ProbeTable<runtime::GroupSlot>& table, std::size_t i, auto&& sameAs) {
+        const std::uint16_t tag = std::uint16_t(hashes[i] >> 48);
+        const auto found = table.find(hashes[i], [&](const runtime::GroupSlot& slot) {
+            return slot.tag == tag && sameAs(std::size_t(slot.index));
+        });
+        if (found.fresh) found.slot->tag = tag;
+        return found;
+    };
+    team.run(n, int(chunks), kMinChunk, [&](std::size_t c, std::size_t begin, std::size_t end) {
+        DistinctVertices::Chunk& chunk = work.chunks[c];
+        chunk.begin = begin;
+        chunk.end = end;
+        chunk.firsts.clear();
+        chunk.table.reset(2 * (end - begin));
+        for (std::size_t i = begin; i < end; ++i) {
+            const auto found = findIn(chunk.table, i, [&](std::size_t j) { return equal(i, j); });
+            if (found.fresh) {
+                found.slot->index = std::int32_t(i);
+                rank[i] = std::uint32_t(chunk.firsts.size());
+                chunk.firsts.push_back(std::uint32_t(i));
+            } else {
+                rank[i] = rank[std::size_t(found.slot->index)];
+            }
+        }
+    });
+    if (chunks == 1) {
+        firsts.swap(work.chunks[0].firsts);
+        return;
+    }
+    std::size_t candidates = 0;
+    for (std::size_t c = 0; c < chunks; ++c) candidates += work.chunks[c].firsts.size();
+    work.table.reset(2 * candidates);
+    firsts.clear();
+    for (std::size_t c = 0; c < chunks; ++c) {
+        DistinctVertices::Chunk& chunk = work.chunks[c];
+        chunk.globalRank.resize(chunk.firsts.size());
+        for (std::size_t k = 0; k < chunk.firsts.size(); ++k) {
+            const std::size_t i = chunk.firsts[k];
+            // The slot holds the value's number; its first item is firsts[number].
+            const auto found = findIn(work.table, i, [&](std::size_t number) { return equal(i, firsts[number]); });
+            if (found.fresh) {
+                found.slot->index = std::int32_t(firsts.size());
+                firsts.push_back(std::uint32_t(i));
+            }
+            chunk.globalRank[k] = std::uint32_t(found.slot->index);
+        }
+    }
+    team.run(n, int(chunks), kMinChunk, [&](std::size_t c, std::size_t begin, std::size_t end) {
+        const DistinctVertices::Chunk& chunk = work.chunks[c];
+        for (std::size_t i = begin; i < end; ++i) rank[i] = chunk.globalRank[rank[i]];
+    });
+}
+
 // `materialOf`: each vertex's material state (DrawBatch::materialOf), or empty: vertices lit with
 // different materials are distinct even where their attributes agree.
 void findDistinctVertices(const std::vector<Vertex>& vertices, const std::vector<std::uint32_t>& materialOf,
-                          runtime::Team& team, DistinctVertices& found) {
+                          runtime::Team& team, int threads, DistinctVertices& found) {
     const std::size_t n = vertices.size();
     const std::uint32_t* const materials = materialOf.empty() ? nullptr : materialOf.data();
     const auto material = [&](std::size_t i) { return materials ? materials[i] : std::uint32_t(0); };
     found.hashes.resize(n);
-    // The hashes on all threads; the grouping, which depends on order, on this one.
-    team.run(n, team.size(), 4096, [&](std::size_t, std::size_t begin, std::size_t end) {
+    team.run(n, threads, 4096, [&](std::size_t, std::size_t begin, std::size_t end) {
         for (std::size_t i = begin; i < end; ++i) found.hashes[i] = vertexHash(vertices[i], material(i));
     });
-    found.distinctOf.resize(n);
-    found.distinct.clear();
-    runtime::groupByKey(
-        n, found.hashes, found.table,
+    groupInOrder(
+        team, threads, n, found.hashes, found,
         [&](std::size_t i, std::size_t j) {
             return material(i) == material(j) && std::memcmp(&vertices[i], &vertices[j], sizeof(Vertex)) == 0;
         },
-        [&](std::size_t i) {
-            found.distinctOf[i] = std::uint32_t(found.distinct.size());
-            found.distinct.push_back(std::uint32_t(i));
-        },
-        [&](std::size_t i, std::size_t j) { found.distinctOf[i] = found.distinctOf[j]; });
+        found.distinctOf, found.distinct);
 
-    // Position ids over the distinct vertices.
+    // Position ids over the distinct vertices: the first distinct vertex of the same position.
     auto position = [&](std::size_t d) {
         const glm::dvec3& p = vertices[found.distinct[d]].position;
         return std::array<double, 3>{p.x + 0.0, p.y + 0.0, p.z + 0.0};  // + 0.0: −0 becomes +0
     };
     const std::size_t distinct = found.distinct.size();
     found.hashes.resize(distinct);
-    for (std::size_t d = 0; d < distinct; ++d) found.hashes[d] = runtime::hashWords(position(d));
+    team.run(distinct, threads, 4096, [&](std::size_t, std::size_t begin, std::size_t end) {
+        for (std::size_t d = begin; d < end; ++d) found.hashes[d] = runtime::hashWords(position(d));
+    });
+    groupInOrder(
+        team, threads, distinct, found.hashes, found, [&](std::size_t d, std::size_t e) { return position(d) == position(e); },
+        found.positionRank, found.positionFirsts);
     found.positionId.resize(distinct);
-    runtime::groupByKey(
-        distinct, found.hashes, found.table, [&](std::size_t d, std::size_t e) { return position(d) == position(e); },
-        [&](std::size_t d) { found.positionId[d] = std::uint32_t(d); },
-        [&](std::size_t d, std::size_t e) { found.positionId[d] = found.positionId[e]; });
+    for (std::size_t d = 0; d < distinct; ++d) found.positionId[d] = found.positionFirsts[found.positionRank[d]];
 }
 
 // Policy::windowArithmetic = swiftshaderFloat: the window position SwiftShader snaps, from the
@@ -354,8 +416,20 @@ raster::WindowVertex swiftshaderWindow(const glm::mat4& mvpf, const glm::dvec3& 
 
 }  // namespace
 
+std::vector<std::array<bool, 3>> backFromFrontOfBatches(const Pipeline& pipeline) {
+    const SceneDesc& s = pipeline.scene;
+    std::vector<std::array<bool, 3>> out;
+    if (pipeline.policy.backLightProducts != BackLightProducts::mesa22_3 || !s.lighting || !s.lightModel.twoSide ||
+        pipeline.shading == Shading::phong)
+        return out;
+    // Mesa's vbo state depends on the batches before each one: one replay through all of them.
+    for (const PerVertexProducts& products : mesaPerVertexProducts(s, pipeline.expanded))
+        out.push_back(mesaBackFromFront(products));
+    return out;
+}
+
 void shadeVertices(const Pipeline& pipeline, const DrawBatch& batch, const BatchMaterials& materials,
-                   DistinctVertices& vertices, std::vector<ShadedVertex>& out) {
+                   std::array<bool, 3> backFromFront, DistinctVertices& vertices, std::vector<ShadedVertex>& out) {
     const SceneDesc& s = pipeline.scene;
     BatchVertexSetup setup{
         normalMatrix<float>(batch.modelview), rescaleFactor<float>(batch.modelview),
@@ -365,17 +439,9 @@ void shadeVertices(const Pipeline& pipeline, const DrawBatch& batch, const Batch
         s.framebuffer == FramebufferFormat::rgba8,
         VertexErrorModel(pipeline.expanded.projection, batch.modelview, s.width, s.height, pipeline.policy.subpixelBits),
         s.lighting && pipeline.shading != Shading::phong, batch.modelview, normalMatrix<double>(batch.modelview),
-        rescaleFactor<double>(batch.modelview), rowsOf(batch.modelview), rowsOf(normalMatrix<double>(batch.modelview))};
-    if (pipeline.policy.backLightProducts == BackLightProducts::mesa22_3 && s.lighting && s.lightModel.twoSide &&
-        pipeline.shading != Shading::phong) {
-        // Which of expanded.batches this is (render.cpp passes them in order): Mesa's vbo state
-        // depends on the batches before it.
-        const std::vector<DrawBatch>& all = pipeline.expanded.batches;
-        for (std::size_t index = 0; index < all.size(); ++index)
-            if (&all[index] == &batch)
-                setup.backFromFront = mesaBackFromFront(mesaPerVertexProducts(s, pipeline.expanded, index));
-    }
-    findDistinctVertices(batch.vertices, batch.materialOf, *pipeline.team, vertices);
+        rescaleFactor<double>(batch.modelview), rowsOf(batch.modelview), rowsOf(normalMatrix<double>(batch.modelview)),
+        backFromFront};
+    findDistinctVertices(batch.vertices, batch.materialOf, *pipeline.team, pipeline.threads, vertices);
     out.resize(vertices.distinct.size());
     const Viewport viewport{s.width, s.height};
     const bool floatWindows = pipeline.policy.windowArithmetic == WindowArithmetic::swiftshaderFloat;

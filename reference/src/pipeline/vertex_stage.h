@@ -15,6 +15,8 @@
 
 #include <glm/glm.hpp>
 
+#include <array>
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -46,17 +48,38 @@ struct ShadedVertex {
 // Vertices with the same object position (−0 and +0 alike), whatever their normal or colour,
 // share an id (ClipVertex::id): GL transforms equal positions by the batch's one modelview-
 // projection to equal window positions, so the edges they span can be shared (shared_edges.h).
+//
+// The grouping runs on all threads: each thread groups a contiguous chunk of the inputs on its
+// own, and this thread then groups only the chunks' first occurrences, in chunk order, which
+// numbers the values in order of their first occurrence, as one thread going through the inputs
+// in order would.
 struct DistinctVertices {
-    runtime::ProbeTable<runtime::GroupSlot> table;  // working space
-    std::vector<std::uint64_t> hashes;              // per input vertex
+    // Working space: one chunk's grouping.
+    struct Chunk {
+        runtime::ProbeTable<runtime::GroupSlot> table;
+        std::vector<std::uint32_t> firsts;      // its items that are first of their value within it
+        std::vector<std::uint32_t> globalRank;  // per first: the value's number over all chunks
+        std::size_t begin = 0, end = 0;
+    };
+    std::vector<Chunk> chunks;
+    runtime::ProbeTable<runtime::GroupSlot> table;  // working space: the chunks' firsts, grouped
+    std::vector<std::uint64_t> hashes;              // working space: per input vertex, then per distinct one
+    std::vector<std::uint32_t> positionRank;        // working space: per distinct vertex
+    std::vector<std::uint32_t> positionFirsts;      // working space
     std::vector<std::uint32_t> distinctOf;          // per input vertex: its index in `distinct`
     std::vector<std::uint32_t> distinct;            // the first vertex of each distinct value, in order
     std::vector<std::uint32_t> positionId;          // per distinct vertex
 };
 
+// Policy::backLightProducts = mesa22_3: per batch of pipeline.expanded, the back terms Mesa forms
+// from the front (back_products.h), from one replay of the vbo state for the whole frame; empty
+// where the policy, the lighting or the shading leaves no back term to form so.
+[[nodiscard]] std::vector<std::array<bool, 3>> backFromFrontOfBatches(const Pipeline& pipeline);
+
 // Shades the batch's distinct vertices into `out`, indexed as vertices.distinct (input vertex i
-// is out[vertices.distinctOf[i]]).
+// is out[vertices.distinctOf[i]]). `backFromFront`: the batch's entry of backFromFrontOfBatches
+// (all false where that is empty).
 void shadeVertices(const Pipeline& pipeline, const DrawBatch& batch, const BatchMaterials& materials,
-                   DistinctVertices& vertices, std::vector<ShadedVertex>& out);
+                   std::array<bool, 3> backFromFront, DistinctVertices& vertices, std::vector<ShadedVertex>& out);
 
 }  // namespace glint::pipeline
