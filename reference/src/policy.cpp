@@ -50,9 +50,8 @@ std::optional<Policy> Policy::profile(std::string_view name) {
         p.subpixelBits = 4;
         // softpipe draws every quad through the draw module's pipeline (measured).
         p.quadSplit = QuadSplit::mesa;
-        // Measured over the catalogue: softpipe's interpolated colours stray up to 3.6× as far
-        // from the exact plane as llvmpipe's (lighting/shininess_0, surfaces/superquadric).
-        p.interpolationRoundingScale = 4.0;
+        // Its planes' float setup and unfused per-quad evaluation (fragment.cpp: planeError).
+        p.planeArithmetic = PlaneArithmetic::softpipeQuad;
         return p;
     }
     // zink: Mesa's GL on Vulkan. Vulkan has no quads; zink's are split (v0,v1,v3),(v1,v2,v3) and
@@ -95,7 +94,7 @@ Policy Policy::conformant(const Policy& implementation) {
     p.windowArithmetic = implementation.windowArithmetic;
     p.fillConvention = implementation.fillConvention;
     p.subpixelBits = implementation.subpixelBits;
-    p.interpolationRoundingScale = implementation.interpolationRoundingScale;
+    p.planeArithmetic = implementation.planeArithmetic;
     p.powEvaluation = implementation.powEvaluation;
     return p;
 }

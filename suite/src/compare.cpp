@@ -329,9 +329,13 @@ std::string describe(const CompareResult& r) {
 //    plane a0 + x·∂a/∂x + y·∂a/∂y in float; with gradients up to one colour unit per pixel the
 //    terms reach max(width, height), each rounded once: 3 × max(w, h) × 2⁻²⁴. Phong interpolates
 //    the normal instead, and the specular term's slope in n·ĥ is up to s, so the term is scaled by
-//    (1 + s), s the largest shininess a specular term is raised to (0 without specular). An
-//    implementation whose interpolation is measured to be coarser carries a factor
-//    (Policy::interpolationRoundingScale: softpipe 4).
+//    (1 + s), s the largest shininess a specular term is raised to (0 without specular).
+//    softpipe (Policy::planeArithmetic = softpipeQuad) sets its planes up in float at the window
+//    origin and evaluates them unfused at the quad's corner: 8 roundings of the magnitude, 9 on
+//    a premultiplied plane, plus its gradients' setup (reference/src/pipeline/fragment.cpp,
+//    planeError, derives each from sp_setup.c and tgsi_exec.c); this whole-image estimate counts
+//    its 9 instead of 3. Per pixel the reference records the primitive's own bound in units of
+//    3·2⁻²⁴, so the per-pixel factor is 3·2⁻²⁴ for every implementation.
 //  - float storage: the double → float conversions of the inputs, 2 ulp of 1 (2⁻²²).
 PixelTolerance deriveTolerance(const SceneDesc& scene, const Policy& policy) {
     return deriveTolerance(scene, deriveEffects(scene), policy);
@@ -375,10 +379,11 @@ PixelTolerance deriveTolerance(const SceneDesc& scene, const EffectSet& effects,
     }
     const double lightingTerm = 1e-6 * terms;
     double interpolationTerm = 0;
+    const bool softpipePlanes = policy.planeArithmetic == PlaneArithmetic::softpipeQuad;
+    const double planeRoundings = softpipePlanes ? 9.0 : 3.0;
     const bool phong = effects.has(Effect::phongShading);
     if (anyRasterized && !effects.has(Effect::flatShading)) {
-        interpolationTerm = 3.0 * policy.interpolationRoundingScale * std::max(scene.width, scene.height) *
-                            std::ldexp(1.0, -24);
+        interpolationTerm = planeRoundings * std::max(scene.width, scene.height) * std::ldexp(1.0, -24);
         if (phong) interpolationTerm *= 1.0 + shininess;
     }
     powTerm += shininessPowTerm;
@@ -395,7 +400,7 @@ PixelTolerance deriveTolerance(const SceneDesc& scene, const EffectSet& effects,
     // highlight's peak). Gouraud takes the largest over the primitive's vertices: its colour is a
     // convex combination of theirs (barycentric or perspective-correct weights, both ≥ 0 and
     // summing to 1), so its error is no larger than theirs.
-    const double roundingPerUnit = 3.0 * policy.interpolationRoundingScale * std::ldexp(1.0, -24);
+    const double roundingPerUnit = 3.0 * std::ldexp(1.0, -24);
     const bool litPerPoint = effects.has(Effect::lighting) && !effects.has(Effect::flatShading);
     const double perPixelBase = storageTerm + (litPerPoint ? powTerm - shininessPowTerm : lightingTerm + powTerm);
 
@@ -408,10 +413,8 @@ PixelTolerance deriveTolerance(const SceneDesc& scene, const EffectSet& effects,
         reason += fmt::format(" + {} exp2/log2 pow, 2e-7 × exponent per light (shininess {:g}, spot exponent ≤ {:g}: {:.3g})",
                               policy.name, shininess, maxSpotExponent, powTerm);
     if (interpolationTerm > 0)
-        reason += fmt::format(" + interpolation rounding 3{} × {} px × 2^-24{} ({:.3g})",
-                              policy.interpolationRoundingScale != 1.0
-                                  ? fmt::format(" × {:g} ({})", policy.interpolationRoundingScale, policy.name)
-                                  : std::string(),
+        reason += fmt::format(" + interpolation rounding {:g}{} × {} px × 2^-24{} ({:.3g})", planeRoundings,
+                              softpipePlanes ? " (softpipe's float setup and unfused per-quad evaluation)" : "",
                               std::max(scene.width, scene.height),
                               phong ? " × (1 + shininess)" : "",
                               interpolationTerm);
@@ -427,10 +430,10 @@ PixelTolerance deriveTolerance(const SceneDesc& scene, const EffectSet& effects,
                                 perPixelBase);
         if (t.interpolation > 0)
             t.reason += fmt::format(
-                " + 3{} × 2^-24 × the pixel's own interpolation sensitivity (its primitive's attribute-plane "
-                "magnitude{})",
-                policy.interpolationRoundingScale != 1.0 ? fmt::format(" × {:g}", policy.interpolationRoundingScale)
-                                                         : std::string(),
+                " + 3 × 2^-24 × the pixel's own interpolation sensitivity (its primitive's attribute-plane "
+                "{}{})",
+                softpipePlanes ? "rounding bound as softpipe sets up and evaluates it, in units of 3·2^-24"
+                               : "magnitude",
                 phong ? ", through the lighting equation's slopes at the pixel's own n·ĥ: s·x^(s−1)" : "");
         if (t.lighting > 0)
             t.reason += fmt::format(" + lighting rounding 1e-6 × Σ of the lit terms' magnitudes at the {}",

@@ -213,13 +213,53 @@ double planeMagnitude(const RasterPrimitive& prim, const std::array<double, 3>& 
     return fMax + 2 * (gx * extent.x + gy * extent.y);
 }
 
-// The largest plane magnitude over attributes [begin, end) of `prim`.
+// softpipe's rounding of one attribute's plane, in units of u = 2^-24 (Mesa 22.3.6; each float
+// operation's result carries a relative error ≤ u, summed to first order). M ≤ P below is the
+// magnitude |a0| + |x·∂f/∂x| + |y·∂f/∂y| at any pixel the primitive can emit, bounded by
+// planeMagnitude (P); V, the value at a pixel of the quad, is also ≤ P.
+//  - Evaluation (sp_fs_exec.c setup_pos_vector for 1/w, tgsi_exec.c eval_linear_coef and
+//    eval_perspective_coef for the rest, no fused multiply-add: plain C): at the quad's corner
+//    (X, Y), A = (a0 + dadx·X) + dady·Y rounds dadx·X, the sum, dady·Y and A: u·(2|dadx·X| + |a0|
+//    + |dady·Y| + |A|) ≤ 3uM; its pixels A + dadx, A + dady, (A + dadx) + dady round once or
+//    twice more, ≤ 2uV. Together ≤ 5uP (llvmpipe's fused a0 + x·dadx, + y·dady at the pixel itself,
+//    lp_bld_interp.c attribs_update_simple, rounds twice: the 3uP budgeted for it covers that).
+//  - a0 (sp_setup.c tri_linear_coeff, tri_persp_coeff): v0 − (dadx·(x0 − ½) + dady·(y0 − ½)),
+//    anchored at the window origin, rounds x0 − ½, y0 − ½, both products, their sum and the
+//    difference: ≤ u·(3|dadx·x0| + 3|dady·y0| + |a0|) ≤ 3uP, added to every pixel.
+//  - The gradients (same functions): with the vertices' deltas from vmin (the vertex lowest in y;
+//    which one that is depends on which way y runs, so the largest over the three is taken),
+//    dadx = (ebot.dy·majda − botda·emaj.dy)·(1/area), area = emaj.dx·ebot.dy − ebot.dx·emaj.dy.
+//    Each delta rounds once and each product once (3u on each product's magnitude), the
+//    differences once, 1/area and the last product once: |δdadx| ≤ u·(3(|ebot.dy·majda| +
+//    |botda·emaj.dy|)/|area| + |dadx|·(3κ + 4)), κ = (|emaj.dx·ebot.dy| + |ebot.dx·emaj.dy|)/|area|
+//    (1 unless the triangle is a sliver), and the same in y. a0 anchors the plane at vmin, so a
+//    gradient's error moves a pixel's value by it times the pixel centre's distance from vmin:
+//    at most the primitive's extent from it plus the vertices' window error and one pixel.
+// Linear: 8P + the gradients' term. Perspective-correct (eval_perspective_coef divides the plane
+// of f/w by the plane of 1/w, both so set up): the premultiplied f_i·(1/w_i) round once more (uP
+// on the f/w plane), the division once, and the draw module's 1/w_i in float once, which perturbs
+// the weights of a convex combination of the f_i by ≤ 2u relative: ≤ 3u·max|f| beyond
+// (E(f/w) + max|f|·E(1/w))·w_max.
+// The rounding bound of one plane through values f, in units of 3u (the unit of
+// PixelTolerance::interpolation): llvmpipe's is the plane's magnitude P itself (3uP), softpipe's
+// as derived above.
+double planeError(const Policy& policy, const RasterPrimitive& prim, const std::array<double, 3>& f,
+                  const PlaneExtent& extent, bool premultiplied) {
+    const double p = planeMagnitude(prim, f, extent);
+    if (policy.planeArithmetic == PlaneArithmetic::fusedAtPixel) return p;
+    return ((premultiplied ? 9 : 8) * p + softpipeGradientError(prim, f)) / 3;
+}
+
+// The largest plane rounding bound (planeError) over attributes [begin, end) of `prim`.
 double attributeMagnitude(const Pipeline& pipeline, const RasterPrimitive& prim, std::size_t begin, std::size_t end) {
     const PlaneExtent extent = planeExtent(prim, pipeline.scene.height);
+    const Policy& policy = pipeline.policy;
     const bool perspective =
-        pipeline.shading == Shading::phong || pipeline.policy.colorInterpolation == Interpolation::perspective;
+        pipeline.shading == Shading::phong || policy.colorInterpolation == Interpolation::perspective;
     const double wMax = 1.0 / std::min({prim.invW[0], prim.invW[1], prim.invW[2]});
-    const double invWMagnitude = perspective ? planeMagnitude(prim, prim.invW, extent) : 0;
+    const double invWMagnitude = perspective ? planeError(policy, prim, prim.invW, extent, false) : 0;
+    // softpipe's 1/w_i and the division (above), in units of 3u.
+    const double division = policy.planeArithmetic == PlaneArithmetic::softpipeQuad ? 1.0 : 0.0;
     double m = 0;
     for (std::size_t k = begin; k < std::min(end, pipeline.attrsUsed); ++k) {
         std::array<double, 3> f{}, fOverW{};
@@ -229,8 +269,9 @@ double attributeMagnitude(const Pipeline& pipeline, const RasterPrimitive& prim,
             fOverW[i] = f[i] * prim.invW[i];
             fMax = std::max(fMax, std::abs(f[i]));
         }
-        m = std::max(m, perspective ? wMax * (planeMagnitude(prim, fOverW, extent) + fMax * invWMagnitude)
-                                    : planeMagnitude(prim, f, extent));
+        m = std::max(m, perspective ? wMax * (planeError(policy, prim, fOverW, extent, true) + fMax * invWMagnitude) +
+                                          division * fMax
+                                    : planeError(policy, prim, f, extent, false));
     }
     return std::isfinite(m) ? m : std::numeric_limits<double>::max();
 }
@@ -239,6 +280,15 @@ PlaneMagnitudes planeMagnitudes(const Pipeline& pipeline, const RasterPrimitive&
     PlaneMagnitudes m;
     if (prim.point || pipeline.shading == Shading::flat) return m;  // nothing is interpolated
     if (pipeline.shading == Shading::smooth) {
+        // GL_REPLACE takes the texel for the primary colour (§3.8.13, table 3.22): only the
+        // secondary colour, added after texturing (§3.9), reaches the pixel from the planes; the
+        // texture coordinates' planes decide which texel, in the candidates (texture.cpp).
+        const std::optional<TextureDesc>& texture = pipeline.expanded.batches[std::size_t(prim.batch)].texture;
+        if (texture && texture->env == TextureEnv::replace) {
+            m.color = std::max(attributeMagnitude(pipeline, prim, gouraud::frontSecondary, gouraud::frontSecondary + 4),
+                               attributeMagnitude(pipeline, prim, gouraud::backSecondary, gouraud::backSecondary + 4));
+            return m;
+        }
         m.color = attributeMagnitude(pipeline, prim, 0, texcoord::s);
         return m;
     }

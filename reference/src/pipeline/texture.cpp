@@ -40,6 +40,31 @@ AxisCells axisCells(double coord, double err, int size) {
 
 }  // namespace
 
+// The gradients' term of softpipe's plane rounding: fragment.cpp derives it, above planeError.
+double softpipeGradientError(const RasterPrimitive& prim, const std::array<double, 3>& f) {
+    const std::array<raster::WindowVertex, 3>& w = prim.window;
+    double worst = 0;
+    for (std::size_t o = 0; o < 3; ++o) {
+        const std::size_t a = (o + 1) % 3, b = (o + 2) % 3;
+        const double dx1 = w[a].x - w[o].x, dy1 = w[a].y - w[o].y, dx2 = w[b].x - w[o].x, dy2 = w[b].y - w[o].y;
+        const double df1 = f[a] - f[o], df2 = f[b] - f[o];
+        const double area = std::abs(dx2 * dy1 - dx1 * dy2);
+        // No plane (softpipe culls it); planeMagnitude's fallback already allows the whole spread.
+        if (area == 0) return 0;
+        const double kappa = (std::abs(dx2 * dy1) + std::abs(dx1 * dy2)) / area;
+        const double gx = std::abs(dy1 * df2 - df1 * dy2) / area, gy = std::abs(dx2 * df1 - df2 * dx1) / area;
+        const double ex = 3 * (std::abs(dy1 * df2) + std::abs(df1 * dy2)) / area + gx * (3 * kappa + 4);
+        const double ey = 3 * (std::abs(dx2 * df1) + std::abs(df2 * dx1)) / area + gy * (3 * kappa + 4);
+        double lx = 0, ly = 0;
+        for (const raster::WindowVertex& v : w) {
+            lx = std::max(lx, std::abs(v.x - w[o].x) + v.err + w[o].err + 1);
+            ly = std::max(ly, std::abs(v.y - w[o].y) + v.err + w[o].err + 1);
+        }
+        worst = std::max(worst, ex * lx + ey * ly);
+    }
+    return worst;
+}
+
 glm::vec4 texelValue(const TextureDesc& texture, int i, int j) {
     const auto& k = texture.texels[std::size_t(j) * std::size_t(texture.width) + std::size_t(i)];
     return glm::vec4(float(k[0]) / 255.0f, float(k[1]) / 255.0f, float(k[2]) / 255.0f, float(k[3]) / 255.0f);
@@ -75,7 +100,11 @@ Vec4<float> textureEnvironment(TextureEnv env, const Vec4<float>& fragment, cons
 TexcoordBound texcoordAt(const Pipeline& pipeline, const RasterPrimitive& prim, const raster::Fragment& f,
                          const Attrs& attrs) {
     const Policy& policy = pipeline.policy;
-    const double rounding = 3.0 * policy.interpolationRoundingScale * 0x1p-24;
+    // Per plane magnitude, as fragment.cpp's planeError counts it: llvmpipe 3 roundings; softpipe
+    // 8 (setup and unfused evaluation) and 1 more on the premultiplied s/w plane, plus the
+    // gradients' term and, for the division and the 1/w_i, 3 roundings on |s|.
+    const bool softpipe = policy.planeArithmetic == PlaneArithmetic::softpipeQuad;
+    const double rounding = (softpipe ? 8.0 : 3.0) * 0x1p-24;
     const double productError = 2 * 0x1p-24;
     TexcoordBound b;
     if (prim.polygon >= 0) {
@@ -117,6 +146,7 @@ TexcoordBound texcoordAt(const Pipeline& pipeline, const RasterPrimitive& prim, 
         gradQ += gradMu[i] * q[i];
     }
     const double magQ = perspective ? planeMagnitude(gradMu, q, d) : 0.0;
+    const double gradientQ = softpipe && perspective ? softpipeGradientError(prim, q) * 0x1p-24 : 0.0;
     const auto axis = [&](std::size_t k, double& value, double& err) {
         double p = 0;
         glm::dvec2 gradP(0.0);
@@ -127,7 +157,10 @@ TexcoordBound texcoordAt(const Pipeline& pipeline, const RasterPrimitive& prim, 
         }
         value = double(float(p / sumQ));
         const double gradS = glm::length((gradP - value * gradQ) / sumQ);
-        const double round = rounding * (planeMagnitude(gradMu, qs, d) + std::abs(value) * magQ) / qMin;
+        double round = rounding * (planeMagnitude(gradMu, qs, d) + std::abs(value) * magQ) / qMin;
+        if (softpipe)
+            round += (0x1p-24 * planeMagnitude(gradMu, qs, d) + softpipeGradientError(prim, qs) * 0x1p-24 +
+                      std::abs(value) * gradientQ) / qMin + 3 * 0x1p-24 * std::abs(value);
         err = det != 0 ? round + gradS * muErr + productError * (std::abs(value) + 1) : kHuge;
         if (!std::isfinite(err)) err = kHuge;
     };

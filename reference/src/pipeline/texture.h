@@ -44,6 +44,11 @@ struct TexelChoice {
 // The texels GL_NEAREST may select at (s, t) when GL's s and t are within errS and errT of them.
 [[nodiscard]] TexelChoice selectTexels(const TextureDesc& texture, double s, double t, double errS, double errT);
 
+// The rounding that softpipe's float setup of a plane's gradients (sp_setup.c) adds to a value
+// interpolated through f at the primitive's vertices, in units of 2^-24 (the derivation is in
+// fragment.cpp, above planeError); 0 for a triangle of zero area, which has no plane.
+[[nodiscard]] double softpipeGradientError(const RasterPrimitive& prim, const std::array<double, 3>& f);
+
 // The texture environment of an RGBA texture (table 3.22) on the fragment's primary colour.
 [[nodiscard]] Vec4<float> textureEnvironment(TextureEnv env, const Vec4<float>& fragment, const glm::vec4& texel);
 
@@ -51,8 +56,10 @@ struct TexelChoice {
 // 3.6, unless Policy::texcoordInterpolation says otherwise), and the bound on how far GL's may be
 // from it:
 //   - rounding: GL evaluates the planes of s/w and 1/w in float and divides; each plane's error is
-//     3·ρ·2^-24 times the magnitude of its terms (the colour model's interpolation term, ρ =
-//     Policy::interpolationRoundingScale), so s is off by ≤ 3ρ·2^-24·(mag(s/w) + |s|·mag(1/w))·w;
+//     the colour model's interpolation term (fragment.cpp, planeError; Policy::planeArithmetic):
+//     3·2^-24 times the magnitude of its terms on llvmpipe, so s is off by ≤ 3·2^-24·(mag(s/w) +
+//     |s|·mag(1/w))·w; on softpipe 2^-24·((9·mag(s/w) + G(s/w)) + |s|·(8·mag(1/w) + G(1/w)))·w +
+//     3·2^-24·|s|, G the gradients' term (softpipeGradientError);
 //   - vertex positions: GL's window positions are within err_k of the reference's; moving vertex k
 //     by d moves the value at the pixel as the plane at (pixel − μ_k·d), so s is off by
 //     ≤ |∇s|·Σ_k |μ_k|·err_k, ∇s the window gradient of s at the fragment;

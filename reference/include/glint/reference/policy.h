@@ -54,6 +54,16 @@ enum class PowEvaluation {
     exp2Log2,  // exp2(s·log2 x) from polynomial approximations, as llvmpipe builds it (lp_bld_arit.c)
 };
 
+// How the implementation sets up and evaluates an attribute's plane a0 + x·∂a/∂x + y·∂a/∂y in
+// float (the rounding bound of each is derived in reference/src/pipeline/fragment.cpp, planeError).
+enum class PlaneArithmetic {
+    fusedAtPixel,  // llvmpipe: a0 + x·dadx + y·dady as two fused multiply-adds at the pixel
+                   // (lp_bld_interp.c), times 1/w; budgeted 3 roundings of the plane's magnitude
+    softpipeQuad,  // softpipe: a0 at the window origin from the float setup (sp_setup.c), evaluated
+                   // unfused at the quad's corner, + dadx, + dady to its pixels, ÷ the 1/w plane
+                   // (tgsi_exec.c eval_linear_coef / eval_perspective_coef, sp_fs_exec.c)
+};
+
 // How the implementation computes a vertex's window position before snapping it to its subpixel
 // grid. GL leaves that arithmetic open (float, within its precision); it decides the snap only of
 // a vertex within a rounding of a tie (half a grid step), and there, under
@@ -117,10 +127,12 @@ struct Policy {
     Interpolation texcoordInterpolation = Interpolation::perspective;
     FillConvention fillConvention = FillConvention::topLeft;
     int subpixelBits = 8;
-    // How much more attribute-interpolation rounding the implementation shows than llvmpipe's
-    // float plane evaluation; used by the tolerance model only (suite/compare.cpp).
-    double interpolationRoundingScale = 1.0;
-    PowEvaluation powEvaluation = PowEvaluation::libm;  // the tolerance model only, like the scale above
+    // --- Attribute-plane arithmetic (issue #14; the tolerance model only) ---
+    // How the implementation sets up and evaluates an attribute's plane in float, which decides
+    // the rounding bound on an interpolated value (fragment.cpp: planeError; texture.cpp;
+    // suite/compare.cpp).
+    PlaneArithmetic planeArithmetic = PlaneArithmetic::fusedAtPixel;
+    PowEvaluation powEvaluation = PowEvaluation::libm;  // the tolerance model only, like planeArithmetic
     // GL_QUADS_FOLLOW_PROVOKING_VERTEX_CONVENTION (ARB_provoking_vertex): false makes quads and
     // quad strips use their last vertex under both conventions (Mesa's gallium drivers report
     // false: "GL quads don't follow provoking vertex convention", draw/draw_pipe_vbuf.c).
