@@ -168,12 +168,12 @@ inline double attenuationAt(const Attenuation& k, double d) {
 }
 
 // The comparator's τ per unit of interpolation sensitivity (suite/compare.cpp, deriveTolerance's
-// roundingPerUnit): each plane term rounded once in float, three terms, times the implementation's
-// measured scale. A Phong fragment's normal and position components are each known to that times
-// their planes' magnitude, which the bound above needs as absolute errors.
-inline double interpolationRoundingPerUnit(const Policy& policy) {
-    return 3.0 * policy.interpolationRoundingScale * std::ldexp(1.0, -24);
-}
+// roundingPerUnit): 3u, u = 2^-24, the unit planeMagnitudes() counts each plane's rounding bound in
+// (fragment.cpp, planeError: the plane's magnitude itself where the implementation evaluates it
+// fused at the pixel, softpipe's derived setup and quad evaluation otherwise). A Phong fragment's
+// normal and position components are each known to that times their planes' bound, which the
+// bound above needs as absolute errors.
+inline double interpolationRoundingPerUnit(const Policy&) { return 3.0 * std::ldexp(1.0, -24); }
 
 // A Phong fragment's sensitivities in one pass over the lights, at its own point: `eye` its
 // interpolated eye position, `n` its renormalized normal with the face's sign applied (`nLength`
