@@ -25,14 +25,16 @@ enum class Coverage : std::uint8_t {
 };
 
 // How sensitive a pixel's colour is to the two errors GL's arithmetic makes that vary from pixel
-// to pixel, for the comparator's τ (suite/compare.cpp), as first-order propagation at the pixel's
-// own values; the maximum over every fragment drawn at the pixel.
+// to pixel, for the comparator's τ (suite/compare.cpp), at the pixel's own values; the maximum
+// over every fragment drawn at the pixel.
 struct PixelSensitivity {
-    // Attribute interpolation: a bound on the colour's error in units of one float rounding of
-    // each term of GL's attribute planes (a0 + x·∂a/∂x + y·∂a/∂y, at the window origin): the
-    // planes' magnitudes at the fragment, Gouraud's colours directly, Phong's normal and position
-    // through the slope of the lighting equation in them (diffuse, and s·x^(s−1) of the specular
-    // term at the fragment's own x = n·ĥ).
+    // Attribute interpolation: a bound on the colour's error per unit of 3u (u = 2^-24) of the
+    // attribute planes' rounding (reference/src/pipeline/fragment.cpp, planeError: the plane's
+    // magnitude where the driver evaluates it fused at the pixel, softpipe's derived setup and quad
+    // evaluation otherwise): Gouraud's colours directly; Phong's normal and position errors carried
+    // through the lighting equation by sensitivity.h's phongSensitivity, a bound on the whole change
+    // (each cosine's lever sqrt(1 − x²) and its second-order fall at the peak, powers, spot,
+    // attenuation and gate over their exact ranges), not a first-order slope.
     float interpolation = 0;
     // Σ over lights of (specular colour) · att · spot · max(s, 1) · x^s, what an error ε in the
     // exponent of exp2(s·log2 x) moves the colour by, per unit of ε: Phong at the fragment's own
