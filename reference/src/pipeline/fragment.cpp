@@ -547,13 +547,8 @@ void rasterizeBand(const Pipeline& pipeline, const std::vector<std::uint32_t>& b
                 const std::size_t row = std::size_t(span.y - window.yBegin) * width;
                 const TextureDesc* texture = kTextured ? &*batchTexture : nullptr;
                 if (pipeline.shading == Shading::phong) {
-                    for (int x = span.xBegin; x <= span.xEnd; ++x) {
-                        const raster::Fragment f = span.fragment(x);
-                        const std::size_t at = row + std::size_t(x);
-                        const Attrs a = interpolateAttrs(pipeline, prim, f);
-                        processFragment<kTextured>(pipeline, prim, texture, f, &a, pixels, pixels[at]);
-                        pixels.addSensitivity(at, phongSensitivity(pipeline, prim, a, magnitudes));
-                    }
+                    // Each fragment's own sensitivity: emit's path, with the run's fragments.
+                    for (int x = span.xBegin; x <= span.xEnd; ++x) emit(span.fragment(x));
                     return;
                 }
                 const PixelSensitivity spanSensitivity =
