@@ -1,8 +1,11 @@
 // The tolerance model's softpipe plane rounding (fragment.cpp: planeError; texture.h:
-// softpipeGradientError) against an emulation of softpipe's own float arithmetic, operation by
-// operation as Mesa 22.3.6 writes it: sp_setup.c (setup_sort_vertices, tri_linear_coeff) and
-// tgsi_exec.c (eval_linear_coef). The truth is the exact plane through the same float vertices,
-// in double, at each covered pixel centre.
+// softpipePlaneRounding, softpipeGradientError) against an emulation of softpipe's own float
+// arithmetic, operation by operation as Mesa 22.3.6 writes it: sp_setup.c (setup_sort_vertices,
+// tri_linear_coeff, tri_persp_coeff), sp_fs_exec.c (setup_pos_vector, the quad's 1/w) and
+// tgsi_exec.c (eval_linear_coef, eval_perspective_coef). The truth is the exact plane (or the exact
+// perspective-correct interpolation) through the same float vertices, in double, at each covered
+// pixel centre. softpipe's window y may run either way up against the reference's: each triangle
+// is checked against the bound of both.
 #include "pipeline/pipeline.h"
 #include "pipeline/texture.h"
 
@@ -11,19 +14,31 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <numbers>
 #include <random>
 
 namespace {
 
 using glint::pipeline::RasterPrimitive;
 
+constexpr double kU = 0x1p-24;
+constexpr int kHeight = 1024;
+constexpr int kSubpixelBits = 4;  // softpipe's
+
+// A vertex in softpipe's own window coordinates: v the attribute, q = 1/w (1: no perspective).
 struct Vertex {
-    float x, y, v;
+    float x, y, v, q;
 };
 
-// The largest |emulated − exact| over the pixel centres inside the triangle.
-// `withoutOffsets`: the negative control, a plane evaluated at the quad's corner for all four pixels.
-double softpipeLinearError(const std::array<Vertex, 3>& in, bool withoutOffsets = false) {
+// What the emulation changes for a negative control.
+enum class Control {
+    none,
+    withoutOffsets,  // a quad's four pixels all take its corner's value
+    noPixelOffset,   // a0 at the window origin without the half-pixel offset (pixel_offset = 0)
+};
+
+// The largest |emulated − exact| over the pixel centres inside the triangle; −1 when none is.
+double softpipeError(const std::array<Vertex, 3>& in, bool perspective, Control control = Control::none) {
     std::array<Vertex, 3> s = in;  // setup_sort_vertices: by y
     std::sort(s.begin(), s.end(), [](const Vertex& a, const Vertex& b) { return a.y < b.y; });
     const Vertex &vmin = s[0], &vmid = s[1], &vmax = s[2];
@@ -31,18 +46,26 @@ double softpipeLinearError(const std::array<Vertex, 3>& in, bool withoutOffsets 
     const float emajDx = vmax.x - vmin.x, emajDy = vmax.y - vmin.y;
     const float area = emajDx * ebotDy - ebotDx * emajDy;
     const float oneOverArea = 1.0f / area;
-    const float botda = vmid.v - vmin.v, majda = vmax.v - vmin.v;
-    const float a = ebotDy * majda - botda * emajDy;
-    const float b = emajDx * botda - majda * ebotDx;
-    const float dadx = a * oneOverArea, dady = b * oneOverArea;
-    const float a0 = vmin.v - (dadx * (vmin.x - 0.5f) + dady * (vmin.y - 0.5f));
-    // The exact plane through the float vertices.
+    // tri_linear_coeff on v (tri_persp_coeff premultiplies by 1/w first).
+    struct Coef {
+        float a0, dadx, dady;
+    };
+    const auto coeff = [&](float v0, float v1, float v2) {
+        const float botda = v1 - v0, majda = v2 - v0;
+        const float a = ebotDy * majda - botda * emajDy;
+        const float b = emajDx * botda - majda * ebotDx;
+        const float dadx = a * oneOverArea, dady = b * oneOverArea;
+        const float offset = control == Control::noPixelOffset ? 0.0f : 0.5f;
+        return Coef{v0 - (dadx * (vmin.x - offset) + dady * (vmin.y - offset)), dadx, dady};
+    };
+    const Coef c =
+        perspective ? coeff(vmin.v * vmin.q, vmid.v * vmid.q, vmax.v * vmax.q) : coeff(vmin.v, vmid.v, vmax.v);
+    const Coef w = coeff(vmin.q, vmid.q, vmax.q);
+    // The exact interpolation through the float vertices.
     const double x1 = double(in[1].x) - in[0].x, y1 = double(in[1].y) - in[0].y;
     const double x2 = double(in[2].x) - in[0].x, y2 = double(in[2].y) - in[0].y;
     const double det = x1 * y2 - x2 * y1;
-    const double f1 = double(in[1].v) - in[0].v, f2 = double(in[2].v) - in[0].v;
-    const double gx = (f1 * y2 - f2 * y1) / det, gy = (x1 * f2 - x2 * f1) / det;
-    double worst = 0;
+    double worst = -1;
     const int xLo = int(std::floor(std::min({in[0].x, in[1].x, in[2].x}))),
               xHi = int(std::ceil(std::max({in[0].x, in[1].x, in[2].x})));
     const int yLo = int(std::floor(std::min({in[0].y, in[1].y, in[2].y}))),
@@ -52,64 +75,132 @@ double softpipeLinearError(const std::array<Vertex, 3>& in, bool withoutOffsets 
             const double cx = px + 0.5, cy = py + 0.5;
             const double l1 = ((cx - in[0].x) * y2 - x2 * (cy - in[0].y)) / det;
             const double l2 = (x1 * (cy - in[0].y) - (cx - in[0].x) * y1) / det;
-            if (l1 < 0 || l2 < 0 || l1 + l2 > 1) continue;
-            // eval_linear_coef: the quad's corner, then + dadx, + dady.
+            const double l0 = 1 - l1 - l2;
+            if (l1 < 0 || l2 < 0 || l0 < 0) continue;
+            // The quad's corner, then + dadx, + dady (plain C: no fused multiply-add).
+            const bool right = (px & 1) && control != Control::withoutOffsets;
+            const bool up = (py & 1) && control != Control::withoutOffsets;
             const float qx = float(px & ~1), qy = float(py & ~1);
-            float value = a0 + dadx * qx + dady * qy;
-            if ((px & 1) && !withoutOffsets) value = value + dadx;
-            if ((py & 1) && !withoutOffsets) value = value + dady;
-            const double exact = in[0].v + gx * (cx - in[0].x) + gy * (cy - in[0].y);
+            const auto eval = [&](const Coef& k) {
+                const float a = k.a0 + k.dadx * qx + k.dady * qy;
+                if (right && up) return a + k.dadx + k.dady;
+                if (right) return a + k.dadx;
+                if (up) return a + k.dady;
+                return a;
+            };
+            const float value = perspective ? eval(c) / eval(w) : eval(c);
+            const double qs = l0 * in[0].q + l1 * in[1].q + l2 * in[2].q;
+            const double exact = perspective ? (l0 * double(in[0].v) * in[0].q + l1 * double(in[1].v) * in[1].q +
+                                                l2 * double(in[2].v) * in[2].q) / qs
+                                             : l0 * in[0].v + l1 * in[1].v + l2 * in[2].v;
             worst = std::max(worst, std::abs(double(value) - exact));
         }
     return worst;
+}
+
+// The bound, as fragment.cpp's attributeMagnitude combines planeError: linear, the plane of v;
+// perspective-correct, w_max·(R(v/w) + max|v|·R(1/w)) + 3u·max|v| (the division and the float
+// 1/w_i). Its vertices are softpipe's, taken the same way up (`flipped` false) or the other.
+double derivedBound(const std::array<Vertex, 3>& v, bool perspective, bool flipped) {
+    RasterPrimitive prim;
+    std::array<double, 3> f{}, fq{}, q{};
+    double fMax = 0, qMin = 1e300;
+    for (std::size_t i = 0; i < 3; ++i) {
+        prim.window[i] = {double(v[i].x), flipped ? kHeight - double(v[i].y) : double(v[i].y), 0.0};
+        f[i] = v[i].v;
+        q[i] = v[i].q;
+        fq[i] = double(v[i].v) * v[i].q;
+        fMax = std::max(fMax, std::abs(f[i]));
+        qMin = std::min(qMin, q[i]);
+    }
+    using glint::pipeline::softpipePlaneRounding;
+    if (!perspective) return kU * softpipePlaneRounding(prim, f, kHeight, kSubpixelBits, false);
+    return kU * ((softpipePlaneRounding(prim, fq, kHeight, kSubpixelBits, true) +
+                  fMax * softpipePlaneRounding(prim, q, kHeight, kSubpixelBits, false)) / qMin +
+                 3 * fMax);
+}
+
+struct Tally {
+    int tested = 0, caughtWithoutOffsets = 0, caughtNoPixelOffset = 0;
+    double worstOfBound = 0;
+};
+
+void check(const std::array<Vertex, 3>& v, bool perspective, Tally& tally) {
+    const double error = softpipeError(v, perspective);
+    if (error < 0) return;  // no pixel centre inside
+    ++tally.tested;
+    const double bound = std::min(derivedBound(v, perspective, false), derivedBound(v, perspective, true));
+    INFO("(" << v[0].x << ", " << v[0].y << ") (" << v[1].x << ", " << v[1].y << ") (" << v[2].x << ", " << v[2].y
+             << "), values " << v[0].v << " " << v[1].v << " " << v[2].v << ", 1/w " << v[0].q << " " << v[1].q << " "
+             << v[2].q << ": error " << error << ", bound " << bound);
+    CHECK(error <= bound);
+    tally.worstOfBound = std::max(tally.worstOfBound, error / bound);
+    if (softpipeError(v, perspective, Control::withoutOffsets) > bound) ++tally.caughtWithoutOffsets;
+    if (softpipeError(v, perspective, Control::noPixelOffset) > bound) ++tally.caughtNoPixelOffset;
 }
 
 }  // namespace
 
 TEST_CASE("reference.interpolation.softpipe_plane_rounding_within_its_derived_bound", "[reference]") {
     // Triangles of 2 to 60 px anywhere in a 1024-px window (a0 at the window origin is then up to
-    // 2·1024·|∂f/∂x| in magnitude), colours in [0, 1]: the catalogue's range.
+    // 2·1024·|∂f/∂x| in magnitude), colours in [0, 1]: the catalogue's range; linear and
+    // perspective-correct (w from 1 to 20).
     std::mt19937 rng(14);
-    std::uniform_real_distribution<float> pos(0.0f, 1024.0f), size(2.0f, 60.0f), unit(0.0f, 1.0f), turn(-1.0f, 1.0f);
-    constexpr double u = 0x1p-24;
-    constexpr int kHeight = 1024;
-    double worstOfBound = 0, worstOfLlvmpipeBudget = 0;
-    int caughtWithoutOffsets = 0, tested = 0;
-    for (int n = 0; n < 3000; ++n) {
-        const float cx = pos(rng), cy = pos(rng), r = size(rng);
-        std::array<Vertex, 3> v{};
-        for (Vertex& p : v) p = {cx + r * turn(rng), cy + r * turn(rng), unit(rng)};
-        RasterPrimitive prim;
-        double X = 0, Y = 0, fMax = 0;
-        for (std::size_t i = 0; i < 3; ++i) {
-            prim.window[i] = {double(v[i].x), double(v[i].y), 0.0};
-            X = std::max(X, std::abs(double(v[i].x)) + 1);
-            Y = std::max(Y, std::max(std::abs(double(v[i].y)), std::abs(kHeight - double(v[i].y))) + 1);
-            fMax = std::max(fMax, double(v[i].v));
+    std::uniform_real_distribution<float> pos(0.0f, 1024.0f), size(2.0f, 60.0f), unit(0.0f, 1.0f), turn(-1.0f, 1.0f),
+        invW(0.05f, 1.0f);
+    for (const bool perspective : {false, true}) {
+        Tally tally;
+        for (int n = 0; n < 3000; ++n) {
+            const float cx = pos(rng), cy = pos(rng), r = size(rng);
+            std::array<Vertex, 3> v{};
+            for (Vertex& p : v) p = {cx + r * turn(rng), cy + r * turn(rng), unit(rng), perspective ? invW(rng) : 1.0f};
+            check(v, perspective, tally);
         }
-        const double x1 = double(v[1].x) - v[0].x, y1 = double(v[1].y) - v[0].y;
-        const double x2 = double(v[2].x) - v[0].x, y2 = double(v[2].y) - v[0].y;
-        const double det = x1 * y2 - x2 * y1;
-        if (std::abs(det) < 1.0) continue;  // under half a pixel of area: hardly a pixel to test
-        ++tested;
-        const double f1 = double(v[1].v) - v[0].v, f2 = double(v[2].v) - v[0].v;
-        const double gx = std::abs(f1 * y2 - f2 * y1) / std::abs(det), gy = std::abs(x1 * f2 - x2 * f1) / std::abs(det);
-        const double magnitude = fMax + 2 * (gx * X + gy * Y);  // fragment.cpp: planeMagnitude
-        const double bound = u * (8 * magnitude + glint::pipeline::softpipeGradientError(
-                                                      prim, {double(v[0].v), double(v[1].v), double(v[2].v)}));
-        const double error = softpipeLinearError(v);
-        INFO("triangle " << n << ": (" << v[0].x << ", " << v[0].y << ") (" << v[1].x << ", " << v[1].y << ") ("
-                         << v[2].x << ", " << v[2].y << "), error " << error << ", bound " << bound);
-        CHECK(error <= bound);
-        worstOfBound = std::max(worstOfBound, error / bound);
-        worstOfLlvmpipeBudget = std::max(worstOfLlvmpipeBudget, error / (3 * u * magnitude));
-        if (softpipeLinearError(v, true) > bound) ++caughtWithoutOffsets;
+        WARN("softpipe emulation, " << (perspective ? "perspective-correct" : "linear") << ", over " << tally.tested
+                                    << " triangles: worst error / derived bound " << tally.worstOfBound);
+        // The negative control: a plane evaluated without the quad's pixel offsets (one pixel's
+        // gradient off) breaks the bound on almost every triangle.
+        CHECK(tally.caughtWithoutOffsets > tally.tested / 2);
+        // Sharp, not only sound: some triangle's error reaches a quarter of its bound.
+        CHECK(tally.worstOfBound > 0.25);
     }
-    // Printed: how much of the bound the worst triangle used, and of llvmpipe's 3·2^-24·P (the
-    // emulated linear case stays inside both: the bound takes every rounding at its worst sign).
-    WARN("softpipe emulation over " << tested << " triangles: worst error / derived bound " << worstOfBound
-                                    << ", / llvmpipe's 3·2^-24·P " << worstOfLlvmpipeBudget);
-    // The negative control: a plane evaluated without the quad's pixel offsets (one pixel's
-    // gradient off) breaks the bound on almost every triangle.
-    CHECK(caughtWithoutOffsets > tested / 2);
+}
+
+TEST_CASE("reference.interpolation.softpipe_plane_rounding_on_slivers", "[reference]") {
+    // Slivers 10 to 60 px long and 0.002 to 0.8 px high at any angle, the apex anywhere along the
+    // base (obtuse ones have κ ≫ 1), and hard/slivers' own shape (a vertical edge); the colour
+    // varies along the sliver or across it. Softpipe's vmin is the lowest vertex, and the bound
+    // charges the gradients' error from there (or from the highest, y the other way up) only.
+    std::mt19937 rng(1414);
+    std::uniform_real_distribution<float> pos(64.0f, 960.0f), length(10.0f, 60.0f), unit(0.0f, 1.0f),
+        angle(0.0f, float(2 * std::numbers::pi)), invW(0.05f, 1.0f);
+    std::uniform_real_distribution<double> logHeight(std::log(0.002), std::log(0.8));
+    for (const bool perspective : {false, true}) {
+        Tally tally;
+        for (int n = 0; n < 20000 && tally.tested < 3000; ++n) {
+            const float ax = pos(rng), ay = pos(rng), len = length(rng), h = float(std::exp(logHeight(rng)));
+            const bool vertical = n % 4 == 0;
+            const float th = vertical ? 0.0f : angle(rng), t = vertical ? 0.0f : unit(rng);
+            const float dx = std::cos(th), dy = std::sin(th);
+            std::array<Vertex, 3> v{};
+            const float q = perspective ? invW(rng) : 1.0f;
+            v[0] = {ax, ay, unit(rng), q};
+            v[1] = {ax + len * dx, ay + len * dy, unit(rng), perspective ? invW(rng) : 1.0f};
+            v[2] = vertical ? Vertex{ax, ay + h, v[0].v, q}
+                            : Vertex{ax + t * len * dx - h * dy, ay + t * len * dy + h * dx, unit(rng),
+                                     perspective ? invW(rng) : 1.0f};
+            if (vertical) v[1].y = ay + h / 2;
+            check(v, perspective, tally);
+        }
+        WARN("softpipe emulation on slivers, " << (perspective ? "perspective-correct" : "linear") << ", over "
+                                               << tally.tested << ": worst error / derived bound "
+                                               << tally.worstOfBound);
+        CHECK(tally.tested >= 1000);
+        // The negative controls: the quad's offsets left out, and a0 without the half-pixel
+        // offset (the plane half a pixel off), each break the bound on most slivers.
+        CHECK(tally.caughtWithoutOffsets > tally.tested / 2);
+        CHECK(tally.caughtNoPixelOffset > tally.tested / 2);
+        // Sharp, not only sound: some sliver's error reaches a quarter of its bound.
+        CHECK(tally.worstOfBound > 0.25);
+    }
 }

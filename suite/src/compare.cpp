@@ -400,7 +400,7 @@ PixelTolerance deriveTolerance(const SceneDesc& scene, const EffectSet& effects,
     // highlight's peak). Gouraud takes the largest over the primitive's vertices: its colour is a
     // convex combination of theirs (barycentric or perspective-correct weights, both ≥ 0 and
     // summing to 1), so its error is no larger than theirs.
-    const double roundingPerUnit = 3.0 * std::ldexp(1.0, -24);
+    const double roundingPerUnit = kInterpolationRoundingPerUnit;
     const bool litPerPoint = effects.has(Effect::lighting) && !effects.has(Effect::flatShading);
     const double perPixelBase = storageTerm + (litPerPoint ? powTerm - shininessPowTerm : lightingTerm + powTerm);
 

@@ -290,50 +290,69 @@ double planeMagnitude(const RasterPrimitive& prim, const std::array<double, 3>& 
 }
 
 // softpipe's rounding of one attribute's plane, in units of u = 2^-24 (Mesa 22.3.6; each float
-// operation's result carries a relative error ≤ u, summed to first order). M ≤ P below is the
-// magnitude |a0| + |x·∂f/∂x| + |y·∂f/∂y| at any pixel the primitive can emit, bounded by
-// planeMagnitude (P); V, the value at a pixel of the quad, is also ≤ P.
+// operation's result carries a relative error ≤ u, summed to first order), from the plane's own
+// terms (texture.cpp, softpipePlaneRounding) rather than a bound on them: g = (∂f/∂x, ∂f/∂y),
+// (x0, y0) the window position of vmin (the vertex lowest in the driver's y, which runs either
+// way up: each vertex that may be vmin either way, within its float window error, is taken and
+// the largest bound kept), a0 = f(vmin) − g·(x0 − ½, y0 − ½) its actual value there, X and Y the
+// largest |x| and |y| a quad's corner can have (planeExtent, that way up), V_q = max|f_i| +
+// (|∂f/∂x| + |∂f/∂y|)·(1 + err) the largest value any pixel of a quad holds (each lies within a
+// pixel, in x and in y, of a pixel centre inside GL's triangle).
+//  - a0 (sp_setup.c tri_linear_coeff, tri_persp_coeff): v0 − (dadx·(x0 − ½) + dady·(y0 − ½))
+//    rounds x0 − ½, y0 − ½, both products, their sum and the difference: ≤ 3|∂f/∂x·(x0 − ½)| +
+//    3|∂f/∂y·(y0 − ½)| + |a0|, added to every pixel.
 //  - Evaluation (sp_fs_exec.c setup_pos_vector for 1/w, tgsi_exec.c eval_linear_coef and
 //    eval_perspective_coef for the rest, no fused multiply-add: plain C): at the quad's corner
-//    (X, Y), A = (a0 + dadx·X) + dady·Y rounds dadx·X, the sum, dady·Y and A: u·(2|dadx·X| + |a0|
-//    + |dady·Y| + |A|) ≤ 3uM; its pixels A + dadx, A + dady, (A + dadx) + dady round once or
-//    twice more, ≤ 2uV. Together ≤ 5uP (llvmpipe's fused a0 + x·dadx, + y·dady at the pixel itself,
-//    lp_bld_interp.c attribs_update_simple, rounds twice: the 3uP budgeted for it covers that).
-//  - a0 (sp_setup.c tri_linear_coeff, tri_persp_coeff): v0 − (dadx·(x0 − ½) + dady·(y0 − ½)),
-//    anchored at the window origin, rounds x0 − ½, y0 − ½, both products, their sum and the
-//    difference: ≤ u·(3|dadx·x0| + 3|dady·y0| + |a0|) ≤ 3uP, added to every pixel.
-//  - The gradients (same functions): with the vertices' deltas from vmin (the vertex lowest in y;
-//    which one that is depends on which way y runs, so the largest over the three is taken),
+//    (X, Y), A = (a0 + dadx·X) + dady·Y rounds dadx·X, the sum, dady·Y and A: ≤ 2|∂f/∂x|·X + |a0|
+//    + |∂f/∂y|·Y + V_q; its pixels A + dadx, A + dady, (A + dadx) + dady round once or twice
+//    more, ≤ 2V_q. (llvmpipe's fused a0 + x·dadx, + y·dady at the pixel itself,
+//    lp_bld_interp.c attribs_update_simple, rounds twice: the 3uP budgeted for it covers that.)
+//  - The gradients (same functions): with the vertices' deltas from vmin,
 //    dadx = (ebot.dy·majda − botda·emaj.dy)·(1/area), area = emaj.dx·ebot.dy − ebot.dx·emaj.dy.
 //    Each delta rounds once and each product once (3u on each product's magnitude), the
 //    differences once, 1/area and the last product once: |δdadx| ≤ u·(3(|ebot.dy·majda| +
 //    |botda·emaj.dy|)/|area| + |dadx|·(3κ + 4)), κ = (|emaj.dx·ebot.dy| + |ebot.dx·emaj.dy|)/|area|
 //    (1 unless the triangle is a sliver), and the same in y. a0 anchors the plane at vmin, so a
 //    gradient's error moves a pixel's value by it times the pixel centre's distance from vmin:
-//    at most the primitive's extent from it plus the vertices' window error and one pixel.
-// Linear: 8P + the gradients' term. Perspective-correct (eval_perspective_coef divides the plane
-// of f/w by the plane of 1/w, both so set up): the premultiplied f_i·(1/w_i) round once more (uP
-// on the f/w plane), the division once, and the draw module's 1/w_i in float once, which perturbs
-// the weights of a convex combination of the f_i by ≤ 2u relative: ≤ 3u·max|f| beyond
-// (E(f/w) + max|f|·E(1/w))·w_max.
+//    at most the primitive's extent from it plus the vertices' window error and one pixel. Only
+//    the lowest and the highest vertex can be vmin: for a sliver along x whose middle vertex is
+//    far from both, vmid's deltas would make this term hundreds of times larger (hard/slivers).
+//    The same error bounded along the edges instead (softpipe's float deltas reproduce each edge's
+//    value delta up to their roundings; a kept pixel is a convex combination of vmin and the
+//    edges' ends) is often much smaller: the smaller of the two is taken (texture.cpp,
+//    gradientErrorFrom).
+// Not charged (as llvmpipe's 3uP does not): the float window positions themselves, through which
+// the plane goes (softpipe snaps nothing). Moving vertex k by d moves the value at a pixel of GL's
+// triangle by μ_k·(g ⊙ d), Σ μ_k = 1, ≤ (|∂f/∂x| + |∂f/∂y|)·max err_k: real, but the window error
+// bounds (vertex_stage.cpp: 6e-5 px on the catalogue's spheres, some 1000 ulps of a 64-px window)
+// would make it 300u there, the largest term; it waits on a tighter window error.
+// Perspective-correct (eval_perspective_coef divides the plane of f/w by the plane of 1/w, both so
+// set up): the premultiplied f_i·(1/w_i) round once more (a plane through errors ≤ u·max|f_i/w_i|,
+// a convex combination of them at a kept pixel), the division once, and the draw module's 1/w_i in
+// float once, which perturbs the weights of a convex combination of the f_i by ≤ 2u relative: ≤
+// 3u·max|f| beyond (E(f/w) + max|f|·E(1/w))·w_max. reference/tests/plane_rounding_test.cpp checks
+// the whole against an emulation of softpipe's float arithmetic, slivers and perspective included.
 // The rounding bound of one plane through values f, in units of 3u (the unit of
 // PixelTolerance::interpolation): llvmpipe's is the plane's magnitude P itself (3uP), softpipe's
 // as derived above.
 double planeError(const Policy& policy, const RasterPrimitive& prim, const std::array<double, 3>& f,
-                  const PlaneExtent& extent, bool premultiplied) {
+                  const PlaneExtent& extent, int height, bool premultiplied) {
     const double p = planeMagnitude(prim, f, extent);
     if (policy.planeArithmetic == PlaneArithmetic::fusedAtPixel) return p;
-    return ((premultiplied ? 9 : 8) * p + softpipeGradientError(prim, f)) / 3;
+    const double rounding = softpipePlaneRounding(prim, f, height, policy.subpixelBits, premultiplied);
+    if (rounding >= 0) return rounding / 3;
+    return (premultiplied ? 9 : 8) * p / 3;  // no plane: planeMagnitude's fallback, the whole spread
 }
 
 // The largest plane rounding bound (planeError) over attributes [begin, end) of `prim`.
 double attributeMagnitude(const Pipeline& pipeline, const RasterPrimitive& prim, std::size_t begin, std::size_t end) {
-    const PlaneExtent extent = planeExtent(prim, pipeline.scene.height);
+    const int height = pipeline.scene.height;
+    const PlaneExtent extent = planeExtent(prim, height);
     const Policy& policy = pipeline.policy;
     const bool perspective =
         pipeline.shading == Shading::phong || policy.colorInterpolation == Interpolation::perspective;
     const double wMax = 1.0 / std::min({prim.invW[0], prim.invW[1], prim.invW[2]});
-    const double invWMagnitude = perspective ? planeError(policy, prim, prim.invW, extent, false) : 0;
+    const double invWMagnitude = perspective ? planeError(policy, prim, prim.invW, extent, height, false) : 0;
     // softpipe's 1/w_i and the division (above), in units of 3u.
     const double division = policy.planeArithmetic == PlaneArithmetic::softpipeQuad ? 1.0 : 0.0;
     double m = 0;
@@ -345,9 +364,10 @@ double attributeMagnitude(const Pipeline& pipeline, const RasterPrimitive& prim,
             fOverW[i] = f[i] * prim.invW[i];
             fMax = std::max(fMax, std::abs(f[i]));
         }
-        m = std::max(m, perspective ? wMax * (planeError(policy, prim, fOverW, extent, true) + fMax * invWMagnitude) +
+        m = std::max(m, perspective ? wMax * (planeError(policy, prim, fOverW, extent, height, true) +
+                                              fMax * invWMagnitude) +
                                           division * fMax
-                                    : planeError(policy, prim, f, extent, false));
+                                    : planeError(policy, prim, f, extent, height, false));
     }
     return std::isfinite(m) ? m : std::numeric_limits<double>::max();
 }
@@ -393,7 +413,7 @@ PixelSensitivity phongSensitivity(const Pipeline& pipeline, const RasterPrimitiv
         const Color current(a[phong::color], a[phong::color + 1], a[phong::color + 2], a[phong::color + 3]);
         material = applyColorMaterial(material, scene.colorMaterial, prim.back ? Face::back : Face::front, current);
     }
-    const double perUnit = interpolationRoundingPerUnit(pipeline.policy);
+    const double perUnit = interpolationRoundingPerUnit();
     const double vectorPerUnit = std::sqrt(3.0) * perUnit;
     const PhongSensitivity p = pipeline::phongSensitivity(std::span<const Light>(pipeline.expanded.lightsEye),
                                                           scene.lightModel, pipeline.policy, material, pos, n, nLength,

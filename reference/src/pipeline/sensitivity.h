@@ -25,6 +25,7 @@
 
 #include "glint/reference/lighting.h"
 #include "glint/reference/policy.h"
+#include "glint/reference/render.h"
 #include "glint/reference/state.h"
 
 #include <algorithm>
@@ -167,13 +168,14 @@ inline double attenuationAt(const Attenuation& k, double d) {
     return std::isfinite(att) ? att : std::numeric_limits<double>::max();
 }
 
-// The comparator's τ per unit of interpolation sensitivity (suite/compare.cpp, deriveTolerance's
-// roundingPerUnit): 3u, u = 2^-24, the unit planeMagnitudes() counts each plane's rounding bound in
-// (fragment.cpp, planeError: the plane's magnitude itself where the implementation evaluates it
-// fused at the pixel, softpipe's derived setup and quad evaluation otherwise). A Phong fragment's
+// The comparator's τ per unit of interpolation sensitivity (render.h: kInterpolationRoundingPerUnit,
+// which suite/compare.cpp's deriveTolerance uses): 3u, u = 2^-24, the unit planeMagnitudes()
+// counts each plane's rounding bound in (fragment.cpp, planeError: the plane's magnitude itself
+// where the implementation evaluates it fused at the pixel, softpipe's derived setup and quad
+// evaluation otherwise). A Phong fragment's
 // normal and position components are each known to that times their planes' bound, which the
 // bound above needs as absolute errors.
-inline double interpolationRoundingPerUnit(const Policy&) { return 3.0 * std::ldexp(1.0, -24); }
+inline double interpolationRoundingPerUnit() { return kInterpolationRoundingPerUnit; }
 
 // A Phong fragment's sensitivities in one pass over the lights, at its own point: `eye` its
 // interpolated eye position, `n` its renormalized normal with the face's sign applied (`nLength`

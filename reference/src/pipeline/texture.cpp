@@ -40,27 +40,124 @@ AxisCells axisCells(double coord, double err, int size) {
 
 }  // namespace
 
-// The gradients' term of softpipe's plane rounding: fragment.cpp derives it, above planeError.
-double softpipeGradientError(const RasterPrimitive& prim, const std::array<double, 3>& f) {
+namespace {
+
+// A vertex's window error as softpipe's setup sees it: draw's float viewport transform, without
+// the subpixel snapping that WindowVertex::err also allows for (softpipe sorts its vertices and
+// sets its planes up in float window coordinates, sp_setup.c; it snaps nothing).
+double floatWindowError(const raster::WindowVertex& v, int subpixelBits) {
+    return v.err > 0 ? std::max(v.err - raster::snapError(subpixelBits), 0.0) : 0.0;
+}
+
+// Whether setup_sort_vertices may take vertex o as vmin: the lowest in the driver's window y,
+// which runs either way up (`flipped`: y' = H − y), so the lowest or the highest here, ties and
+// the float positions' error included.
+bool vminCandidate(const RasterPrimitive& prim, std::size_t o, bool flipped, int subpixelBits) {
     const std::array<raster::WindowVertex, 3>& w = prim.window;
+    const double eo = floatWindowError(w[o], subpixelBits);
+    for (const raster::WindowVertex& v : w) {
+        const double e = floatWindowError(v, subpixelBits);
+        if (flipped ? w[o].y + eo < v.y - e : w[o].y - eo > v.y + e) return false;
+    }
+    return true;
+}
+
+// The gradients' term (fragment.cpp, above planeError) with vmin = vertex o; −1 where the
+// triangle has no area.
+double gradientErrorFrom(const RasterPrimitive& prim, const std::array<double, 3>& f, std::size_t o,
+                         int subpixelBits) {
+    const std::array<raster::WindowVertex, 3>& w = prim.window;
+    const std::size_t a = (o + 1) % 3, b = (o + 2) % 3;
+    const double dx1 = w[a].x - w[o].x, dy1 = w[a].y - w[o].y, dx2 = w[b].x - w[o].x, dy2 = w[b].y - w[o].y;
+    const double df1 = f[a] - f[o], df2 = f[b] - f[o];
+    const double area = std::abs(dx2 * dy1 - dx1 * dy2);
+    if (area == 0) return -1;
+    const double kappa = (std::abs(dx2 * dy1) + std::abs(dx1 * dy2)) / area;
+    const double gx = std::abs(dy1 * df2 - df1 * dy2) / area, gy = std::abs(dx2 * df1 - df2 * dx1) / area;
+    const double ex = 3 * (std::abs(dy1 * df2) + std::abs(df1 * dy2)) / area + gx * (3 * kappa + 4);
+    const double ey = 3 * (std::abs(dx2 * df1) + std::abs(df2 * dx1)) / area + gy * (3 * kappa + 4);
+    double lx = 0, ly = 0;
+    for (const raster::WindowVertex& v : w) {
+        lx = std::max(lx, std::abs(v.x - w[o].x) + v.err + w[o].err + 1);
+        ly = std::max(ly, std::abs(v.y - w[o].y) + v.err + w[o].err + 1);
+    }
+    // The same error along the edges instead: a kept pixel centre P lies inside GL's triangle,
+    // P − vmin = μ_a·e_a + μ_b·e_b with μ ≥ 0, μ_a + μ_b ≤ 1, so δg·(P − vmin) is at most the
+    // larger of |δg·e_a| and |δg·e_b|, where the exact gradient reproduces each edge's delta
+    // (g·e_a = df_a). With the roundings above (the deltas', the products', the differences',
+    // 1/area's and the last products'), to first order, for e = e_a and the other edge's delta
+    // df_b: |δg·e| ≤ u·(2|df_b·e.x·e.y|/area + |df_a|·(2κ + 3) + 3(|g.x·e.x| + |g.y·e.y|)), e's
+    // components widened by both vertices' float window error (GL's edges, not these).
+    const std::size_t ends[2] = {a, b};
+    double along = 0;
+    for (std::size_t k = 0; k < 2; ++k) {
+        const std::size_t end = ends[k];
+        const double slack = floatWindowError(w[end], subpixelBits) + floatWindowError(w[o], subpixelBits);
+        const double exk = std::abs(w[end].x - w[o].x) + slack, eyk = std::abs(w[end].y - w[o].y) + slack;
+        const double own = k == 0 ? df1 : df2, other = k == 0 ? df2 : df1;
+        along = std::max(along, 2 * std::abs(other) * exk * eyk / area + std::abs(own) * (2 * kappa + 3) +
+                                    3 * (gx * exk + gy * eyk));
+    }
+    return std::min(ex * lx + ey * ly, along);
+}
+
+}  // namespace
+
+// The gradients' term of softpipe's plane rounding: fragment.cpp derives it, above planeError.
+double softpipeGradientError(const RasterPrimitive& prim, const std::array<double, 3>& f, int subpixelBits) {
     double worst = 0;
     for (std::size_t o = 0; o < 3; ++o) {
-        const std::size_t a = (o + 1) % 3, b = (o + 2) % 3;
-        const double dx1 = w[a].x - w[o].x, dy1 = w[a].y - w[o].y, dx2 = w[b].x - w[o].x, dy2 = w[b].y - w[o].y;
-        const double df1 = f[a] - f[o], df2 = f[b] - f[o];
-        const double area = std::abs(dx2 * dy1 - dx1 * dy2);
+        if (!vminCandidate(prim, o, false, subpixelBits) && !vminCandidate(prim, o, true, subpixelBits)) continue;
+        const double g = gradientErrorFrom(prim, f, o, subpixelBits);
         // No plane (softpipe culls it); planeMagnitude's fallback already allows the whole spread.
-        if (area == 0) return 0;
-        const double kappa = (std::abs(dx2 * dy1) + std::abs(dx1 * dy2)) / area;
-        const double gx = std::abs(dy1 * df2 - df1 * dy2) / area, gy = std::abs(dx2 * df1 - df2 * dx1) / area;
-        const double ex = 3 * (std::abs(dy1 * df2) + std::abs(df1 * dy2)) / area + gx * (3 * kappa + 4);
-        const double ey = 3 * (std::abs(dx2 * df1) + std::abs(df2 * dx1)) / area + gy * (3 * kappa + 4);
-        double lx = 0, ly = 0;
+        if (g < 0) return 0;
+        worst = std::max(worst, g);
+    }
+    return worst;
+}
+
+// softpipe's whole rounding of one plane (fragment.cpp derives each term, above planeError), from
+// the plane's own a0 and products at each vmin and each way up y may run.
+double softpipePlaneRounding(const RasterPrimitive& prim, const std::array<double, 3>& f, int height,
+                             int subpixelBits, bool premultiplied) {
+    const std::array<raster::WindowVertex, 3>& w = prim.window;
+    const double x1 = w[1].x - w[0].x, y1 = w[1].y - w[0].y, x2 = w[2].x - w[0].x, y2 = w[2].y - w[0].y;
+    const double det = x1 * y2 - x2 * y1;
+    if (det == 0) return -1;
+    const double f1 = f[1] - f[0], f2 = f[2] - f[0];
+    const double gx = (f1 * y2 - f2 * y1) / det, gy = (x1 * f2 - x2 * f1) / det;
+    const double ax = std::abs(gx), ay = std::abs(gy);
+    double fMax = 0, eMax = 0;
+    for (std::size_t i = 0; i < 3; ++i) {
+        fMax = std::max(fMax, std::abs(f[i]));
+        eMax = std::max(eMax, w[i].err);
+    }
+    if (!std::isfinite(eMax)) return std::numeric_limits<double>::infinity();  // a vertex anywhere
+    // Any value a quad holds: each of its pixels lies within a pixel, in x and in y, of a pixel
+    // centre inside GL's triangle, whose vertices are within their window error of these.
+    const double vq = fMax + (ax + ay) * (1 + eMax);
+    // The premultiplied f_i·(1/w_i) each rounded: a plane through errors ≤ u·max|f_i|, which at a
+    // pixel centre inside GL's triangle (the only pixels whose value is kept) is a convex
+    // combination of them.
+    const double products = premultiplied ? fMax : 0.0;
+    double worst = 0;
+    for (const bool flipped : {false, true}) {
+        const auto yOf = [&](const raster::WindowVertex& v) { return flipped ? double(height) - v.y : v.y; };
+        const double gyRun = flipped ? -gy : gy;
+        double X = 0, Y = 0;  // the quad corners' |x| and |y| (planeExtent)
         for (const raster::WindowVertex& v : w) {
-            lx = std::max(lx, std::abs(v.x - w[o].x) + v.err + w[o].err + 1);
-            ly = std::max(ly, std::abs(v.y - w[o].y) + v.err + w[o].err + 1);
+            X = std::max(X, std::abs(v.x) + v.err + 1);
+            Y = std::max(Y, std::abs(yOf(v)) + v.err + 1);
         }
-        worst = std::max(worst, ex * lx + ey * ly);
+        for (std::size_t o = 0; o < 3; ++o) {
+            if (!vminCandidate(prim, o, flipped, subpixelBits)) continue;
+            const double x0 = w[o].x - 0.5, y0 = yOf(w[o]) - 0.5;
+            const double a0 = std::abs(f[o] - gx * x0 - gyRun * y0) + (ax + ay) * w[o].err;
+            const double setup = 3 * ax * (std::abs(x0) + w[o].err) + 3 * ay * (std::abs(y0) + w[o].err) + a0;
+            const double corner = 2 * ax * X + a0 + ay * Y + vq;
+            const double g = gradientErrorFrom(prim, f, o, subpixelBits);
+            worst = std::max(worst, setup + corner + 2 * vq + products + std::max(g, 0.0));
+        }
     }
     return worst;
 }
@@ -146,7 +243,8 @@ TexcoordBound texcoordAt(const Pipeline& pipeline, const RasterPrimitive& prim, 
         gradQ += gradMu[i] * q[i];
     }
     const double magQ = perspective ? planeMagnitude(gradMu, q, d) : 0.0;
-    const double gradientQ = softpipe && perspective ? softpipeGradientError(prim, q) * 0x1p-24 : 0.0;
+    const double gradientQ =
+        softpipe && perspective ? softpipeGradientError(prim, q, policy.subpixelBits) * 0x1p-24 : 0.0;
     const auto axis = [&](std::size_t k, double& value, double& err) {
         double p = 0;
         glm::dvec2 gradP(0.0);
@@ -159,8 +257,10 @@ TexcoordBound texcoordAt(const Pipeline& pipeline, const RasterPrimitive& prim, 
         const double gradS = glm::length((gradP - value * gradQ) / sumQ);
         double round = rounding * (planeMagnitude(gradMu, qs, d) + std::abs(value) * magQ) / qMin;
         if (softpipe)
-            round += (0x1p-24 * planeMagnitude(gradMu, qs, d) + softpipeGradientError(prim, qs) * 0x1p-24 +
-                      std::abs(value) * gradientQ) / qMin + 3 * 0x1p-24 * std::abs(value);
+            round += (0x1p-24 * planeMagnitude(gradMu, qs, d) +
+                      softpipeGradientError(prim, qs, policy.subpixelBits) * 0x1p-24 + std::abs(value) * gradientQ) /
+                         qMin +
+                     3 * 0x1p-24 * std::abs(value);
         err = det != 0 ? round + gradS * muErr + productError * (std::abs(value) + 1) : kHuge;
         if (!std::isfinite(err)) err = kHuge;
     };

@@ -46,8 +46,18 @@ struct TexelChoice {
 
 // The rounding that softpipe's float setup of a plane's gradients (sp_setup.c) adds to a value
 // interpolated through f at the primitive's vertices, in units of 2^-24 (the derivation is in
-// fragment.cpp, above planeError); 0 for a triangle of zero area, which has no plane.
-[[nodiscard]] double softpipeGradientError(const RasterPrimitive& prim, const std::array<double, 3>& f);
+// fragment.cpp, above planeError), the largest over the vertices that may be vmin (the lowest or
+// the highest in y, within their float window error: the window error less the snapping to
+// `subpixelBits`, which softpipe does not do); 0 for a triangle of zero area, which has no plane.
+[[nodiscard]] double softpipeGradientError(const RasterPrimitive& prim, const std::array<double, 3>& f,
+                                           int subpixelBits);
+
+// softpipe's whole rounding of the plane through f (setup, evaluation at the quad and the
+// gradients' term; fragment.cpp, above planeError), in units of 2^-24, from the plane's own a0
+// and products at each vertex that may be vmin, both ways up a window of `height` rows;
+// `premultiplied`: f holds the float products f_i·(1/w_i). −1 for a triangle of zero area.
+[[nodiscard]] double softpipePlaneRounding(const RasterPrimitive& prim, const std::array<double, 3>& f, int height,
+                                           int subpixelBits, bool premultiplied);
 
 // The texture environment of an RGBA texture (table 3.22) on the fragment's primary colour.
 [[nodiscard]] Vec4<float> textureEnvironment(TextureEnv env, const Vec4<float>& fragment, const glm::vec4& texel);

@@ -46,6 +46,11 @@ struct PixelSensitivity {
     float lighting = 0;
 };
 
+// The comparator's τ per unit of PixelSensitivity::interpolation (suite/compare.cpp,
+// deriveTolerance; reference/src/pipeline/sensitivity.h): 3u, u = 2^-24, the unit the reference
+// counts each plane's rounding bound in, for every implementation.
+inline constexpr double kInterpolationRoundingPerUnit = 3 * 0x1p-24;
+
 // Where a vertex's lighting decision (spot cone, specular gate, a vertex on a positional light) can
 // flip within GL's error, the colours its primitives give a pixel run between two frames, one
 // with every such vertex at the low end of its lit interval and one at the high end
