@@ -65,7 +65,7 @@ bool vminCandidate(const RasterPrimitive& prim, std::size_t o, bool flipped, int
 // The gradients' term (fragment.cpp, above planeError) with vmin = vertex o; −1 where the
 // triangle has no area.
 double gradientErrorFrom(const RasterPrimitive& prim, const std::array<double, 3>& f, std::size_t o,
-                         int subpixelBits) {
+                         int subpixelBits, bool alongEdges) {
     const std::array<raster::WindowVertex, 3>& w = prim.window;
     const std::size_t a = (o + 1) % 3, b = (o + 2) % 3;
     const double dx1 = w[a].x - w[o].x, dy1 = w[a].y - w[o].y, dx2 = w[b].x - w[o].x, dy2 = w[b].y - w[o].y;
@@ -81,6 +81,7 @@ double gradientErrorFrom(const RasterPrimitive& prim, const std::array<double, 3
         lx = std::max(lx, std::abs(v.x - w[o].x) + v.err + w[o].err + 1);
         ly = std::max(ly, std::abs(v.y - w[o].y) + v.err + w[o].err + 1);
     }
+    if (!alongEdges) return ex * lx + ey * ly;
     // The same error along the edges instead: a kept pixel centre P lies inside GL's triangle,
     // P − vmin = μ_a·e_a + μ_b·e_b with μ ≥ 0, μ_a + μ_b ≤ 1, so δg·(P − vmin) is at most the
     // larger of |δg·e_a| and |δg·e_b|, where the exact gradient reproduces each edge's delta
@@ -104,11 +105,11 @@ double gradientErrorFrom(const RasterPrimitive& prim, const std::array<double, 3
 }  // namespace
 
 // The gradients' term of softpipe's plane rounding: fragment.cpp derives it, above planeError.
-double softpipeGradientError(const RasterPrimitive& prim, const std::array<double, 3>& f, int subpixelBits) {
+// The texture coordinates' bound keeps the first form, from every vertex (texture.h).
+double softpipeGradientError(const RasterPrimitive& prim, const std::array<double, 3>& f) {
     double worst = 0;
     for (std::size_t o = 0; o < 3; ++o) {
-        if (!vminCandidate(prim, o, false, subpixelBits) && !vminCandidate(prim, o, true, subpixelBits)) continue;
-        const double g = gradientErrorFrom(prim, f, o, subpixelBits);
+        const double g = gradientErrorFrom(prim, f, o, 0, false);
         // No plane (softpipe culls it); planeMagnitude's fallback already allows the whole spread.
         if (g < 0) return 0;
         worst = std::max(worst, g);
@@ -155,7 +156,7 @@ double softpipePlaneRounding(const RasterPrimitive& prim, const std::array<doubl
             const double a0 = std::abs(f[o] - gx * x0 - gyRun * y0) + (ax + ay) * w[o].err;
             const double setup = 3 * ax * (std::abs(x0) + w[o].err) + 3 * ay * (std::abs(y0) + w[o].err) + a0;
             const double corner = 2 * ax * X + a0 + ay * Y + vq;
-            const double g = gradientErrorFrom(prim, f, o, subpixelBits);
+            const double g = gradientErrorFrom(prim, f, o, subpixelBits, true);
             worst = std::max(worst, setup + corner + 2 * vq + products + std::max(g, 0.0));
         }
     }
@@ -244,7 +245,7 @@ TexcoordBound texcoordAt(const Pipeline& pipeline, const RasterPrimitive& prim, 
     }
     const double magQ = perspective ? planeMagnitude(gradMu, q, d) : 0.0;
     const double gradientQ =
-        softpipe && perspective ? softpipeGradientError(prim, q, policy.subpixelBits) * 0x1p-24 : 0.0;
+        softpipe && perspective ? softpipeGradientError(prim, q) * 0x1p-24 : 0.0;
     const auto axis = [&](std::size_t k, double& value, double& err) {
         double p = 0;
         glm::dvec2 gradP(0.0);
@@ -258,7 +259,7 @@ TexcoordBound texcoordAt(const Pipeline& pipeline, const RasterPrimitive& prim, 
         double round = rounding * (planeMagnitude(gradMu, qs, d) + std::abs(value) * magQ) / qMin;
         if (softpipe)
             round += (0x1p-24 * planeMagnitude(gradMu, qs, d) +
-                      softpipeGradientError(prim, qs, policy.subpixelBits) * 0x1p-24 + std::abs(value) * gradientQ) /
+                      softpipeGradientError(prim, qs) * 0x1p-24 + std::abs(value) * gradientQ) /
                          qMin +
                      3 * 0x1p-24 * std::abs(value);
         err = det != 0 ? round + gradS * muErr + productError * (std::abs(value) + 1) : kHuge;

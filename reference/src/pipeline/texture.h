@@ -46,11 +46,11 @@ struct TexelChoice {
 
 // The rounding that softpipe's float setup of a plane's gradients (sp_setup.c) adds to a value
 // interpolated through f at the primitive's vertices, in units of 2^-24 (the derivation is in
-// fragment.cpp, above planeError), the largest over the vertices that may be vmin (the lowest or
-// the highest in y, within their float window error: the window error less the snapping to
-// `subpixelBits`, which softpipe does not do); 0 for a triangle of zero area, which has no plane.
-[[nodiscard]] double softpipeGradientError(const RasterPrimitive& prim, const std::array<double, 3>& f,
-                                           int subpixelBits);
+// fragment.cpp, above planeError), as the texture coordinates' bound takes it: the gradients'
+// error times the distance from vmin, the largest over every vertex as vmin (the colour planes'
+// softpipePlaneRounding takes only those that can be, and the error along the edges where that is
+// smaller); 0 for a triangle of zero area, which has no plane.
+[[nodiscard]] double softpipeGradientError(const RasterPrimitive& prim, const std::array<double, 3>& f);
 
 // softpipe's whole rounding of the plane through f (setup, evaluation at the quad and the
 // gradients' term; fragment.cpp, above planeError), in units of 2^-24, from the plane's own a0
