@@ -331,11 +331,12 @@ std::string describe(const CompareResult& r) {
 //    the normal instead, and the specular term's slope in n·ĥ is up to s, so the term is scaled by
 //    (1 + s), s the largest shininess a specular term is raised to (0 without specular).
 //    softpipe (Policy::planeArithmetic = softpipeQuad) sets its planes up in float at the window
-//    origin and evaluates them unfused at the quad's corner: 8 roundings of the magnitude, 9 on
-//    a premultiplied plane, plus its gradients' setup (reference/src/pipeline/fragment.cpp,
-//    planeError, derives each from sp_setup.c and tgsi_exec.c); this whole-image estimate counts
-//    its 9 instead of 3. Per pixel the reference records the primitive's own bound in units of
-//    3·2⁻²⁴, so the per-pixel factor is 3·2⁻²⁴ for every implementation.
+//    origin and evaluates them unfused at the quad's corner (reference/src/pipeline/fragment.cpp,
+//    above planeError, derives each rounding from sp_setup.c and tgsi_exec.c, and texture.cpp's
+//    softpipePlaneRounding sums them from each plane's own a0 and products); this whole-image
+//    estimate counts 9 roundings instead of 3. Per pixel the reference records the primitive's
+//    own bound in units of 3·2⁻²⁴ (kInterpolationRoundingPerUnit), so the per-pixel factor is
+//    3·2⁻²⁴ for every implementation.
 //  - float storage: the double → float conversions of the inputs, 2 ulp of 1 (2⁻²²).
 PixelTolerance deriveTolerance(const SceneDesc& scene, const Policy& policy) {
     return deriveTolerance(scene, deriveEffects(scene), policy);
