@@ -46,8 +46,18 @@ struct TexelChoice {
 
 // The rounding that softpipe's float setup of a plane's gradients (sp_setup.c) adds to a value
 // interpolated through f at the primitive's vertices, in units of 2^-24 (the derivation is in
-// fragment.cpp, above planeError); 0 for a triangle of zero area, which has no plane.
+// fragment.cpp, above planeError), as the texture coordinates' bound takes it: the gradients'
+// error times the distance from vmin, the largest over every vertex as vmin (the colour planes'
+// softpipePlaneRounding takes only those that can be, and the error along the edges where that is
+// smaller); 0 for a triangle of zero area, which has no plane.
 [[nodiscard]] double softpipeGradientError(const RasterPrimitive& prim, const std::array<double, 3>& f);
+
+// softpipe's whole rounding of the plane through f (setup, evaluation at the quad and the
+// gradients' term; fragment.cpp, above planeError), in units of 2^-24, from the plane's own a0
+// and products at each vertex that may be vmin, both ways up a window of `height` rows;
+// `premultiplied`: f holds the float products f_i·(1/w_i). −1 for a triangle of zero area.
+[[nodiscard]] double softpipePlaneRounding(const RasterPrimitive& prim, const std::array<double, 3>& f, int height,
+                                           int subpixelBits, bool premultiplied);
 
 // The texture environment of an RGBA texture (table 3.22) on the fragment's primary colour.
 [[nodiscard]] Vec4<float> textureEnvironment(TextureEnv env, const Vec4<float>& fragment, const glm::vec4& texel);
