@@ -388,11 +388,14 @@ PixelSensitivity phongSensitivity(const Pipeline& pipeline, const RasterPrimitiv
     const double nLength = glm::length(nRaw);
     const Vec3<double> n = (prim.back ? -1.0 : 1.0) * (nLength > 0 ? nRaw / nLength : nRaw);
     const BatchMaterials& materials = pipeline.batches[std::size_t(prim.batch)];
-    Material material = prim.back ? materials.back : materials.front;
+    // The batch's own material, not a copy per fragment, unless colour material changes it here.
+    const Material& batchMaterial = prim.back ? materials.back : materials.front;
+    std::optional<Material> colored;
     if (!materials.prepared) {
         const Color current(a[phong::color], a[phong::color + 1], a[phong::color + 2], a[phong::color + 3]);
-        material = applyColorMaterial(material, scene.colorMaterial, prim.back ? Face::back : Face::front, current);
+        colored = applyColorMaterial(batchMaterial, scene.colorMaterial, prim.back ? Face::back : Face::front, current);
     }
+    const Material& material = colored ? *colored : batchMaterial;
     const double perUnit = interpolationRoundingPerUnit(pipeline.policy);
     const double vectorPerUnit = std::sqrt(3.0) * perUnit;
     const PhongSensitivity p = pipeline::phongSensitivity(std::span<const Light>(pipeline.expanded.lightsEye),
@@ -526,14 +529,18 @@ void rasterizeBand(const Pipeline& pipeline, const std::vector<std::uint32_t>& b
         const std::optional<TextureDesc>& batchTexture = pipeline.expanded.batches[std::size_t(prim.batch)].texture;
         const auto draw = [&](auto textured) {
             constexpr bool kTextured = decltype(textured)::value;
+            const TextureDesc* texture = kTextured ? &*batchTexture : nullptr;
+            // A Phong fragment: interpolated once, for the shading and its sensitivity. Inlined into
+            // both callers, so that an interior run's known classification folds its tests away.
+            const auto phongAt = [&](const raster::Fragment& f, std::size_t at) __attribute__((always_inline)) {
+                const Attrs a = interpolateAttrs(pipeline, prim, f);
+                processFragment<kTextured>(pipeline, prim, texture, f, &a, pixels, pixels[at]);
+                pixels.addSensitivity(at, phongSensitivity(pipeline, prim, a, magnitudes));
+            };
             auto emit = [&](const raster::Fragment& f) {
                 const std::size_t at = std::size_t(f.y - window.yBegin) * width + std::size_t(f.x);
-                const TextureDesc* texture = kTextured ? &*batchTexture : nullptr;
                 if (pipeline.shading == Shading::phong) {
-                    // Interpolated once, for the shading and its sensitivity.
-                    const Attrs a = interpolateAttrs(pipeline, prim, f);
-                    processFragment<kTextured>(pipeline, prim, texture, f, &a, pixels, pixels[at]);
-                    pixels.addSensitivity(at, phongSensitivity(pipeline, prim, a, magnitudes));
+                    phongAt(f, at);
                     return;
                 }
                 processFragment<kTextured>(pipeline, prim, texture, f, nullptr, pixels, pixels[at]);
@@ -545,10 +552,9 @@ void rasterizeBand(const Pipeline& pipeline, const std::vector<std::uint32_t>& b
             // fragment): taken once per run.
             auto emitInterior = [&](const raster::InteriorSpan& span) {
                 const std::size_t row = std::size_t(span.y - window.yBegin) * width;
-                const TextureDesc* texture = kTextured ? &*batchTexture : nullptr;
                 if (pipeline.shading == Shading::phong) {
                     // Each fragment's own sensitivity: emit's path, with the run's fragments.
-                    for (int x = span.xBegin; x <= span.xEnd; ++x) emit(span.fragment(x));
+                    for (int x = span.xBegin; x <= span.xEnd; ++x) phongAt(span.fragment(x), row + std::size_t(x));
                     return;
                 }
                 const PixelSensitivity spanSensitivity =

@@ -235,29 +235,34 @@ inline PhongSensitivity phongSensitivity(std::span<const Light> lights, const Li
         const double deltaNl = cosineChange(nl, phiN + phiL);
         const double diffuseValue = std::max(nl, 0.0);
         const Span diffuse{std::max(diffuseValue - deltaNl, 0.0), diffuseValue, std::min(diffuseValue + deltaNl, 1.0)};
-        // n ⊙ ĥ (r ⊙ VP̂_e under the classic model), and how far the errors can move it.
+        // n ⊙ ĥ (r ⊙ VP̂_e under the classic model), and how far the errors can move it: only
+        // where the gate can open (or nl > 0 takes x^s for `pow`); x itself the rounding term reads.
+        const bool gateMayOpen = nl + deltaNl > 0 || nl > 0;
         double x = 0, deltaX = 0;
         if (ks > 0) {
             if (blinn) {
                 const Vec3<double> sum = vp + vpe;
-                const double phiH = turnAngle(chord(phiL) + chord(phiV), glm::length(sum));
                 x = glm::dot(n, safeNormalize(sum));
-                deltaX = cosineChange(x, phiN + phiH);
+                if (gateMayOpen) {
+                    const double phiH = turnAngle(chord(phiL) + chord(phiV), glm::length(sum));
+                    deltaX = cosineChange(x, phiN + phiH);
+                }
             } else {
                 x = glm::dot(reflectionVector(n, vp), vpe);
-                deltaX = cosineChange(x, 2 * phiN + phiL + phiV);
+                if (gateMayOpen) deltaX = cosineChange(x, 2 * phiN + phiL + phiV);
             }
         }
-        Span specular;
-        if (ks > 0) {
-            const Span power = powSpan(std::max(0.0, x), deltaX, s, policy);
+        Span specular, power;
+        if (ks > 0 && gateMayOpen) {
+            power = powSpan(std::max(0.0, x), deltaX, s, policy);
             if (nl - deltaNl > 0) specular = power;              // the gate is open for every error
             else if (nl + deltaNl > 0) specular = {0.0, nl > 0 ? power.value : 0.0, power.hi};  // either way
         }
         const Span scale = productSpan(att, spot);
         out.change += ka * spanChange(scale) + kd * spanChange(productSpan(scale, diffuse)) +
                       ks * spanChange(productSpan(scale, specular));
-        if (ks > 0 && s > 0 && nl > 0) out.pow += ks * attValue * spotValue * std::max(s, 1.0) * std::pow(std::max(x, 0.0), s);
+        // power.value is std::pow(max(x, 0), s) here (s ≠ 0; x finite where nl > 0): not taken twice.
+        if (ks > 0 && s > 0 && nl > 0) out.pow += ks * attValue * spotValue * std::max(s, 1.0) * power.value;
         // The rounding term, as lightingSensitivity() counts it: the spot factor without its cutoff
         // and the specular term whether or not the gate is open.
         const double scaleAny = attValue * (spotted ? lightingPow(cAny, e, policy) : 1.0);
