@@ -388,19 +388,20 @@ PixelSensitivity phongSensitivity(const Pipeline& pipeline, const RasterPrimitiv
     const double nLength = glm::length(nRaw);
     const Vec3<double> n = (prim.back ? -1.0 : 1.0) * (nLength > 0 ? nRaw / nLength : nRaw);
     const BatchMaterials& materials = pipeline.batches[std::size_t(prim.batch)];
-    // The batch's own material, not a copy per fragment, unless colour material changes it here.
-    const Material& batchMaterial = prim.back ? materials.back : materials.front;
-    std::optional<Material> colored;
-    if (!materials.prepared) {
-        const Color current(a[phong::color], a[phong::color + 1], a[phong::color + 2], a[phong::color + 3]);
-        colored = applyColorMaterial(batchMaterial, scene.colorMaterial, prim.back ? Face::back : Face::front, current);
-    }
-    const Material& material = colored ? *colored : batchMaterial;
     const double perUnit = interpolationRoundingPerUnit(pipeline.policy);
     const double vectorPerUnit = std::sqrt(3.0) * perUnit;
-    const PhongSensitivity p = pipeline::phongSensitivity(std::span<const Light>(pipeline.expanded.lightsEye),
-                                                          scene.lightModel, pipeline.policy, material, pos, n, nLength,
-                                                          vectorPerUnit * m.normal, vectorPerUnit * m.position);
+    const auto litWith = [&](const Material& material) {
+        return pipeline::phongSensitivity(std::span<const Light>(pipeline.expanded.lightsEye), scene.lightModel,
+                                          pipeline.policy, material, pos, n, nLength, vectorPerUnit * m.normal,
+                                          vectorPerUnit * m.position);
+    };
+    // The batch's own material, not a copy per fragment, unless colour material changes it here.
+    const Material& batchMaterial = prim.back ? materials.back : materials.front;
+    const auto colored = [&] {
+        const Color current(a[phong::color], a[phong::color + 1], a[phong::color + 2], a[phong::color + 3]);
+        return applyColorMaterial(batchMaterial, scene.colorMaterial, prim.back ? Face::back : Face::front, current);
+    };
+    const PhongSensitivity p = materials.prepared ? litWith(batchMaterial) : litWith(colored());
     // The current colour's planes move the colour only through colour material: the general
     // pipeline interpolates them regardless (`materials.prepared` is the specialized pipeline's).
     const double color = scene.colorMaterial.enabled ? m.color : 0.0;
