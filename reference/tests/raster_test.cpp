@@ -5,6 +5,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
@@ -369,4 +370,49 @@ TEST_CASE("reference.raster.interior_spans_are_the_certain_runs_of_the_pixel_loo
     // Not every widening is caught: a run may stop short of the last certain centre (its ends
     // are estimated conservatively), and then the widened run is still right.
     CHECK(widenedCaught > widenedTried / 2);
+}
+
+TEST_CASE("reference.raster.triangle_rows_bound_every_fragment", "[unit]") {
+    // The renderer lists a triangle only in the bands of rows raster::triangleRows gives: over
+    // random triangles (small and large, far outside the window and beyond the ±2^21 band, with
+    // errors from none to huge, non-finite vertices), triangle() emits no fragment in any other row
+    // of the whole window, and none at all where the bounds are empty. The bounds are tight too:
+    // the bounded rows' centres lie just outside the triangle's box, so a fragment of most
+    // triangles with small errors lies within a row of one of them.
+    std::mt19937_64 rng(20261225);
+    std::uniform_real_distribution<double> pos(-12.0, 44.0), unit(0.0, 1.0);
+    const raster::Window window{kSize, kSize, 0, kSize};
+    std::size_t withFragments = 0, onBoundRow = 0, emptyBounds = 0;
+    for (int i = 0; i < 6000; ++i) {
+        std::array<raster::WindowVertex, 3> t{};
+        const int shape = i % 5;
+        for (std::size_t k = 0; k < 3; ++k) {
+            t[k].x = pos(rng);
+            t[k].y = pos(rng);
+            if (shape == 1 && k > 0) t[k] = {t[0].x + 3 * (unit(rng) - 0.5), t[0].y + 3 * (unit(rng) - 0.5), 0};
+            if (shape == 2 && k == 2) t[k] = {unit(rng) < 0.5 ? 3e6 : -5e6, pos(rng), 0};  // beyond the band
+            t[k].err = unit(rng) < 0.3 ? 0.0 : std::pow(10.0, -4 + 5 * unit(rng));
+        }
+        if (shape == 3) t[1].err = 1e30 * unit(rng);  // a clipper-made vertex's bound can be huge
+        if (shape == 4 && i % 20 == 4) t[2].y = std::numeric_limits<double>::quiet_NaN();
+        const raster::RowBounds rows = raster::triangleRows(t, window.width, window.height);
+        const raster::Grid grid{8, FillConvention::topLeft};
+        bool any = false, onBound = false;
+        raster::triangle(t, grid, window, [&](const raster::Fragment& f) {
+            INFO("triangle " << i << ": (" << t[0].x << "," << t[0].y << "," << t[0].err << ") (" << t[1].x << ","
+                             << t[1].y << "," << t[1].err << ") (" << t[2].x << "," << t[2].y << "," << t[2].err
+                             << ") rows [" << rows.yMin << ", " << rows.yMax << "], fragment row " << f.y);
+            REQUIRE(f.y >= rows.yMin);
+            REQUIRE(f.y <= rows.yMax);
+            any = true;
+            onBound = onBound || f.y <= rows.yMin + 1 || f.y >= rows.yMax - 1;
+        });
+        const bool smallErrors = std::max({t[0].err, t[1].err, t[2].err}) < 0.05;
+        withFragments += any && smallErrors ? 1 : 0;
+        onBoundRow += onBound && smallErrors ? 1 : 0;
+        emptyBounds += rows.yMax < rows.yMin ? 1 : 0;
+    }
+    CHECK(withFragments > 500);
+    CHECK(onBoundRow > withFragments * 9 / 10);
+    CHECK(emptyBounds > 0);
 }

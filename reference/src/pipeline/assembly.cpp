@@ -6,6 +6,8 @@
 // Not implemented: see assembly.h.
 #include "pipeline/assembly.h"
 
+#include "pipeline/fragment.h"
+
 #include "runtime/team.h"
 
 #include "glint/reference/render.h"
@@ -304,7 +306,6 @@ struct BatchAssembly {
                 prim.back = useBack;
                 prim.flatColor = flat;
                 prim.polygon = polygonIndex;
-                double yMin = 1e300, yMax = -1e300;
                 for (std::size_t c = 0; c < 3; ++c) {
                     const ClippedVertex& v = clipped[fan[c]];
                     prim.window[c] = v.window;
@@ -315,13 +316,16 @@ struct BatchAssembly {
                     prim.sensitivity.rounding = std::max(prim.sensitivity.rounding, v.vertex->sensitivity.rounding);
                     prim.sensitivity.pow = std::max(prim.sensitivity.pow, v.vertex->sensitivity.pow);
                     prim.zErr = std::max(prim.zErr, v.vertex->zErr);
-                    yMin = std::min(yMin, v.window.y - v.vertex->err);
-                    yMax = std::max(yMax, v.window.y + v.vertex->err);
                 }
-                // Clamped before the conversion: yMin/yMax carry the vertices' error bounds, which
-                // can exceed int's range (raster::pixelBound).
-                prim.yMin = raster::pixelBound(std::floor(yMin - 0.5) - 1, -1, s.height);
-                prim.yMax = raster::pixelBound(std::ceil(yMax - 0.5) + 1, -1, s.height);
+                // The rows the rasterizer itself bounds the triangle to (raster::triangleRows):
+                // the bands it is listed in are exactly those it can draw in. (A margin of a row
+                // each way, as before, listed a small triangle in a second band a third of the
+                // time, where it was set up again to draw nothing.)
+                const raster::RowBounds rows = raster::triangleRows(prim.window, s.width, s.height);
+                prim.yMin = rows.yMin;
+                prim.yMax = rows.yMax;
+                // Here, once and on assembly's threads, not in every band the rasterizer draws it in.
+                if (pipeline.shading != Shading::flat) prim.planes = primitivePlaneMagnitudes(pipeline, prim);
             }
         }
     }

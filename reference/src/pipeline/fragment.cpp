@@ -257,10 +257,6 @@ using Weights = std::array<double, 3>;
 // D = max(W, H), before: as large as X and Y only for a primitive at the window's far corner.) Perspective-correct interpolation
 // evaluates the planes of f/w and of 1/w and divides; relative to 1/w ≥ 1/w_max their terms are
 // w_max·(mag(f/w) + max|f|·mag(1/w)).
-struct PlaneMagnitudes {
-    double color = 0, normal = 0, position = 0;
-};
-
 struct PlaneExtent {
     double x = 0, y = 0;  // X and Y above
 };
@@ -501,6 +497,10 @@ template <bool Textured>
 
 }  // namespace
 
+PlaneMagnitudes primitivePlaneMagnitudes(const Pipeline& pipeline, const RasterPrimitive& prim) {
+    return planeMagnitudes(pipeline, prim);
+}
+
 PhongFragmentFn specializedPhongFragment(unsigned mask) {
     static constexpr auto table = phongFragmentTable(std::make_integer_sequence<unsigned, kernel::kMaskCount>{});
     return table[mask];
@@ -522,7 +522,8 @@ void rasterizeBand(const Pipeline& pipeline, const std::vector<std::uint32_t>& b
         const std::uint32_t i = bin[j];
         const RasterPrimitive& prim = pipeline.primitives[i];
         const bool sensitive = pipeline.shading != Shading::flat || prim.point;
-        const PlaneMagnitudes magnitudes = sensitive ? planeMagnitudes(pipeline, prim) : PlaneMagnitudes{};
+        // Once per primitive, by assembly (primitivePlaneMagnitudes), not per band it is drawn in.
+        const PlaneMagnitudes& magnitudes = prim.planes;
         const std::optional<TextureDesc>& batchTexture = pipeline.expanded.batches[std::size_t(prim.batch)].texture;
         const auto draw = [&](auto textured) {
             constexpr bool kTextured = decltype(textured)::value;

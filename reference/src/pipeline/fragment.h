@@ -30,6 +30,11 @@ namespace glint::pipeline {
 // material.
 [[nodiscard]] PhongFragmentFn specializedPhongFragment(unsigned mask);
 
+// The magnitudes of a primitive's attribute planes (RasterPrimitive::planes), which bound their
+// interpolation's rounding at its fragments; zero for a point, and for flat shading (nothing is
+// interpolated).
+[[nodiscard]] PlaneMagnitudes primitivePlaneMagnitudes(const Pipeline& pipeline, const RasterPrimitive& prim);
+
 // Draws the primitives `bin` (indices into pipeline.primitives, in submission order) into the
 // band `window`, whose pixels start out in `pixels` reset.
 void rasterizeBand(const Pipeline& pipeline, const std::vector<std::uint32_t>& bin, const raster::Grid& grid,

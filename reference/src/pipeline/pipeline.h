@@ -88,6 +88,12 @@ struct ScanlinePolygon {
     std::vector<Attrs> attrs;
 };
 
+// The largest plane rounding bound of a primitive's interpolated colours, normals and positions
+// (fragment.cpp, planeMagnitudes), in units of the comparator's interpolation term.
+struct PlaneMagnitudes {
+    double color = 0, normal = 0, position = 0;
+};
+
 // A point or triangle as the rasterizer draws it.
 struct RasterPrimitive {
     std::array<raster::WindowVertex, 3> window{};
@@ -106,6 +112,7 @@ struct RasterPrimitive {
     std::array<bool, 3> internalEdge{};       // edge k (vertex k+1 → k+2) shared with a neighbour
     std::array<int, 3> edgeId{-1, -1, -1};    // the shared edge's id, the same in both triangles
     int yMin = 0, yMax = -1;                  // rows it may touch
+    PlaneMagnitudes planes{};                 // set by assembly (primitivePlaneMagnitudes)
 };
 
 struct Pipeline;

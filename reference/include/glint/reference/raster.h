@@ -180,6 +180,29 @@ void triangleInBand(const std::array<WindowVertex, 3>& v, const Grid& grid, cons
     return true;
 }
 
+// The rows [yMin, yMax] (within [−1, height]) outside which triangle() visits no pixel of a
+// window `width` wide: the bounds triangleInBand takes, from the same vertices (pulled back to the
+// band) and by the same expressions, before it clamps them to its window. Empty (yMax < yMin) for
+// a triangle that draws nothing anywhere: a vertex that is not finite, or columns outside
+// [0, width). A renderer that lists a triangle in the bands of rows these bounds meet draws the
+// same pixels as one that lists it in every band.
+struct RowBounds {
+    int yMin = 0, yMax = -1;
+};
+[[nodiscard]] inline RowBounds triangleRows(const std::array<WindowVertex, 3>& vertices, int width, int height) {
+    std::array<WindowVertex, 3> v{};
+    if (!bandVertices(vertices, v)) return {};
+    const double maxErr = std::max({v[0].err, v[1].err, v[2].err});
+    const double minX = std::min({v[0].x, v[1].x, v[2].x}) - maxErr;
+    const double maxX = std::max({v[0].x, v[1].x, v[2].x}) + maxErr;
+    const double minY = std::min({v[0].y, v[1].y, v[2].y}) - maxErr;
+    const double maxY = std::max({v[0].y, v[1].y, v[2].y}) + maxErr;
+    const int x0 = pixelBound(std::floor(minX - 0.5), 0, width);
+    const int x1 = pixelBound(std::ceil(maxX - 0.5), -1, width - 1);
+    if (x0 > x1) return {};
+    return {pixelBound(std::floor(minY - 0.5), -1, height), pixelBound(std::ceil(maxY - 0.5), -1, height)};
+}
+
 // Calls emit(Fragment) for every pixel of `window` that the triangle may cover, row by row.
 // internal[k]: edge k (from vertex k+1 to k+2) is shared, in the opposite direction, with another
 // triangle drawn from the same vertices (see Fragment::watertight).
@@ -225,7 +248,8 @@ void triangleInBand(const std::array<WindowVertex, 3>& v, const Grid& grid, cons
                     const std::array<bool, 3>& internal, Emit&& emit, EmitInterior&& emitInterior,
                     bool interiorSpans, Traversal traversal) {
     const int b = grid.subpixelBits;
-    const double scale = std::ldexp(1.0, b);  // 2^b
+    // 2^b, exactly (b ≤ 16: render checks): ldexp was a libm call per triangle and band.
+    const double scale = double(std::int64_t(1) << b);
     std::array<std::int64_t, 3> X{}, Y{};
     for (int i = 0; i < 3; ++i) {
         X[std::size_t(i)] = snapScaled(v[std::size_t(i)].x, scale);
@@ -239,6 +263,19 @@ void triangleInBand(const std::array<WindowVertex, 3>& v, const Grid& grid, cons
     if (orient == 0) orient = 1;
     const bool degenerateFixed = areaFixed == 0;
 
+    const double minX = std::min({v[0].x, v[1].x, v[2].x}) - maxErr;
+    const double maxX = std::max({v[0].x, v[1].x, v[2].x}) + maxErr;
+    const double minY = std::min({v[0].y, v[1].y, v[2].y}) - maxErr;
+    const double maxY = std::max({v[0].y, v[1].y, v[2].y}) + maxErr;
+    // Centres (i + 0.5) inside [min, max]. The bounds already include maxErr, which covers where
+    // GL's snapped vertices and the reference's own snapped ones may lie, so no further margin.
+    // Before the edges' setup: a triangle binned to a band it misses costs no more than this.
+    const int x0 = pixelBound(std::floor(minX - 0.5), 0, window.width);
+    const int x1 = pixelBound(std::ceil(maxX - 0.5), -1, window.width - 1);
+    const int y0 = pixelBound(std::floor(minY - 0.5), window.yBegin, window.yEnd);
+    const int y1 = pixelBound(std::ceil(maxY - 0.5), window.yBegin - 1, window.yEnd - 1);
+    if (x0 > x1 || y0 > y1) return;
+
     // Edge k runs from vertex k+1 to vertex k+2 (opposite vertex k), multiplied by `orient` so
     // that the interior is where every edge function is positive.
     struct Edge {
@@ -248,9 +285,12 @@ void triangleInBand(const std::array<WindowVertex, 3>& v, const Grid& grid, cons
         double len, invLen, err;
         double invDdy;  // 1 / ddy (0 when ddy is 0), for the span bounds
     };
-    std::array<Edge, 3> e{};
+    // Every field is set below (a zeroed array was a tenth of the setup). k + 1 and k + 2
+    // modulo 3 from tables: two integer divisions per edge otherwise.
+    static constexpr std::array<std::size_t, 3> kNext = {1, 2, 0}, kAfterNext = {2, 0, 1};
+    std::array<Edge, 3> e;
     for (std::size_t k = 0; k < 3; ++k) {
-        const std::size_t a = (k + 1) % 3, c = (k + 2) % 3;
+        const std::size_t a = kNext[k], c = kAfterNext[k];
         Edge& g = e[k];
         g.dx = orient * (X[c] - X[a]);
         g.dy = orient * (Y[c] - Y[a]);
@@ -268,17 +308,6 @@ void triangleInBand(const std::array<WindowVertex, 3>& v, const Grid& grid, cons
         g.invDdy = g.ddy != 0 ? 1.0 / g.ddy : 0.0;
     }
 
-    const double minX = std::min({v[0].x, v[1].x, v[2].x}) - maxErr;
-    const double maxX = std::max({v[0].x, v[1].x, v[2].x}) + maxErr;
-    const double minY = std::min({v[0].y, v[1].y, v[2].y}) - maxErr;
-    const double maxY = std::max({v[0].y, v[1].y, v[2].y}) + maxErr;
-    // Centres (i + 0.5) inside [min, max]. The bounds already include maxErr, which covers where
-    // GL's snapped vertices and the reference's own snapped ones may lie, so no further margin.
-    const int x0 = pixelBound(std::floor(minX - 0.5), 0, window.width);
-    const int x1 = pixelBound(std::ceil(maxX - 0.5), -1, window.width - 1);
-    const int y0 = pixelBound(std::floor(minY - 0.5), window.yBegin, window.yEnd);
-    const int y1 = pixelBound(std::ceil(maxY - 0.5), window.yBegin - 1, window.yEnd - 1);
-    if (x0 > x1 || y0 > y1) return;
 
     // Span bounds. With E(P) = ddx·(P_y − y0) − ddy·(P_x − x0) an edge's double edge function
     // (len = its length), a centre passes that edge's test only if E ≥ −M: the double test asks
@@ -306,7 +335,7 @@ void triangleInBand(const std::array<WindowVertex, 3>& v, const Grid& grid, cons
     if (snappedPlanes) {
         const double invScale = 1.0 / scale, invAreaFixed = scale * scale / double(areaFixed);
         for (std::size_t k = 0; k < 3; ++k) {
-            const std::size_t a = (k + 1) % 3, c = (k + 2) % 3;
+            const std::size_t a = kNext[k], c = kAfterNext[k];
             const double ax = double(X[a]) * invScale, ay = double(Y[a]) * invScale;
             const double dx = double(X[c] - X[a]) * invScale, dy = double(Y[c] - Y[a]) * invScale;
             // λ_k(c) = (dx·(c_y − a_y) − dy·(c_x − a_x)) / A  =  sx·c_x + sy·c_y + sq
