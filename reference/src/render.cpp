@@ -37,6 +37,9 @@ struct Renderer::State {
     pipeline::WorkingMemory memory;
     std::unique_ptr<runtime::Team> team;
     std::vector<std::uint32_t> binCursors;  // drawBands' binning: per chunk of primitives and band
+    // Per band of the decision frames: whether some primitive in it flips (RasterPrimitive::flips);
+    // the others are drawn as in the reference frame and neither drawn again nor compared.
+    std::vector<char> bandFlips;
     RefImage low, high;  // the decision frames (pipeline/decisions.h), drawn only when needed
 };
 
@@ -125,14 +128,22 @@ void binPrimitives(const Pipeline& p, int bands, std::vector<std::vector<std::ui
     });
 }
 
+// `bandFlips` null: every band; else only the bands where it is true (the decision frames), the
+// others' pixels left as they were.
 void drawBands(const Pipeline& p, pipeline::WorkingMemory& memory, std::vector<std::uint32_t>& binCursors,
-               RefImage& out) {
+               RefImage& out, std::vector<char>* bandFlips = nullptr) {
     const SceneDesc& scene = p.scene;
     const int W = scene.width, H = scene.height;
     const raster::Grid grid{p.policy.subpixelBits, p.policy.fillConvention, p.policy.planesThroughSnappedVertices};
     const int bands = (H + kBand - 1) / kBand;
     std::vector<std::vector<std::uint32_t>>& bins = memory.bins;
     binPrimitives(p, bands, bins, binCursors);
+    if (bandFlips) {
+        bandFlips->assign(bins.size(), 0);
+        for (std::size_t b = 0; b < bins.size(); ++b)
+            (*bandFlips)[b] = std::any_of(bins[b].begin(), bins[b].end(),
+                                          [&](std::uint32_t i) { return p.primitives[i].flips; });
+    }
 
     out.color.width = W;
     out.color.height = H;
@@ -159,6 +170,7 @@ void drawBands(const Pipeline& p, pipeline::WorkingMemory& memory, std::vector<s
     memory.bandPixels.resize(std::size_t(workers));
     p.team->forEachItem(std::size_t(std::max(bands, 0)), workers, [&](std::size_t worker, std::size_t band) {
         const int b = int(band);
+        if (bandFlips && !(*bandFlips)[band]) return;
         pipeline::BandPixels& pixels = memory.bandPixels[worker];
         const raster::Window window{W, H, b * kBand, std::min(H, (b + 1) * kBand)};
         pixels.reset(std::size_t(kBand) * std::size_t(W));
@@ -173,6 +185,13 @@ void drawBands(const Pipeline& p, pipeline::WorkingMemory& memory, std::vector<s
     for (int b = 0; b < bands; ++b) {
         const std::size_t first = std::size_t(b) * kBand * std::size_t(W);
         const std::size_t last = std::min(pixelCount, first + std::size_t(kBand) * std::size_t(W));
+        if (bandFlips && !(*bandFlips)[std::size_t(b)]) {
+            // Not drawn: no candidates, and offsets that end the band before it where its last
+            // pixel's span is read.
+            std::fill(out.candidateBegin.begin() + std::ptrdiff_t(first), out.candidateBegin.begin() + std::ptrdiff_t(last),
+                      std::uint32_t(base));
+            continue;
+        }
         for (std::size_t i = first; i < last; ++i) out.candidateBegin[i] += std::uint32_t(base);
         const std::vector<glm::vec4>& cands = bandCandidates[std::size_t(b)];
         out.candidates.insert(out.candidates.end(), cands.begin(), cands.end());
@@ -183,11 +202,13 @@ void drawBands(const Pipeline& p, pipeline::WorkingMemory& memory, std::vector<s
     out.candidateBegin[pixelCount] = std::uint32_t(out.candidates.size());
 }
 
-// RefImage::ranges from the reference frame and the two decision frames. Their geometry is the
-// same (only vertex colours differ), so a pixel's coverage and candidates correspond one to one
+// RefImage::ranges from the reference frame and the two decision frames. A band without a
+// primitive whose colours can differ between them (bandFlips false) is the same in all three,
+// pixel for pixel: skipped. Their geometry is the same (only vertex colours differ), so a pixel's coverage and candidates correspond one to one
 // unless a colour coincidence merged two candidates in one frame and not in another: then one range
 // spans all of the pixel's values in the three frames.
-void decisionRanges(const SceneDesc& scene, RefImage& out, const RefImage& low, const RefImage& high) {
+void decisionRanges(const SceneDesc& scene, RefImage& out, const RefImage& low, const RefImage& high,
+                    const std::vector<char>& bandFlips) {
     const bool fixedPoint = scene.framebuffer != FramebufferFormat::float32;
     const std::size_t n = out.coverage.size();
     auto own = [&](const RefImage& f, std::size_t i) { return fixedPoint ? f.unrounded[i] : f.color.pixels[i]; };
@@ -196,7 +217,12 @@ void decisionRanges(const SceneDesc& scene, RefImage& out, const RefImage& low, 
         return std::span<const glm::vec4>(all.data() + f.candidateBegin[i], f.candidateBegin[i + 1] - f.candidateBegin[i]);
     };
     const std::array<const RefImage*, 3> frames{&out, &low, &high};
+    const std::size_t bandPixels = std::size_t(kBand) * std::size_t(std::max(scene.width, 1));
     for (std::size_t i = 0; i < n; ++i) {
+        if (!bandFlips[i / bandPixels]) {
+            i = (i / bandPixels + 1) * bandPixels - 1;  // the band's last pixel: the loop steps past it
+            continue;
+        }
         const std::span<const glm::vec4> c0 = candidates(out, i), c1 = candidates(low, i), c2 = candidates(high, i);
         const bool sameOwn = own(out, i) == own(low, i) && own(out, i) == own(high, i);
         const bool sameCandidates = std::equal(c0.begin(), c0.end(), c1.begin(), c1.end()) &&
@@ -301,7 +327,8 @@ void Renderer::render(const SceneDesc& scene, const ExpandedScene& expanded, con
                                                        team, p.threads);
         }
         memory.primitives.resize(used);
-        drawBands(p, memory, state_->binCursors, into);
+        drawBands(p, memory, state_->binCursors, into,
+                  which == pipeline::DecisionFrame::reference ? nullptr : &state_->bandFlips);
     };
     try {
         frame(pipeline::DecisionFrame::reference, out);
@@ -311,7 +338,7 @@ void Renderer::render(const SceneDesc& scene, const ExpandedScene& expanded, con
         if (p.flippableVertices.load() > 0) {
             frame(pipeline::DecisionFrame::low, state_->low);
             frame(pipeline::DecisionFrame::high, state_->high);
-            decisionRanges(scene, out, state_->low, state_->high);
+            decisionRanges(scene, out, state_->low, state_->high, state_->bandFlips);
         }
     } catch (...) {
         team.rest();

@@ -216,6 +216,7 @@ struct BatchAssembly {
         prim.sensitivity = v.sensitivity;
         prim.zErr = v.zErr;
         prim.flatColor = shadedVertex.flatFront;  // points always take the front colour
+        prim.flips = shadedVertex.flips;
         // Its rows: ⌊y⌋ ± 1, clamped before the int conversion (a point off-screen may lie 1e300
         // pixels away); one clamped to −2 or height + 1 touches no row.
         const int row = raster::floorBound(prim.window[0].y, -2, pipeline.scene.height + 1);
@@ -229,6 +230,8 @@ struct BatchAssembly {
         const SceneDesc& s = pipeline.scene;
         const Viewport viewport{s.width, s.height};
         const bool twoSide = s.lighting && s.lightModel.twoSide;
+        // Whether any vertex so far flips (the batch's are all shaded): only then is it asked per primitive.
+        const bool anyFlips = pipeline.flippableVertices.load(std::memory_order_relaxed) > 0;
         std::vector<ClipVertex> poly, scratch;  // reused: one polygon at a time
         std::vector<ClippedVertex> kept;     // the clipper's, or a whole polygon's
         std::array<ClippedVertex, 3> triangle{};  // an unclipped triangle's
@@ -287,6 +290,10 @@ struct BatchAssembly {
             if (culled(front, s.cullFace)) continue;
             const bool useBack = twoSide && !front;
             const glm::vec4 flat = useBack ? vertex(p.provoking).flatBack : vertex(p.provoking).flatFront;
+            // Over the input vertices: the clipper's are made from them, and a whole polygon's
+            // triangles interpolate all of its vertices (the provoking one is among them).
+            bool flips = false;
+            if (anyFlips) each([&](const ShadedVertex& v) { flips = flips || v.flips; });
 
             int polygonIndex = -1;
             if (p.wholePolygon) {
@@ -306,6 +313,7 @@ struct BatchAssembly {
                 prim.back = useBack;
                 prim.flatColor = flat;
                 prim.polygon = polygonIndex;
+                prim.flips = flips;
                 for (std::size_t c = 0; c < 3; ++c) {
                     const ClippedVertex& v = clipped[fan[c]];
                     prim.window[c] = v.window;

@@ -113,6 +113,9 @@ struct RasterPrimitive {
     std::array<int, 3> edgeId{-1, -1, -1};    // the shared edge's id, the same in both triangles
     int yMin = 0, yMax = -1;                  // rows it may touch
     PlaneMagnitudes planes{};                 // set by assembly (primitivePlaneMagnitudes)
+    // Some vertex it is made from flips (ShadedVertex::flips): it may draw other colours in the
+    // decision frames. Only counted while the frame has such vertices.
+    bool flips = false;
 };
 
 struct Pipeline;

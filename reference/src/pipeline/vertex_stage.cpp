@@ -240,6 +240,7 @@ ShadedVertex shadeVertex(const Pipeline& pipeline, const DrawBatch& batch, const
         }
         if (flips) {
             pipeline.flippableVertices.fetch_add(1, std::memory_order_relaxed);
+            out.flips = true;
             // The interval's end, widened to hold the reference's own (float) colour.
             const bool low = pipeline.decisionFrame == DecisionFrame::low;
             auto end = [&](LitColor<float>& c, const LitInterval& i) {

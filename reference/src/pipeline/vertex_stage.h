@@ -39,6 +39,9 @@ struct ShadedVertex {
     // computes these itself for the vertices it keeps).
     raster::WindowVertex window;
     double z = 0, invW = 0;
+    // Some lighting decision of it can flip within GL's error (decisions.h): its colours may differ
+    // between the decision frames. Everything else about it is the same in all three.
+    bool flips = false;
 };
 
 // A batch's vertex list repeats each vertex of a mesh once per triangle that uses it (six times
