@@ -6,6 +6,8 @@
 // Not implemented: see assembly.h.
 #include "pipeline/assembly.h"
 
+#include "pipeline/fragment.h"
+
 #include "runtime/team.h"
 
 #include "glint/reference/render.h"
@@ -214,6 +216,7 @@ struct BatchAssembly {
         prim.sensitivity = v.sensitivity;
         prim.zErr = v.zErr;
         prim.flatColor = shadedVertex.flatFront;  // points always take the front colour
+        prim.flips = shadedVertex.flips;
         // Its rows: ⌊y⌋ ± 1, clamped before the int conversion (a point off-screen may lie 1e300
         // pixels away); one clamped to −2 or height + 1 touches no row.
         const int row = raster::floorBound(prim.window[0].y, -2, pipeline.scene.height + 1);
@@ -227,6 +230,8 @@ struct BatchAssembly {
         const SceneDesc& s = pipeline.scene;
         const Viewport viewport{s.width, s.height};
         const bool twoSide = s.lighting && s.lightModel.twoSide;
+        // Whether any vertex so far flips (the batch's are all shaded): only then is it asked per primitive.
+        const bool anyFlips = pipeline.flippableVertices.load(std::memory_order_relaxed) > 0;
         std::vector<ClipVertex> poly, scratch;  // reused: one polygon at a time
         std::vector<ClippedVertex> kept;     // the clipper's, or a whole polygon's
         std::array<ClippedVertex, 3> triangle{};  // an unclipped triangle's
@@ -285,6 +290,10 @@ struct BatchAssembly {
             if (culled(front, s.cullFace)) continue;
             const bool useBack = twoSide && !front;
             const glm::vec4 flat = useBack ? vertex(p.provoking).flatBack : vertex(p.provoking).flatFront;
+            // Over the input vertices: the clipper's are made from them, and a whole polygon's
+            // triangles interpolate all of its vertices (the provoking one is among them).
+            bool flips = false;
+            if (anyFlips) each([&](const ShadedVertex& v) { flips = flips || v.flips; });
 
             int polygonIndex = -1;
             if (p.wholePolygon) {
@@ -304,7 +313,7 @@ struct BatchAssembly {
                 prim.back = useBack;
                 prim.flatColor = flat;
                 prim.polygon = polygonIndex;
-                double yMin = 1e300, yMax = -1e300;
+                prim.flips = flips;
                 for (std::size_t c = 0; c < 3; ++c) {
                     const ClippedVertex& v = clipped[fan[c]];
                     prim.window[c] = v.window;
@@ -315,13 +324,16 @@ struct BatchAssembly {
                     prim.sensitivity.rounding = std::max(prim.sensitivity.rounding, v.vertex->sensitivity.rounding);
                     prim.sensitivity.pow = std::max(prim.sensitivity.pow, v.vertex->sensitivity.pow);
                     prim.zErr = std::max(prim.zErr, v.vertex->zErr);
-                    yMin = std::min(yMin, v.window.y - v.vertex->err);
-                    yMax = std::max(yMax, v.window.y + v.vertex->err);
                 }
-                // Clamped before the conversion: yMin/yMax carry the vertices' error bounds, which
-                // can exceed int's range (raster::pixelBound).
-                prim.yMin = raster::pixelBound(std::floor(yMin - 0.5) - 1, -1, s.height);
-                prim.yMax = raster::pixelBound(std::ceil(yMax - 0.5) + 1, -1, s.height);
+                // The rows the rasterizer itself bounds the triangle to (raster::triangleRows):
+                // the bands it is listed in are exactly those it can draw in. (A margin of a row
+                // each way, as before, listed a small triangle in a second band a third of the
+                // time, where it was set up again to draw nothing.)
+                const raster::RowBounds rows = raster::triangleRows(prim.window, s.width, s.height);
+                prim.yMin = rows.yMin;
+                prim.yMax = rows.yMax;
+                // Here, once and on assembly's threads, not in every band the rasterizer draws it in.
+                if (pipeline.shading != Shading::flat) prim.planes = primitivePlaneMagnitudes(pipeline, prim);
             }
         }
     }
