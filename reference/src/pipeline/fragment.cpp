@@ -375,13 +375,32 @@ PlaneMagnitudes planeMagnitudes(const Pipeline& pipeline, const RasterPrimitive&
     return m;
 }
 
+// A Phong primitive's normal and position, each component known to interpolationRoundingPerUnit()
+// times its own planes' magnitude (planeMagnitudes() keeps only the largest of the three). Where
+// the components' planes differ (a sphere's silhouette slivers: the normal's component across the
+// sliver changes fastest), the lighting's slopes weigh each by its own bound.
+struct PhongBoxes {
+    Vec3<double> normal{0.0}, position{0.0};
+};
+
+PhongBoxes phongBoxes(const Pipeline& pipeline, const RasterPrimitive& prim) {
+    PhongBoxes b;
+    if (prim.point) return b;  // nothing is interpolated
+    for (int k = 0; k < 3; ++k) {
+        const std::size_t c = std::size_t(k);
+        b.normal[k] = attributeMagnitude(pipeline, prim, phong::normal + c, phong::normal + c + 1);
+        b.position[k] = attributeMagnitude(pipeline, prim, phong::position + c, phong::position + c + 1);
+    }
+    return b;
+}
+
 // A Phong fragment's sensitivity at its own attributes, `a` as the shading interpolated them:
 // each component of the normal and of the position is known to interpolationRoundingPerUnit()
-// times its planes' magnitude, so the vectors to √3 times that; sensitivity.h bounds how far
-// errors of that size can move the colour (not to first order only: sound at the highlight's
+// times its planes' magnitude (`boxes`); sensitivity.h bounds how far errors inside those boxes
+// can move the colour (not to first order only: sound at the highlight's
 // peak too), returned per unit of the comparator's interpolation term.
 PixelSensitivity phongSensitivity(const Pipeline& pipeline, const RasterPrimitive& prim, const Attrs& a,
-                                  const PlaneMagnitudes& m) {
+                                  const PlaneMagnitudes& m, const PhongBoxes& boxes) {
     const SceneDesc& scene = pipeline.scene;
     const Vec3<double> pos(a[phong::position], a[phong::position + 1], a[phong::position + 2]);
     const Vec3<double> nRaw(a[phong::normal], a[phong::normal + 1], a[phong::normal + 2]);
@@ -394,10 +413,9 @@ PixelSensitivity phongSensitivity(const Pipeline& pipeline, const RasterPrimitiv
         material = applyColorMaterial(material, scene.colorMaterial, prim.back ? Face::back : Face::front, current);
     }
     const double perUnit = interpolationRoundingPerUnit(pipeline.policy);
-    const double vectorPerUnit = std::sqrt(3.0) * perUnit;
     const PhongSensitivity p = pipeline::phongSensitivity(std::span<const Light>(pipeline.expanded.lightsEye),
                                                           scene.lightModel, pipeline.policy, material, pos, n, nLength,
-                                                          vectorPerUnit * m.normal, vectorPerUnit * m.position);
+                                                          perUnit * boxes.normal, perUnit * boxes.position);
     // The current colour's planes move the colour only through colour material: the general
     // pipeline interpolates them regardless (`materials.prepared` is the specialized pipeline's).
     const double color = scene.colorMaterial.enabled ? m.color : 0.0;
@@ -523,6 +541,7 @@ void rasterizeBand(const Pipeline& pipeline, const std::vector<std::uint32_t>& b
         const RasterPrimitive& prim = pipeline.primitives[i];
         const bool sensitive = pipeline.shading != Shading::flat || prim.point;
         const PlaneMagnitudes magnitudes = sensitive ? planeMagnitudes(pipeline, prim) : PlaneMagnitudes{};
+        const PhongBoxes boxes = pipeline.shading == Shading::phong ? phongBoxes(pipeline, prim) : PhongBoxes{};
         const std::optional<TextureDesc>& batchTexture = pipeline.expanded.batches[std::size_t(prim.batch)].texture;
         const auto draw = [&](auto textured) {
             constexpr bool kTextured = decltype(textured)::value;
@@ -533,7 +552,7 @@ void rasterizeBand(const Pipeline& pipeline, const std::vector<std::uint32_t>& b
                     // Interpolated once, for the shading and its sensitivity.
                     const Attrs a = interpolateAttrs(pipeline, prim, f);
                     processFragment<kTextured>(pipeline, prim, texture, f, &a, pixels, pixels[at]);
-                    pixels.addSensitivity(at, phongSensitivity(pipeline, prim, a, magnitudes));
+                    pixels.addSensitivity(at, phongSensitivity(pipeline, prim, a, magnitudes, boxes));
                     return;
                 }
                 processFragment<kTextured>(pipeline, prim, texture, f, nullptr, pixels, pixels[at]);

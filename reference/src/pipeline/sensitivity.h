@@ -28,6 +28,7 @@
 #include "glint/reference/state.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -88,56 +89,113 @@ inline LightingSensitivity lightingSensitivity(std::span<const Light> lights, co
 
 // --- Phong: how far the interpolation's error can move the colour -------------------------------
 //
-// GL interpolates the unnormalized normal n and the eye position p per fragment; let each come
-// out wrong by at most ρ_n = max‖δn‖ and ρ_p = max‖δp‖. The bound below is not first-order: it
-// holds for any errors of those sizes, so it stays sound where the first-order slope vanishes
-// (the highlight's peak, sin θ → 0) and where it is largest.
+// GL interpolates the unnormalized normal n and the eye position p per fragment; let each
+// component come out wrong by at most e_n,i and e_p,i (a box: |δn_i| ≤ e_n,i), so each vector by
+// at most ρ = ‖e‖₂ in length. The bound below is not first-order: it holds for any errors inside
+// the boxes, so it stays sound where the first-order slope vanishes (the highlight's peak,
+// sin θ → 0) and where it is largest. Where a quantity is linear in a vector's error it is bounded
+// through the box itself, Σ e_i·|v_i| for δ·v, instead of ρ·‖v‖ (up to √3 times larger).
 //
-// 1. Directions. A vector u moved by at most ρ < ‖u‖ turns by at most turn(ρ, ‖u‖) = asin(ρ/‖u‖)
-//    (the largest angle between u and a point of the ball of radius ρ around it); ρ ≥ ‖u‖ allows
-//    any direction (π). So n̂ turns by φ_n = turn(ρ_n, ‖n‖); a positional light's VP̂ by
-//    φ_l = turn(ρ_p, d), d its distance; the local viewer's VP̂_e by φ_v = turn(ρ_p, ‖p‖);
-//    directional lights and the infinite viewer not at all. A unit vector turned by φ moves by
-//    its chord 2 sin(φ/2), so VP̂ + VP̂_e moves by at most c_l + c_v and ĥ turns by
-//    φ_h = turn(c_l + c_v, ‖VP̂ + VP̂_e‖). The classic model's r = 2(n̂·VP̂)n̂ − VP̂ is VP̂ mirrored
-//    in n̂: it turns by at most 2φ_n + φ_l.
-// 2. Cosines. Two unit vectors at angle θ, x = cos θ, each turned by angles summing to Δ, end at an
-//    angle θ' with |θ' − θ| ≤ Δ (the triangle inequality on the sphere), and
-//      cos(θ + t) − cos θ = −sin θ·sin t − cos θ·(1 − cos t)
-//    gives, for |t| ≤ Δ ≤ π/2,
-//      |δx| ≤ sqrt(1 − x²)·sin Δ + |x|·(1 − cos Δ)                                         (*)
-//    whose first term is the first-order one, (δn·(ĥ − x n̂))/‖n‖ at its largest, |δn|·sin θ/‖n‖,
-//    and whose second, ≤ Δ²/2, is the whole change at the peak (sin θ = 0: x = 1 can only
-//    fall, by 1 − cos Δ). Past π/2, |δx| ≤ 1 + |x|. This bounds n̂ ⊙ VP̂ (Δ = φ_n + φ_l), n̂ ⊙ ĥ
-//    (Δ = φ_n + φ_h; r ⊙ VP̂_e: Δ = 2φ_n + φ_l + φ_v) and the spot's −VP̂ ⊙ ŝ (Δ = φ_l); the
-//    clamp at 0 is 1-Lipschitz and, both vectors being unit, the true value stays ≤ 1.
+// 1. A unit vector â = a/‖a‖, a moved by δ in its box (ρ < ‖a‖). Split a + δ = (‖a‖ + δ·â)·â + δ⊥:
+//    â' = cos α·â + δ⊥/‖a + δ‖, α the angle it turns, so for any v, exactly,
+//      (â' − â)·v = −(1 − cos α)·(â·v) + δ·v⊥/‖a + δ‖,    v⊥ = v − (v·â)·â,
+//    and with ‖a + δ‖ ≥ ‖a‖ − ρ, sin α ≤ ρ/‖a‖ (the farthest direction in the ball), α ≤ π/2:
+//      |(â' − â)·v| ≤ (Σ e_i·|v⊥,i|)/(‖a‖ − ρ) + |â·v|·(1 − cos α_max)                      (M)
+//    and ‖â' − â‖ = 2 sin(α/2) ≤ sqrt(2(1 − cos α_max)), its chord. ρ ≥ ‖a‖ allows any direction:
+//    |(â' − â)·v| ≤ 2‖v‖. n̂ moves so with n's box; a positional light's VP̂ (VP = P − p, δVP = −δp)
+//    and the local viewer's VP̂_e (= −p/‖p‖) with p's; a directional light's and the infinite
+//    viewer's not at all.
+// 2. A cosine x = n̂·û of two moving unit vectors:
+//      x' − x = (n̂' − n̂)·û + n̂·(û' − û) + (n̂' − n̂)·(û' − û),
+//    the first by (M), the last by the product of the chords, the second by (M) for û = VP̂ (v = n̂),
+//    and for ĥ = b/‖b‖, b = VP̂ + VP̂_e, by (M)'s identity with δb = δVP̂ + δVP̂_e, ‖δb‖ ≤ β the sum
+//    of their chords: |n̂·(ĥ' − ĥ)| ≤ |δb·w|/(‖b‖ − β) + |x|·(1 − cos α_b), w = n̂ − x·ĥ,
+//    |δb·w| ≤ |δVP̂·w| + |δVP̂_e·w| each by (M). The spot's c = −VP̂·ŝ moves by (M) (v = ŝ). The
+//    classic model's r = 2(n̂·VP̂)n̂ − VP̂ (VP̂ mirrored in n̂, turning by at most 2φ_n + φ_l) keeps the
+//    isotropic bound: x = cos θ with both ends turned by Δ in all, |δx| ≤ sqrt(1 − x²)·sin Δ +
+//    |x|·(1 − cos Δ) (cos(θ + t) − cos θ = −sin θ·sin t − cos θ·(1 − cos t), |t| ≤ Δ ≤ π/2),
+//    1 + |x| past π/2, φ = asin(ρ/‖a‖) each vector's turn.
 // 3. Powers. x^s is monotone on [0, 1], so x' ∈ [x − δx, x + δx] ∩ [0, 1] moves it by at most
-//    max(hi^s − x^s, x^s − lo^s): exact for the interval, every s ≥ 0 (0^0 as the Policy says),
-//    the slope s·x^(s−1) at x's own value to first order and nothing assumed about s ≥ 1.
+//    max(hi^s − x^s, x^s − lo^s): exact for the interval, every s ≥ 0 (0^0 as the Policy says).
 //    The spot factor c^e the same way, 0 where the cone's test can go either way (c ± δc
 //    straddles cos(cutoff)); the specular term 0 where the gate n̂ ⊙ VP̂ > 0 can.
-// 4. Attenuation 1/(k0 + k1·d + k2·d²) is decreasing in d and d moves by at most ρ_p: it stays
-//    within [att(d + ρ_p), att(max(d − ρ_p, 0))].
+// 4. Attenuation 1/(k0 + k1·d + k2·d²) is decreasing in d, d = ‖VP‖; ‖VP + δ‖ lies within
+//    d ± (Σ e_i·|VP̂_i| + ρ²/(2(d − ρ))) (its component along VP̂ moves by δ·VP̂, the rest adds at
+//    most ‖δ⊥‖²/(2(d − ρ))) and within d ± ρ: att stays within att(d ± that).
 // 5. A light's colour att·spot·(a_cm·a_cl + d_cm·d_cl·D + s_cm·s_cl·S) (D = n̂ ⊙ VP̂, S the gated
-//    power) is, per channel, a sum of products of non-negative factors each known to lie in an
-//    interval around the reference's value; each product moves by at most the larger distance
-//    from its value to the product of the lower or of the upper ends, times the channel's
-//    coefficient (its largest over channels here). The lights' changes add; the emission and
-//    the scene's ambient do not move.
+//    power), per channel. Where att and spot cannot move (no attenuation, no positional spot) and
+//    neither the clamp of D, nor S's gate nor its clamp at 0 can act, and s ≥ 1, each term is
+//    its value's slope times x' − x plus a remainder: D' − D = x' − x, and S' − S =
+//    S'(x)·(x' − x) + (S'(ξ) − S'(x))·(x' − x) for some ξ in [lo, hi] (the mean value theorem),
+//    S' = s·x^(s−1) monotone there, so the remainder is at most max|S'(lo|hi) − S'(x)|·δx. The
+//    part of x' − x linear in δn, δn·û⊥/‖n + δn‖ (1.), is the same denominator for every term: a
+//    channel's sum of them is δn·G/‖n + δn‖, G = Σ k·slope·û⊥ over those terms and lights,
+//    bounded by Σ e_n,i·|G_i|/(‖n‖ − ρ_n) once (the lights' and terms' pulls on the normal
+//    cancel in part); the rest of each x' − x and the remainders add. Every other term is, per
+//    channel, a product of non-negative factors each known to lie in an interval around the
+//    reference's value; it moves by at most the larger distance from its value to the product of
+//    the lower or of the upper ends, times the channel's coefficient. The channels' changes are
+//    summed over lights separately and the largest taken; the emission and the scene's ambient do
+//    not move.
 
-// The angle a vector of length `length` can turn when moved by at most `error` (1. above).
+// The angle a vector of length `length` can turn when moved by at most `error` (2. above).
 inline double turnAngle(double error, double length) {
     if (!(error < length)) return std::numbers::pi;
     return std::asin(error / length);
 }
 
-// (*) above: how far x = cos θ can move when the angle moves by at most `turn`.
+// 2. above: how far x = cos θ can move when the angle moves by at most `turn`.
 inline double cosineChange(double x, double turn) {
     const double ax = std::min(std::abs(x), 1.0);
     if (!(turn < std::numbers::pi / 2)) return 1 + ax;
     const double sinTheta = std::sqrt(std::max(0.0, (1 - ax) * (1 + ax)));
     const double halfTurn = std::sin(turn / 2);
     return std::min(1 + ax, sinTheta * std::sin(turn) + ax * 2 * halfTurn * halfTurn);
+}
+
+// Σ e_i·|v_i|: the most δ·v can be with |δ_i| ≤ e_i.
+inline double boxDot(const Vec3<double>& e, const Vec3<double>& v) {
+    return e.x * std::abs(v.x) + e.y * std::abs(v.y) + e.z * std::abs(v.z);
+}
+
+// How the unit vector a/‖a‖ can move when a moves within the box `e` (1. above).
+struct UnitMove {
+    Vec3<double> unit{0.0};  // â
+    Vec3<double> error{0.0};  // the box
+    double denominator = 0;  // ‖a‖ − ρ ≤ ‖a + δ‖
+    double oneMinusCos = 0;  // ≥ 1 − cos α
+    double chord = 0;        // ≥ ‖â' − â‖
+    bool bounded = true;     // ρ < ‖a‖
+    bool still = true;       // the box is empty: â does not move
+
+    // ≥ |(â' − â)·v|, (M).
+    [[nodiscard]] double along(const Vec3<double>& v) const {
+        if (still) return 0;
+        if (!bounded) return 2 * glm::length(v);
+        const double va = glm::dot(v, unit);
+        return boxDot(error, v - va * unit) / denominator + std::abs(va) * oneMinusCos;
+    }
+};
+
+inline UnitMove unitMove(const Vec3<double>& a, const Vec3<double>& error) {
+    UnitMove m;
+    const double length = glm::length(a);
+    m.unit = length > 0 ? a / length : a;
+    m.error = error;
+    const double rho = glm::length(error);
+    m.still = !(rho > 0);
+    if (m.still) return m;
+    m.bounded = rho < length;
+    if (!m.bounded) {
+        m.oneMinusCos = 2;
+        m.chord = 2;
+        return m;
+    }
+    const double sine = rho / length;
+    m.denominator = length - rho;
+    m.oneMinusCos = sine * sine / (1 + std::sqrt(std::max(0.0, (1 - sine) * (1 + sine))));  // 1 − cos, unrounded
+    m.chord = std::min(2.0, std::sqrt(2 * m.oneMinusCos));
+    return m;
 }
 
 // A factor known to lie in [lo, hi] around the reference's value.
@@ -178,19 +236,24 @@ inline double interpolationRoundingPerUnit(const Policy&) { return 3.0 * std::ld
 // A Phong fragment's sensitivities in one pass over the lights, at its own point: `eye` its
 // interpolated eye position, `n` its renormalized normal with the face's sign applied (`nLength`
 // the interpolated normal's length before that), `material` the one it is lit with.
-// `normalError` and `positionError` bound ‖δn‖ and ‖δp‖ of the interpolated (unnormalized) normal
-// and the position. `change` bounds how far those errors can move any channel of the colour (the
-// derivation above); `pow` and `rounding` are lightingSensitivity()'s, evaluated in the same pass.
+// `normalError` and `positionError` bound |δn_i| and |δp_i|, per component, of the interpolated
+// (unnormalized) normal and the position. `change` bounds how far those errors can move any
+// channel of the colour (the derivation above); `pow` and `rounding` are lightingSensitivity()'s,
+// evaluated in the same pass.
 struct PhongSensitivity {
     double change = 0;
     double pow = 0;
     double rounding = 0;
 };
 
+inline Vec3<double> channelProduct(const Color& a, const Color& b) {
+    return {std::abs(a.r * b.r), std::abs(a.g * b.g), std::abs(a.b * b.b)};
+}
+
 inline PhongSensitivity phongSensitivity(std::span<const Light> lights, const LightModel& model,
                                          const Policy& policy, const Material& m, const Vec3<double>& eye,
-                                         const Vec3<double>& n, double nLength, double normalError,
-                                         double positionError) {
+                                         const Vec3<double>& n, double nLength, const Vec3<double>& normalError,
+                                         const Vec3<double>& positionError) {
     PhongSensitivity out;
     out.rounding = std::max({std::abs(m.emission.r), std::abs(m.emission.g), std::abs(m.emission.b)}) +
                    maxChannelProduct(m.ambient, model.ambient);
@@ -200,75 +263,138 @@ inline PhongSensitivity phongSensitivity(std::span<const Light> lights, const Li
     const bool local = model.localViewer;
     const Vec3<double> vpe = vpEye<double>(eye, local);
     const bool blinn = policy.specularModel == SpecularModel::blinnHalfway;
-    const double phiN = turnAngle(normalError, nLength);
-    const double phiV = local ? turnAngle(positionError, glm::length(eye)) : 0.0;
-    const auto chord = [](double phi) { return 2 * std::sin(std::min(phi, std::numbers::pi) / 2); };
+    // n̂'s move: n itself is `n`·nLength (its sign aside, which the box does not see).
+    const UnitMove moveN = unitMove(n * nLength, normalError);
+    const UnitMove moveV = local ? unitMove(-eye, positionError) : UnitMove{};
+    const double rhoN = glm::length(normalError), rhoP = glm::length(positionError);
+    const double phiN = turnAngle(rhoN, nLength);
+    const double phiV = local ? turnAngle(rhoP, glm::length(eye)) : 0.0;
+    // 5.: per channel, δn·G's vector and everything else.
+    std::array<Vec3<double>, 3> pull{};
+    Vec3<double> rest(0.0);
+    const auto addLinear = [&](const Vec3<double>& k, double slope, const Vec3<double>& u) {
+        const Vec3<double> across = u - glm::dot(u, moveN.unit) * moveN.unit;
+        for (int c = 0; c < 3; ++c) pull[std::size_t(c)] += (k[c] * slope) * across;
+    };
     for (const Light& l : lights) {
         const Vec3<double> vp = vpUnit<double>(l, eye);
         const bool positional = l.isPositional();
-        const double d = positional ? glm::length(Vec3<double>(l.positionEye) / l.positionEye.w - eye) : 0.0;
-        const double phiL = positional ? turnAngle(positionError, d) : 0.0;
+        const Vec3<double> toLight = positional ? Vec3<double>(l.positionEye) / l.positionEye.w - eye : Vec3<double>(0.0);
+        const double d = glm::length(toLight);
+        const UnitMove moveL = positional ? unitMove(toLight, positionError) : UnitMove{};
+        const double phiL = positional ? turnAngle(rhoP, d) : 0.0;
         const double attValue = attenuation<double>(l, eye);
         Span att{attValue, attValue, attValue};
-        if (positional && !l.attenuation.isDefault() && positionError > 0) {
-            att.lo = std::min(attValue, attenuationAt(l.attenuation, d + positionError));
-            att.hi = std::max(attValue, attenuationAt(l.attenuation, std::max(d - positionError, 0.0)));
+        if (positional && !l.attenuation.isDefault() && rhoP > 0) {
+            double deltaD = rhoP;
+            if (rhoP < d) deltaD = std::min(deltaD, boxDot(positionError, vp) + rhoP * rhoP / (2 * (d - rhoP)));
+            att.lo = std::min(attValue, attenuationAt(l.attenuation, d + deltaD));
+            att.hi = std::max(attValue, attenuationAt(l.attenuation, std::max(d - deltaD, 0.0)));
         }
         const double spotValue = spotFactor<double>(l, vp, policy);
         const bool spotted = !l.spotCutoff.isOmni() && (positional || policy.spotOnDirectional);
         const double e = l.spotExponent.value();
-        const double cAny =
-            spotted ? clampedDot(-vp, safeNormalize(vec3Of<double>(l.spotDirectionEye))) : 0.0;
+        const Vec3<double> spotDirection = spotted ? safeNormalize(vec3Of<double>(l.spotDirectionEye)) : Vec3<double>(0.0);
+        const double cAny = spotted ? clampedDot(-vp, spotDirection) : 0.0;
         Span spot{spotValue, spotValue, spotValue};
         if (spotted && positional) {
             // A directional light's cone does not move with the position.
-            const double deltaC = cosineChange(cAny, phiL);
+            const double deltaC = moveL.along(spotDirection);
             double cosCutoff = cosDegrees<double>(l.spotCutoff.degrees());
             if (policy.clampSpotCosToZero) cosCutoff = std::max(cosCutoff, 0.0);
             const Span c = powSpan(cAny, deltaC, e, policy);
             spot.lo = std::min(spotValue, cAny - deltaC > cosCutoff ? c.lo : 0.0);
             spot.hi = std::max(spotValue, cAny + deltaC >= cosCutoff ? c.hi : 0.0);
         }
-        const double ka = maxChannelProduct(m.ambient, l.ambient);
-        const double kd = maxChannelProduct(m.diffuse, l.diffuse), ks = maxChannelProduct(m.specular, l.specular);
+        const Vec3<double> ka = channelProduct(m.ambient, l.ambient);
+        const Vec3<double> kd = channelProduct(m.diffuse, l.diffuse), ks = channelProduct(m.specular, l.specular);
+        const double ksMax = std::max({ks.x, ks.y, ks.z});
+        // 2.: n̂ ⊙ VP̂ moves by its n̂ part (the linear one and the rest) and its VP̂ part.
         const double nl = glm::dot(n, vp);
-        const double deltaNl = cosineChange(nl, phiN + phiL);
+        const double nlRest = std::abs(nl) * moveN.oneMinusCos + moveL.along(n) + moveN.chord * moveL.chord;
+        const double deltaNl = moveN.along(vp) + moveL.along(n) + moveN.chord * moveL.chord;
         const double diffuseValue = std::max(nl, 0.0);
         const Span diffuse{std::max(diffuseValue - deltaNl, 0.0), diffuseValue, std::min(diffuseValue + deltaNl, 1.0)};
+        const Span scale = productSpan(att, spot);
+        const bool fixedScale = scale.lo == scale.value && scale.hi == scale.value;
         // n ⊙ ĥ (r ⊙ VP̂_e under the classic model), and how far the errors can move it.
-        double x = 0, deltaX = 0;
-        if (ks > 0) {
+        double x = 0, deltaX = 0, xRest = 0;
+        Vec3<double> halfway(0.0);
+        if (ksMax > 0) {
             if (blinn) {
                 const Vec3<double> sum = vp + vpe;
-                const double phiH = turnAngle(chord(phiL) + chord(phiV), glm::length(sum));
-                x = glm::dot(n, safeNormalize(sum));
-                deltaX = cosineChange(x, phiN + phiH);
+                const double sumLength = glm::length(sum);
+                halfway = sumLength > 0 ? sum / sumLength : sum;
+                x = glm::dot(n, halfway);
+                const Vec3<double> w = n - x * halfway;
+                const double beta = moveL.chord + moveV.chord;
+                double hPart = 0, hChord = 0;  // ≥ |n̂·(ĥ' − ĥ)| and ‖ĥ' − ĥ‖
+                if (beta > 0) {
+                    if (beta < sumLength) {
+                        const double sine = beta / sumLength;
+                        const double oneMinusCos = sine * sine / (1 + std::sqrt(std::max(0.0, (1 - sine) * (1 + sine))));
+                        hPart = (moveL.along(w) + moveV.along(w)) / (sumLength - beta) + std::abs(x) * oneMinusCos;
+                        hChord = std::min(2.0, std::sqrt(2 * oneMinusCos));
+                    } else {
+                        hPart = 2 * unitLength;
+                        hChord = 2;
+                    }
+                }
+                xRest = std::abs(x) * moveN.oneMinusCos + hPart + moveN.chord * hChord;
+                deltaX = moveN.along(halfway) + hPart + moveN.chord * hChord;
             } else {
                 x = glm::dot(reflectionVector(n, vp), vpe);
                 deltaX = cosineChange(x, 2 * phiN + phiL + phiV);
             }
         }
-        Span specular;
-        if (ks > 0) {
-            const Span power = powSpan(std::max(0.0, x), deltaX, s, policy);
-            if (nl - deltaNl > 0) specular = power;              // the gate is open for every error
-            else if (nl + deltaNl > 0) specular = {0.0, nl > 0 ? power.value : 0.0, power.hi};  // either way
+        // 5.: the diffuse term through G where its clamp cannot act.
+        if (fixedScale && moveN.bounded && nl - deltaNl > 0) {
+            addLinear(kd, scale.value, vp);
+            rest += kd * (scale.value * nlRest);
+        } else {
+            rest += kd * spanChange(productSpan(scale, diffuse));
         }
-        const Span scale = productSpan(att, spot);
-        out.change += ka * spanChange(scale) + kd * spanChange(productSpan(scale, diffuse)) +
-                      ks * spanChange(productSpan(scale, specular));
-        if (ks > 0 && s > 0 && nl > 0) out.pow += ks * attValue * spotValue * std::max(s, 1.0) * std::pow(std::max(x, 0.0), s);
+        rest += ka * spanChange(scale);
+        if (ksMax > 0) {
+            const Span power = powSpan(std::max(0.0, x), deltaX, s, policy);
+            const bool gateOpen = nl - deltaNl > 0;
+            if (blinn && fixedScale && moveN.bounded && gateOpen && s >= 1 && x - deltaX > 0) {
+                const double lo = x - deltaX, hi = std::min(x + deltaX, 1.0);
+                const double slope = s * std::pow(x, s - 1);
+                const double curvature = std::max(std::abs(s * std::pow(hi, s - 1) - slope),
+                                                  std::abs(slope - s * std::pow(lo, s - 1)));
+                addLinear(ks, scale.value * slope, halfway);
+                rest += ks * (scale.value * (slope * xRest + curvature * deltaX));
+            } else {
+                Span specular;
+                if (gateOpen) specular = power;                       // the gate is open for every error
+                else if (nl + deltaNl > 0) specular = {0.0, nl > 0 ? power.value : 0.0, power.hi};  // either way
+                rest += ks * spanChange(productSpan(scale, specular));
+            }
+        }
+        if (ksMax > 0 && s > 0 && nl > 0)
+            out.pow += ksMax * attValue * spotValue * std::max(s, 1.0) * std::pow(std::max(x, 0.0), s);
         // The rounding term, as lightingSensitivity() counts it: the spot factor without its cutoff
         // and the specular term whether or not the gate is open.
         const double scaleAny = attValue * (spotted ? lightingPow(cAny, e, policy) : 1.0);
         if (!(scaleAny > 0)) continue;  // 0 exactly: nothing of this light reaches the colour
         const double xAny = std::max(0.0, x);
-        const double specularAny = ks > 0 ? ks * (xAny > 1 ? std::pow(xAny, s) : 1.0) : 0.0;  // ks·max(x, 1)^s
-        const double light = scaleAny * (ka + kd * std::max(unitLength, 1.0) + specularAny);
+        const double specularAny = ksMax > 0 ? ksMax * (xAny > 1 ? std::pow(xAny, s) : 1.0) : 0.0;  // ks·max(x, 1)^s
+        const double light = scaleAny * (std::max({ka.x, ka.y, ka.z}) + std::max({kd.x, kd.y, kd.z}) *
+                                         std::max(unitLength, 1.0) + specularAny);
         int factors = 1;
         if (positional && !l.attenuation.isDefault()) ++factors;
         if (!l.spotCutoff.isOmni()) ++factors;
         out.rounding += factors * light;
+    }
+    for (int c = 0; c < 3; ++c) {
+        // Nothing joined G where n̂ could turn anywhere (and the denominator is then 0).
+        const double linear =
+            moveN.still || !moveN.bounded ? 0.0 : boxDot(normalError, pull[std::size_t(c)]) / moveN.denominator;
+        const double total = linear + rest[c];
+        // A NaN (0 × an unbounded span) or ∞ allows anything.
+        out.change = std::isfinite(total) ? std::max(out.change, total) : std::numeric_limits<double>::max();
+        if (!std::isfinite(total)) break;
     }
     if (!std::isfinite(out.change)) out.change = std::numeric_limits<double>::max();
     if (!std::isfinite(out.rounding)) out.rounding = std::numeric_limits<double>::max();
