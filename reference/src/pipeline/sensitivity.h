@@ -356,7 +356,6 @@ inline PhongSensitivity phongSensitivity(std::span<const Light> lights, const Li
         }
         rest += ka * spanChange(scale);
         if (ksMax > 0) {
-            const Span power = powSpan(std::max(0.0, x), deltaX, s, policy);
             const bool gateOpen = nl - deltaNl > 0;
             if (blinn && fixedScale && moveN.bounded && gateOpen && s >= 1 && x - deltaX > 0) {
                 const double lo = x - deltaX, hi = std::min(x + deltaX, 1.0);
@@ -366,6 +365,7 @@ inline PhongSensitivity phongSensitivity(std::span<const Light> lights, const Li
                 addLinear(ks, scale.value * slope, halfway);
                 rest += ks * (scale.value * (slope * xRest + curvature * deltaX));
             } else {
+                const Span power = powSpan(std::max(0.0, x), deltaX, s, policy);
                 Span specular;
                 if (gateOpen) specular = power;                       // the gate is open for every error
                 else if (nl + deltaNl > 0) specular = {0.0, nl > 0 ? power.value : 0.0, power.hi};  // either way
