@@ -54,7 +54,8 @@ Light coloured(Light l, const Color& ambient, const Color& diffuse, const Color&
 // (the position's error turns VP̂, VP̂_e and ĥ and moves the attenuation and the spot factor: the
 // interval products); a positional light without attenuation, under the infinite and under the
 // local viewer (G, with VP̂ and ĥ moving); three directional lights of different colours and
-// directions, whose pulls on the normal partly cancel in each channel.
+// directions, whose pulls on the normal partly cancel in each channel. The directional light once
+// more on a material with only a specular term.
 std::vector<Scene> scenes(double shininess) {
     Material m = test::blackMaterial();
     m.ambient = Color(0.2, 0.1, 0.3, 1);
@@ -84,7 +85,13 @@ std::vector<Scene> scenes(double shininess) {
     LightModel local = test::darkModel();
     local.ambient = Color(0.1, 0.1, 0.1, 1);
     local.localViewer = true;
+    // Without diffuse, nothing first-order is left at ĥ's peak to cover the specular's fall there.
+    Material specularOnly = m;
+    specularOnly.ambient = Color(0, 0, 0, 1);
+    specularOnly.diffuse = Color(0, 0, 0, 1);
     return {{"directional, infinite viewer", {directional}, infinite, m, Vec3<double>(0.0, 0.0, -3.0)},
+            {"directional, infinite viewer, specular only", {directional}, infinite, specularOnly,
+             Vec3<double>(0.0, 0.0, -3.0)},
             {"positional spot with attenuation, local viewer", {spot}, local, m, eye},
             {"positional, infinite viewer", {near}, infinite, m, eye},
             {"positional, local viewer", {near}, local, m, eye},

@@ -33,8 +33,9 @@ struct PixelSensitivity {
     // magnitude where the driver evaluates it fused at the pixel, softpipe's derived setup and quad
     // evaluation otherwise): Gouraud's colours directly; Phong's normal and position errors carried
     // through the lighting equation by sensitivity.h's phongSensitivity, a bound on the whole change
-    // (each cosine's lever sqrt(1 − x²) and its second-order fall at the peak, powers, spot,
-    // attenuation and gate over their exact ranges), not a first-order slope.
+    // for errors inside each component's own box (exact to first order: the lights' and terms'
+    // slopes summed per channel, then Σ e_i·|G_i|; the second-order rest, the powers' curvature,
+    // spot, attenuation and gate over their exact ranges), not a first-order slope.
     float interpolation = 0;
     // Σ over lights of (specular colour) · att · spot · max(s, 1) · x^s, what an error ε in the
     // exponent of exp2(s·log2 x) moves the colour by, per unit of ε: Phong at the fragment's own
