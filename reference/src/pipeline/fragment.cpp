@@ -384,8 +384,11 @@ PlaneMagnitudes planeMagnitudes(const Pipeline& pipeline, const RasterPrimitive&
         m.color = attributeMagnitude(pipeline, prim, 0, texcoord::s);
         return m;
     }
-    m.position = attributeMagnitude(pipeline, prim, phong::position, phong::position + 3);
-    m.normal = attributeMagnitude(pipeline, prim, phong::normal, phong::normal + 3);
+    for (int k = 0; k < 3; ++k) {
+        const std::size_t c = std::size_t(k);
+        m.normal[k] = attributeMagnitude(pipeline, prim, phong::normal + c, phong::normal + c + 1);
+        m.position[k] = attributeMagnitude(pipeline, prim, phong::position + c, phong::position + c + 1);
+    }
     if (!pipeline.batches[std::size_t(prim.batch)].prepared)
         m.color = attributeMagnitude(pipeline, prim, phong::color, phong::color + 4);
     return m;
@@ -393,9 +396,9 @@ PlaneMagnitudes planeMagnitudes(const Pipeline& pipeline, const RasterPrimitive&
 
 // A Phong fragment's sensitivity at its own attributes, `a` as the shading interpolated them:
 // each component of the normal and of the position is known to interpolationRoundingPerUnit()
-// times its planes' magnitude, so the vectors to √3 times that; sensitivity.h bounds how far
-// errors of that size can move the colour (not to first order only: sound at the highlight's
-// peak too), returned per unit of the comparator's interpolation term.
+// times its own planes' magnitude (PlaneMagnitudes' boxes); sensitivity.h bounds how far errors
+// inside those boxes can move the colour (not to first order only: sound at the highlight's peak
+// too), returned per unit of the comparator's interpolation term.
 PixelSensitivity phongSensitivity(const Pipeline& pipeline, const RasterPrimitive& prim, const Attrs& a,
                                   const PlaneMagnitudes& m) {
     const SceneDesc& scene = pipeline.scene;
@@ -405,11 +408,10 @@ PixelSensitivity phongSensitivity(const Pipeline& pipeline, const RasterPrimitiv
     const Vec3<double> n = (prim.back ? -1.0 : 1.0) * (nLength > 0 ? nRaw / nLength : nRaw);
     const BatchMaterials& materials = pipeline.batches[std::size_t(prim.batch)];
     const double perUnit = interpolationRoundingPerUnit();
-    const double vectorPerUnit = std::sqrt(3.0) * perUnit;
     const auto litWith = [&](const Material& material) {
         return pipeline::phongSensitivity(std::span<const Light>(pipeline.expanded.lightsEye), scene.lightModel,
-                                          pipeline.policy, material, pos, n, nLength, vectorPerUnit * m.normal,
-                                          vectorPerUnit * m.position);
+                                          pipeline.policy, material, pos, n, nLength, perUnit * m.normal,
+                                          perUnit * m.position);
     };
     // The batch's own material, not a copy per fragment, unless colour material changes it here.
     const Material& batchMaterial = prim.back ? materials.back : materials.front;

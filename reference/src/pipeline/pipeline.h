@@ -88,10 +88,14 @@ struct ScanlinePolygon {
     std::vector<Attrs> attrs;
 };
 
-// The largest plane rounding bound of a primitive's interpolated colours, normals and positions
-// (fragment.cpp, planeMagnitudes), in units of the comparator's interpolation term.
+// The plane rounding bounds of a primitive's interpolated attributes (fragment.cpp,
+// planeMagnitudes), in units of the comparator's interpolation term: the largest over its colours;
+// per component for Phong's normal and position, a box for each (where the components' planes
+// differ, as across a sphere's silhouette slivers, where the normal's component across the sliver
+// changes fastest, the lighting's slopes weigh each by its own bound: sensitivity.h).
 struct PlaneMagnitudes {
-    double color = 0, normal = 0, position = 0;
+    double color = 0;
+    glm::dvec3 normal{0.0}, position{0.0};
 };
 
 // A point or triangle as the rasterizer draws it.
