@@ -204,9 +204,10 @@ void drawBands(const Pipeline& p, pipeline::WorkingMemory& memory, std::vector<s
 
 // RefImage::ranges from the reference frame and the two decision frames. A band without a
 // primitive whose colours can differ between them (bandFlips false) is the same in all three,
-// pixel for pixel: skipped. Their geometry is the same (only vertex colours differ), so a pixel's coverage and candidates correspond one to one
-// unless a colour coincidence merged two candidates in one frame and not in another: then one range
-// spans all of the pixel's values in the three frames.
+// pixel for pixel: skipped. Their geometry is the same (only vertex colours differ), so a pixel's
+// coverage and candidates correspond one to one unless a colour coincidence merged two candidates
+// in one frame and not in another: then one range spans all of the pixel's values in the three
+// frames.
 void decisionRanges(const SceneDesc& scene, RefImage& out, const RefImage& low, const RefImage& high,
                     const std::vector<char>& bandFlips) {
     const bool fixedPoint = scene.framebuffer != FramebufferFormat::float32;

@@ -285,8 +285,9 @@ double planeMagnitude(const RasterPrimitive& prim, const std::array<double, 3>& 
     return fMax + 2 * (gx * extent.x + gy * extent.y);
 }
 
-// softpipe's rounding of one attribute's plane, in units of u = 2^-24 (Mesa 22.3.6; each float
-// operation's result carries a relative error ≤ u, summed to first order), from the plane's own
+// softpipe's rounding of one attribute's plane, in units of u = 2^-24 (Mesa 22.3.6, checked against
+// its source: Debian's mesa_22.3.6 orig tarball, `apt-get source mesa`; each float operation's
+// result carries a relative error ≤ u, summed to first order), from the plane's own
 // terms (texture.cpp, softpipePlaneRounding) rather than a bound on them: g = (∂f/∂x, ∂f/∂y),
 // (x0, y0) the window position of vmin (the vertex lowest in the driver's y, which runs either
 // way up: each vertex that may be vmin either way, within its float window error, is taken and

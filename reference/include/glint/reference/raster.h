@@ -308,7 +308,6 @@ void triangleInBand(const std::array<WindowVertex, 3>& v, const Grid& grid, cons
         g.invDdy = g.ddy != 0 ? 1.0 / g.ddy : 0.0;
     }
 
-
     // Span bounds. With E(P) = ddx·(P_y − y0) − ddy·(P_x − x0) an edge's double edge function
     // (len = its length), a centre passes that edge's test only if E ≥ −M: the double test asks
     // E > −err·len, and the fixed-point one asks E' ≥ 0 for the snapped edge, whose endpoints move
