@@ -16,6 +16,7 @@
 #include <cstring>
 #include <limits>
 #include <optional>
+#include <span>
 #include <type_traits>
 #include <utility>
 
@@ -341,8 +342,10 @@ double planeError(const Policy& policy, const RasterPrimitive& prim, const std::
     return (premultiplied ? 9 : 8) * p / 3;  // no plane: planeMagnitude's fallback, the whole spread
 }
 
-// The largest plane rounding bound (planeError) over attributes [begin, end) of `prim`.
-double attributeMagnitude(const Pipeline& pipeline, const RasterPrimitive& prim, std::size_t begin, std::size_t end) {
+// Each plane rounding bound (planeError; under perspective with the 1/w plane's and the
+// division's) of attributes [begin, begin + out.size()) of `prim`, into `out`: max(0, bound), 0
+// past the attributes in use. What they share (the extent, w_max, the 1/w plane's bound) once.
+void attributeBounds(const Pipeline& pipeline, const RasterPrimitive& prim, std::size_t begin, std::span<double> out) {
     const int height = pipeline.scene.height;
     const PlaneExtent extent = planeExtent(prim, height);
     const Policy& policy = pipeline.policy;
@@ -352,8 +355,10 @@ double attributeMagnitude(const Pipeline& pipeline, const RasterPrimitive& prim,
     const double invWMagnitude = perspective ? planeError(policy, prim, prim.invW, extent, height, false) : 0;
     // softpipe's 1/w_i and the division (above), in units of 3u.
     const double division = policy.planeArithmetic == PlaneArithmetic::softpipeQuad ? 1.0 : 0.0;
-    double m = 0;
-    for (std::size_t k = begin; k < std::min(end, pipeline.attrsUsed); ++k) {
+    for (std::size_t j = 0; j < out.size(); ++j) {
+        const std::size_t k = begin + j;
+        out[j] = 0;
+        if (k >= pipeline.attrsUsed) continue;
         std::array<double, 3> f{}, fOverW{};
         double fMax = 0;
         for (std::size_t i = 0; i < 3; ++i) {
@@ -361,12 +366,24 @@ double attributeMagnitude(const Pipeline& pipeline, const RasterPrimitive& prim,
             fOverW[i] = f[i] * prim.invW[i];
             fMax = std::max(fMax, std::abs(f[i]));
         }
-        m = std::max(m, perspective ? wMax * (planeError(policy, prim, fOverW, extent, height, true) +
-                                              fMax * invWMagnitude) +
-                                          division * fMax
-                                    : planeError(policy, prim, f, extent, height, false));
+        out[j] = std::max(0.0, perspective ? wMax * (planeError(policy, prim, fOverW, extent, height, true) +
+                                                     fMax * invWMagnitude) +
+                                                 division * fMax
+                                           : planeError(policy, prim, f, extent, height, false));
     }
-    return std::isfinite(m) ? m : std::numeric_limits<double>::max();
+}
+
+// A bound that is not finite allows anything.
+double finiteBound(double m) { return std::isfinite(m) ? m : std::numeric_limits<double>::max(); }
+
+// The largest plane rounding bound (attributeBounds) over attributes [begin, end) of `prim`.
+double attributeMagnitude(const Pipeline& pipeline, const RasterPrimitive& prim, std::size_t begin, std::size_t end) {
+    std::array<double, kAttrs> bounds{};
+    const std::span<double> used(bounds.data(), end - begin);
+    attributeBounds(pipeline, prim, begin, used);
+    double m = 0;
+    for (const double b : used) m = std::max(m, b);
+    return finiteBound(m);
 }
 
 PlaneMagnitudes planeMagnitudes(const Pipeline& pipeline, const RasterPrimitive& prim) {
@@ -385,10 +402,13 @@ PlaneMagnitudes planeMagnitudes(const Pipeline& pipeline, const RasterPrimitive&
         m.color = attributeMagnitude(pipeline, prim, 0, texcoord::s);
         return m;
     }
+    // Per component (a box each), in one pass over the shared setup.
+    std::array<double, 3> normal{}, position{};
+    attributeBounds(pipeline, prim, phong::normal, normal);
+    attributeBounds(pipeline, prim, phong::position, position);
     for (int k = 0; k < 3; ++k) {
-        const std::size_t c = std::size_t(k);
-        m.normal[k] = attributeMagnitude(pipeline, prim, phong::normal + c, phong::normal + c + 1);
-        m.position[k] = attributeMagnitude(pipeline, prim, phong::position + c, phong::position + c + 1);
+        m.normal[k] = finiteBound(normal[std::size_t(k)]);
+        m.position[k] = finiteBound(position[std::size_t(k)]);
     }
     if (!pipeline.batches[std::size_t(prim.batch)].prepared)
         m.color = attributeMagnitude(pipeline, prim, phong::color, phong::color + 4);
