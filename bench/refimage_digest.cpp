@@ -164,7 +164,7 @@ int main(int argc, char** argv) try {
                                        config,
                                        digest(image.color.pixels), digest(image.coverage),
                                        digest(image.candidateBegin, image.candidates),
-                                       digest(image.unrounded, image.unroundedCandidates), digest(image.sensitivity),
+                                       digest(image.unrounded, image.unroundedCandidates), digest(image.sensitivity, image.candidateSensitivity),
                                        digest(image.ranges));
                         }
             }

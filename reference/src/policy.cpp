@@ -50,8 +50,11 @@ std::optional<Policy> Policy::profile(std::string_view name) {
         p.subpixelBits = 4;
         // softpipe draws every quad through the draw module's pipeline (measured).
         p.quadSplit = QuadSplit::mesa;
-        // Its planes' float setup and unfused per-quad evaluation (fragment.cpp: planeError).
+        // Its planes' float setup and unfused per-quad evaluation (fragment.cpp: planeError),
+        // anchored at the vertex lowest in its own rows: OSMesa's window-system buffer runs
+        // top-down, a framebuffer object bottom-up (policy.h: WindowRows).
         p.planeArithmetic = PlaneArithmetic::softpipeQuad;
+        p.windowRows = name == "mesa-softpipe" ? WindowRows::topDown : WindowRows::bottomUp;
         return p;
     }
     // zink: Mesa's GL on Vulkan. Vulkan has no quads; zink's are split (v0,v1,v3),(v1,v2,v3) and
@@ -95,6 +98,7 @@ Policy Policy::conformant(const Policy& implementation) {
     p.fillConvention = implementation.fillConvention;
     p.subpixelBits = implementation.subpixelBits;
     p.planeArithmetic = implementation.planeArithmetic;
+    p.windowRows = implementation.windowRows;
     p.powEvaluation = implementation.powEvaluation;
     return p;
 }

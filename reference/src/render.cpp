@@ -154,17 +154,15 @@ void drawBands(const Pipeline& p, pipeline::WorkingMemory& memory, std::vector<s
     out.candidateBegin.resize(pixelCount + 1);
     out.candidates.clear();
     out.unroundedCandidates.clear();
+    out.candidateSensitivity.clear();
     const bool fixedPoint = scene.framebuffer != FramebufferFormat::float32;
     out.unrounded.resize(fixedPoint ? pixelCount : 0);
     const glm::vec4 background = pipeline::quantize(glm::vec4(scene.background), scene.framebuffer);
     // Each band's candidates, with out.candidateBegin holding offsets within its band until the
     // bands are joined.
-    std::vector<std::vector<glm::vec4>>& bandCandidates = memory.bandCandidates;
+    std::vector<pipeline::BandCandidates>& bandCandidates = memory.bandCandidates;
     bandCandidates.resize(bins.size());
-    for (std::vector<glm::vec4>& c : bandCandidates) c.clear();
-    std::vector<std::vector<glm::vec4>>& bandUnrounded = memory.bandUnroundedCandidates;
-    bandUnrounded.resize(bins.size());
-    for (std::vector<glm::vec4>& c : bandUnrounded) c.clear();
+    for (pipeline::BandCandidates& c : bandCandidates) c.clear();
 
     const int workers = std::clamp(p.threads, 1, std::max(1, bands));
     memory.bandPixels.resize(std::size_t(workers));
@@ -177,7 +175,7 @@ void drawBands(const Pipeline& p, pipeline::WorkingMemory& memory, std::vector<s
         pipeline::rasterizeBand(p, bins[band], grid, window, pixels);
         const std::size_t first = std::size_t(b) * kBand * std::size_t(W);
         const std::size_t count = std::size_t(window.yEnd - window.yBegin) * std::size_t(W);
-        pipeline::resolveBand(p, pixels, first, count, background, out, bandCandidates[band], bandUnrounded[band]);
+        pipeline::resolveBand(p, pixels, first, count, background, out, bandCandidates[band]);
     });
 
     // Join the bands' candidates into one CSR array.
@@ -193,11 +191,12 @@ void drawBands(const Pipeline& p, pipeline::WorkingMemory& memory, std::vector<s
             continue;
         }
         for (std::size_t i = first; i < last; ++i) out.candidateBegin[i] += std::uint32_t(base);
-        const std::vector<glm::vec4>& cands = bandCandidates[std::size_t(b)];
-        out.candidates.insert(out.candidates.end(), cands.begin(), cands.end());
-        const std::vector<glm::vec4>& unrounded = bandUnrounded[std::size_t(b)];
-        out.unroundedCandidates.insert(out.unroundedCandidates.end(), unrounded.begin(), unrounded.end());
-        base += cands.size();
+        const pipeline::BandCandidates& cands = bandCandidates[std::size_t(b)];
+        out.candidates.insert(out.candidates.end(), cands.colors.begin(), cands.colors.end());
+        out.unroundedCandidates.insert(out.unroundedCandidates.end(), cands.unrounded.begin(), cands.unrounded.end());
+        out.candidateSensitivity.insert(out.candidateSensitivity.end(), cands.sensitivity.begin(),
+                                        cands.sensitivity.end());
+        base += cands.colors.size();
     }
     out.candidateBegin[pixelCount] = std::uint32_t(out.candidates.size());
 }

@@ -1,6 +1,7 @@
 // The per-pixel candidate store (src/pipeline/band_pixels.h): candidates of one colour are one
 // value, so that N coplanar copies of a triangle leave one candidate, not N (each fragment scans
-// the list: N of them made a pixel's cost quadratic).
+// the list: N of them made a pixel's cost quadratic); each candidate carries the sensitivity of the
+// fragments that gave it, and loses it with them.
 #include "pipeline/band_pixels.h"
 
 #include <catch2/catch.hpp>
@@ -10,31 +11,56 @@ using glint::pipeline::BandPixels;
 using glint::pipeline::Candidate;
 using glint::pipeline::PixelState;
 
+namespace {
+PixelSensitivity interpolation(float v) {
+    PixelSensitivity s;
+    s.interpolation = v;
+    return s;
+}
+}  // namespace
+
 TEST_CASE("reference.band_pixels.equal_colours_merge_into_one_candidate_at_the_nearest_depth", "[unit]") {
     BandPixels band;
     band.reset(1);
     PixelState& px = band[0];
     const glm::vec4 white(1.0f), red(1.0f, 0.0f, 0.0f, 1.0f);
-    for (int i = 0; i < 1000; ++i) band.push(px, {white, 0.5 - 0.0001 * (i % 7)});
-    band.push(px, {red, 0.25});
-    band.push(px, {white, 0.75});
-    band.push(px, {red, 0.125});
+    for (int i = 0; i < 1000; ++i) band.push(px, {white, 0.5 - 0.0001 * (i % 7)}, interpolation(float(i)));
+    band.push(px, {red, 0.25}, interpolation(7));
+    band.push(px, {white, 0.75}, interpolation(5));
+    band.push(px, {red, 0.125}, interpolation(3));
     REQUIRE(band.candidateCount(px) == 2);
     CHECK(band.candidate(px, 0).color == white);
     CHECK(band.candidate(px, 0).zNear == 0.5 - 0.0001 * 6);
     CHECK(band.candidate(px, 1).color == red);
     CHECK(band.candidate(px, 1).zNear == 0.125);
-    // Erasing what lies surely behind z = 0.3 removes white (nearest 0.4994) and keeps red.
+    // Merged candidates keep the largest sensitivity of the fragments that gave them.
+    CHECK(band.moreSensitivity(px, 1).interpolation == 7);
+    // Erasing what lies surely behind z = 0.3 removes white (nearest 0.4994) and keeps red, which
+    // moves to the front with its own sensitivity: white's 999 goes with white.
     band.eraseIf(px, [](const Candidate& c) { return c.zNear > 0.3; });
     REQUIRE(band.candidateCount(px) == 1);
     CHECK(band.candidate(px, 0).color == red);
+    PixelSensitivity first;
+    (void)band.take(0, first);
+    CHECK(first.interpolation == 7);
 }
 
 TEST_CASE("reference.band_pixels.distinct_colours_stay_separate_candidates", "[unit]") {
     BandPixels band;
     band.reset(1);
     PixelState& px = band[0];
-    for (int i = 0; i < 10; ++i) band.push(px, {glm::vec4(float(i) / 16, 0.0f, 0.0f, 1.0f), 0.5});
+    for (int i = 0; i < 10; ++i)
+        band.push(px, {glm::vec4(float(i) / 16, 0.0f, 0.0f, 1.0f), 0.5}, interpolation(float(10 * i)));
     REQUIRE(band.candidateCount(px) == 10);
     for (std::size_t i = 0; i < 10; ++i) CHECK(band.candidate(px, i).color.r == float(i) / 16);
+    for (std::size_t i = 1; i < 10; ++i) CHECK(band.moreSensitivity(px, i).interpolation == float(10 * i));
+    // Erasing the odd ones compacts the list; every survivor keeps its own sensitivity.
+    band.eraseIf(px, [](const Candidate& c) { return int(c.color.r * 16) % 2 == 1; });
+    REQUIRE(band.candidateCount(px) == 5);
+    for (std::size_t i = 1; i < 5; ++i) CHECK(band.moreSensitivity(px, i).interpolation == float(20 * i));
+    // The first's is take()'s; the pixel is left in its initial state.
+    PixelSensitivity first;
+    (void)band.take(0, first);
+    CHECK(first.interpolation == 0);
+    CHECK(band.candidateCount(band[0]) == 0);
 }

@@ -4,8 +4,9 @@
 // tri_linear_coeff, tri_persp_coeff), sp_fs_exec.c (setup_pos_vector, the quad's 1/w) and
 // tgsi_exec.c (eval_linear_coef, eval_perspective_coef). The truth is the exact plane (or the exact
 // perspective-correct interpolation) through the same float vertices, in double, at each covered
-// pixel centre. softpipe's window y may run either way up against the reference's: each triangle
-// is checked against the bound of both.
+// pixel centre. softpipe's window y runs either way up against GL's (policy.h: WindowRows): each
+// triangle is checked against the bound taken as GL's y, softpipe's rows bottom-up, and as the
+// other way up, softpipe's rows top-down; the bound for the wrong way is a negative control.
 #include "pipeline/pipeline.h"
 #include "pipeline/texture.h"
 
@@ -38,7 +39,11 @@ enum class Control {
 };
 
 // The largest |emulated − exact| over the pixel centres inside the triangle; −1 when none is.
-double softpipeError(const std::array<Vertex, 3>& in, bool perspective, Control control = Control::none) {
+// `perW`, perspective-correct: the largest (|emulated − exact| − 3u·max|v|)·(1/w) at a pixel, its
+// error beyond the division's scaled to w = 1 (the bound at a pixel of w is w times the planes'
+// part, fragment.cpp: gouraudSensitivityAt).
+double softpipeError(const std::array<Vertex, 3>& in, bool perspective, Control control = Control::none,
+                     double* perW = nullptr) {
     std::array<Vertex, 3> s = in;  // setup_sort_vertices: by y
     std::sort(s.begin(), s.end(), [](const Vertex& a, const Vertex& b) { return a.y < b.y; });
     const Vertex &vmin = s[0], &vmid = s[1], &vmax = s[2];
@@ -66,6 +71,8 @@ double softpipeError(const std::array<Vertex, 3>& in, bool perspective, Control 
     const double x2 = double(in[2].x) - in[0].x, y2 = double(in[2].y) - in[0].y;
     const double det = x1 * y2 - x2 * y1;
     double worst = -1;
+    const double vMax = std::max({std::abs(in[0].v), std::abs(in[1].v), std::abs(in[2].v)});
+    if (perW) *perW = -1;
     const int xLo = int(std::floor(std::min({in[0].x, in[1].x, in[2].x}))),
               xHi = int(std::ceil(std::max({in[0].x, in[1].x, in[2].x})));
     const int yLo = int(std::floor(std::min({in[0].y, in[1].y, in[2].y}))),
@@ -94,14 +101,20 @@ double softpipeError(const std::array<Vertex, 3>& in, bool perspective, Control 
                                                 l2 * double(in[2].v) * in[2].q) / qs
                                              : l0 * in[0].v + l1 * in[1].v + l2 * in[2].v;
             worst = std::max(worst, std::abs(double(value) - exact));
+            if (perW) *perW = std::max(*perW, (std::abs(double(value) - exact) - 3 * kU * vMax) * qs);
         }
     return worst;
 }
 
 // The bound, as fragment.cpp's attributeMagnitude combines planeError: linear, the plane of v;
 // perspective-correct, w_max·(R(v/w) + max|v|·R(1/w)) + 3u·max|v| (the division and the float
-// 1/w_i). Its vertices are softpipe's, taken the same way up (`flipped` false) or the other.
-double derivedBound(const std::array<Vertex, 3>& v, bool perspective, bool flipped) {
+// 1/w_i). Its vertices are softpipe's, taken as GL's window y (`flipped` false: softpipe's rows
+// bottom-up) or the other way up (its rows top-down, y_GL = H − y); `wrongWay` takes its rows the
+// other way than they run.
+double derivedBound(const std::array<Vertex, 3>& v, bool perspective, bool flipped, bool wrongWay = false,
+                    bool atUnitW = false) {
+    using glint::WindowRows;
+    const WindowRows rows = flipped != wrongWay ? WindowRows::topDown : WindowRows::bottomUp;
     RasterPrimitive prim;
     std::array<double, 3> f{}, fq{}, q{};
     double fMax = 0, qMin = 1e300;
@@ -114,26 +127,40 @@ double derivedBound(const std::array<Vertex, 3>& v, bool perspective, bool flipp
         qMin = std::min(qMin, q[i]);
     }
     using glint::pipeline::softpipePlaneRounding;
-    if (!perspective) return kU * softpipePlaneRounding(prim, f, kHeight, kSubpixelBits, false);
-    return kU * ((softpipePlaneRounding(prim, fq, kHeight, kSubpixelBits, true) +
-                  fMax * softpipePlaneRounding(prim, q, kHeight, kSubpixelBits, false)) / qMin +
-                 3 * fMax);
+    if (!perspective) return kU * softpipePlaneRounding(prim, f, kHeight, kSubpixelBits, false, rows);
+    const double planes = softpipePlaneRounding(prim, fq, kHeight, kSubpixelBits, true, rows) +
+                          fMax * softpipePlaneRounding(prim, q, kHeight, kSubpixelBits, false, rows);
+    // At unit w, the planes' part only (what the bound at a pixel of w multiplies by w).
+    if (atUnitW) return kU * planes;
+    return kU * (planes / qMin + 3 * fMax);
 }
 
 struct Tally {
-    int tested = 0, caughtWithoutOffsets = 0, caughtNoPixelOffset = 0;
-    double worstOfBound = 0;
+    int tested = 0, caughtWithoutOffsets = 0, caughtNoPixelOffset = 0, caughtWrongWay = 0;
+    double worstOfBound = 0, worstPerWOfBound = 0;
 };
 
 void check(const std::array<Vertex, 3>& v, bool perspective, Tally& tally) {
-    const double error = softpipeError(v, perspective);
+    double perW = -1;
+    const double error = softpipeError(v, perspective, Control::none, &perW);
     if (error < 0) return;  // no pixel centre inside
     ++tally.tested;
-    const double bound = std::min(derivedBound(v, perspective, false), derivedBound(v, perspective, true));
+    const double asGL = derivedBound(v, perspective, false), flipped = derivedBound(v, perspective, true);
     INFO("(" << v[0].x << ", " << v[0].y << ") (" << v[1].x << ", " << v[1].y << ") (" << v[2].x << ", " << v[2].y
              << "), values " << v[0].v << " " << v[1].v << " " << v[2].v << ", 1/w " << v[0].q << " " << v[1].q << " "
-             << v[2].q << ": error " << error << ", bound " << bound);
-    CHECK(error <= bound);
+             << v[2].q << ": error " << error << ", bound " << asGL << " as GL's y, " << flipped << " flipped");
+    CHECK(error <= asGL);
+    CHECK(error <= flipped);
+    const double bound = std::min(asGL, flipped);
+    if (error > std::min(derivedBound(v, perspective, false, true), derivedBound(v, perspective, true, true)))
+        ++tally.caughtWrongWay;
+    if (perspective) {
+        // Pixel by pixel, at each one's own w (the bound a perspective Gouraud fragment takes).
+        const double unitW = std::min(derivedBound(v, true, false, false, true), derivedBound(v, true, true, false, true));
+        CHECK(perW <= derivedBound(v, true, false, false, true));
+        CHECK(perW <= derivedBound(v, true, true, false, true));
+        if (unitW > 0) tally.worstPerWOfBound = std::max(tally.worstPerWOfBound, perW / unitW);
+    }
     tally.worstOfBound = std::max(tally.worstOfBound, error / bound);
     if (softpipeError(v, perspective, Control::withoutOffsets) > bound) ++tally.caughtWithoutOffsets;
     if (softpipeError(v, perspective, Control::noPixelOffset) > bound) ++tally.caughtNoPixelOffset;
@@ -157,12 +184,19 @@ TEST_CASE("reference.interpolation.softpipe_plane_rounding_within_its_derived_bo
             check(v, perspective, tally);
         }
         WARN("softpipe emulation, " << (perspective ? "perspective-correct" : "linear") << ", over " << tally.tested
-                                    << " triangles: worst error / derived bound " << tally.worstOfBound);
+                                    << " triangles: worst error / derived bound " << tally.worstOfBound
+                                    << "; the wrong way up broken by " << tally.caughtWrongWay
+                                    << "; per pixel at its own w, worst " << tally.worstPerWOfBound);
         // The negative control: a plane evaluated without the quad's pixel offsets (one pixel's
         // gradient off) breaks the bound on almost every triangle.
         CHECK(tally.caughtWithoutOffsets > tally.tested / 2);
-        // Sharp, not only sound: some triangle's error reaches a quarter of its bound.
+        // Which way the rows run matters: the bound taken the wrong way up breaks on some
+        // triangles (measured: 101 of 2 948 linear, 26 of 2 950 perspective-correct).
+        CHECK(tally.caughtWrongWay > 0);
+        // Sharp, not only sound: some triangle's error reaches a quarter of its bound, and under
+        // perspective so does some pixel's at its own w (measured 0.39).
         CHECK(tally.worstOfBound > 0.25);
+        if (perspective) CHECK(tally.worstPerWOfBound > 0.25);
     }
 }
 
@@ -194,12 +228,15 @@ TEST_CASE("reference.interpolation.softpipe_plane_rounding_on_slivers", "[refere
         }
         WARN("softpipe emulation on slivers, " << (perspective ? "perspective-correct" : "linear") << ", over "
                                                << tally.tested << ": worst error / derived bound "
-                                               << tally.worstOfBound);
+                                               << tally.worstOfBound << "; the wrong way up broken by "
+                                               << tally.caughtWrongWay);
         CHECK(tally.tested >= 1000);
         // The negative controls: the quad's offsets left out, and a0 without the half-pixel
         // offset (the plane half a pixel off), each break the bound on most slivers.
         CHECK(tally.caughtWithoutOffsets > tally.tested / 2);
         CHECK(tally.caughtNoPixelOffset > tally.tested / 2);
+        // The wrong way up (measured: 31 of 3 000 linear, 6 of 3 000 perspective-correct).
+        CHECK(tally.caughtWrongWay > 0);
         // Sharp, not only sound: some sliver's error reaches a quarter of its bound.
         CHECK(tally.worstOfBound > 0.25);
     }

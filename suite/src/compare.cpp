@@ -160,20 +160,22 @@ CompareResult compare(const RefImage& ref, const Image& gl, const PixelTolerance
     std::size_t nextRange = 0;
     const double rounding = fixedPoint ? kHalfLevel + kConversionSlack : 0.0;
     const bool perPixel = tol.perPixel && ref.sensitivity.size() == n;
+    // Each candidate by its own fragments' tolerance where the reference gives it.
+    const bool perCandidate = perPixel && ref.candidateSensitivity.size() == ref.candidates.size();
     r.tolerance = perPixel ? 0.0f : tol.abs;
+    // τ from a sensitivity, never above the global bound (which assumes the worst slope everywhere).
+    const auto tauOf = [&](const PixelSensitivity& s) {
+        return std::min(double(tol.abs), double(tol.base) + double(tol.interpolation) * s.interpolation +
+                                             double(tol.pow) * s.pow + double(tol.lighting) * s.lighting);
+    };
     std::size_t ambiguousOrdinal = 0;
     std::optional<WorstPixel> worstByExcess, worstByError;
     for (std::size_t i = 0; i < n; ++i) {
         const int x = int(i % std::size_t(gl.width)), y = int(i / std::size_t(gl.width));
         const glm::vec4& g = gl.pixels[i];
         const glm::vec4& f = unrounded ? ref.unrounded[i] : ref.color.pixels[i];
-        // Per pixel, never above the global bound (which assumes the worst slope everywhere).
-        const double tau =
-            perPixel ? std::min(double(tol.abs), double(tol.base) +
-                                                     double(tol.interpolation) * ref.sensitivity[i].interpolation +
-                                                     double(tol.pow) * ref.sensitivity[i].pow +
-                                                     double(tol.lighting) * ref.sensitivity[i].lighting)
-                     : double(tol.abs);
+        // The pixel's: the largest of the fragments GL may leave there.
+        const double tau = perPixel ? tauOf(ref.sensitivity[i]) : double(tol.abs);
         const float allowed = float(tau + rounding);
         WorstPixel p;
         p.tau = float(tau);
@@ -206,28 +208,43 @@ CompareResult compare(const RefImage& ref, const Image& gl, const PixelTolerance
                 ++r.pixels.ambiguous;
                 const std::size_t slot = byPixel ? i : ambiguousOrdinal;
                 ++ambiguousOrdinal;
+                std::uint32_t b = 0;
                 if (!ref.candidateBegin.empty()) {
-                    const std::uint32_t b = ref.candidateBegin[slot], e = ref.candidateBegin[slot + 1];
+                    const std::uint32_t e = ref.candidateBegin[slot + 1];
+                    b = ref.candidateBegin[slot];
                     if (b > e) throw std::invalid_argument("compare: candidateBegin is not non-decreasing");
                     const std::vector<glm::vec4>& list = unrounded ? ref.unroundedCandidates : ref.candidates;
                     p.candidates.assign(list.begin() + b, list.begin() + e);
                 }
+                const std::size_t listed = p.candidates.size();
                 // render.h: the pixel's own colour is always a candidate.
                 if (std::find(p.candidates.begin(), p.candidates.end(), f) == p.candidates.end())
                     p.candidates.push_back(f);
+                // The candidate that explains GL's value with the smallest τ (a candidate's τ is
+                // what its fragments' error may be: the verdict is the same for any that explains
+                // it, and the smallest is the τ this pixel needed); when none does, the one it
+                // misses by least.
                 Distance best{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
                 glm::vec4 nearest = f;
-                for (const glm::vec4& c : p.candidates) {
-                    const Distance d = distance(g, c, tau, rounding, tol.framebuffer);
-                    if (d.excess < best.excess) {
+                double nearestTau = tau;
+                double nearestError = std::numeric_limits<double>::infinity();
+                for (std::size_t k = 0; k < p.candidates.size(); ++k) {
+                    const double t = perCandidate && k < listed ? tauOf(ref.candidateSensitivity[b + k]) : tau;
+                    const Distance d = distance(g, p.candidates[k], t, rounding, tol.framebuffer);
+                    nearestError = std::min(nearestError, d.error);
+                    const bool explains = d.excess <= 0, explained = best.excess <= 0;
+                    if (explains ? !explained || t < nearestTau : d.excess < best.excess) {
                         best = d;
-                        nearest = c;
+                        nearest = p.candidates[k];
+                        nearestTau = t;
                     }
                 }
-                p.error = float(best.error);
+                // The error observed: how far GL's value is from the nearest the reference allows.
+                p.error = float(nearestError);
                 p.excess = float(best.excess);
-                p.allowedLow = nearest - glm::vec4(allowed);
-                p.allowedHigh = nearest + glm::vec4(allowed);
+                p.tau = float(nearestTau);
+                p.allowedLow = nearest - glm::vec4(float(nearestTau + rounding));
+                p.allowedHigh = nearest + glm::vec4(float(nearestTau + rounding));
                 if (!(best.excess <= 0)) ++r.failing.ambiguous;
                 break;
             }
@@ -261,9 +278,12 @@ CompareResult compare(const RefImage& ref, const Image& gl, const PixelTolerance
                 p.candidates.push_back(range.low);
                 p.candidates.push_back(range.high);
                 const Distance d = rangeDistance(g, range, tau, rounding, tol.framebuffer);
-                if (d.excess < p.excess) {
-                    p.error = float(d.error);
+                p.error = std::min(p.error, float(d.error));
+                // As among candidates: what explains GL's value with the smallest τ.
+                const bool explains = d.excess <= 0, explained = p.excess <= 0;
+                if (explains ? !explained || tau < p.tau : d.excess < p.excess) {
                     p.excess = float(d.excess);
+                    p.tau = float(tau);
                     p.allowedLow = range.low - glm::vec4(allowed);
                     p.allowedHigh = range.high + glm::vec4(allowed);
                 }

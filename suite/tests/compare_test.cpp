@@ -267,6 +267,54 @@ TEST_CASE("suite.compare.ambiguous_pixel_passes_on_any_candidate_and_fails_on_no
     CHECK(r.worst->candidates.size() == 2);
 }
 
+TEST_CASE("suite.compare.each_candidate_is_judged_by_its_own_tolerance", "[unit]") {
+    // One ambiguous pixel between a sliver's value, whose planes' rounding may be large, and the
+    // value of the triangle beside it, whose may not. GL's value near the triangle's must be
+    // within the triangle's τ, not the sliver's: with one τ per pixel (the largest, as before
+    // RefImage::candidateSensitivity) a value 10 of the triangle's τ off passed.
+    const glm::vec4 triangle{0.6f, 0.4f, 0.2f, 1.0f}, sliver{0.3f, 0.5f, 0.7f, 1.0f};
+    RefImage ref;
+    ref.color = Image{1, 1, {triangle}};
+    ref.coverage = {Coverage::ambiguous};
+    ref.candidateBegin = {0, 2};
+    ref.candidates = {triangle, sliver};
+    PixelSensitivity small, large;
+    small.interpolation = 1;
+    large.interpolation = 1e4;
+    ref.sensitivity = {large};  // the pixel's: the largest of its candidates'
+    ref.candidateSensitivity = {small, large};
+    PixelTolerance tol{1.0f, "test τ", FramebufferFormat::float32};
+    tol.perPixel = true;
+    tol.base = 1e-7f;
+    tol.interpolation = 1e-7f;  // τ: triangle 2e-7, sliver ≈ 1e-3
+    const auto at = [&](const glm::vec4& gl) { return compare(ref, Image{1, 1, {gl}}, tol); };
+    const glm::vec4 off(2e-6f, 0, 0, 0);
+    {
+        const CompareResult r = at(triangle + off);
+        INFO(describe(r));
+        CHECK(r.verdict == Verdict::fail);
+    }
+    {
+        // The same offset from the sliver's value is within the sliver's τ; the pixel reports
+        // the τ it was judged by.
+        const CompareResult r = at(sliver + off);
+        INFO(describe(r));
+        CHECK(r.verdict == Verdict::pass);
+        CHECK(r.tolerance == Approx(1e-7 + 1e-7 * 1e4).epsilon(1e-5));
+    }
+    {
+        // GL at the triangle's value: explained by it, with its τ, not the sliver's.
+        const CompareResult r = at(triangle);
+        INFO(describe(r));
+        CHECK(r.verdict == Verdict::pass);
+        CHECK(r.tolerance == Approx(2e-7).epsilon(1e-5));
+    }
+    // The negative control: without per-candidate sensitivities each candidate takes the pixel's,
+    // and the first value passes.
+    ref.candidateSensitivity.clear();
+    CHECK(at(triangle + off).verdict == Verdict::pass);
+}
+
 TEST_CASE("suite.compare.background_must_be_exact", "[unit]") {
     RefImage ref = allInterior(solid(4, 4, kBackground));
     std::fill(ref.coverage.begin(), ref.coverage.end(), Coverage::background);

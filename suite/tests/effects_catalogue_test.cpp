@@ -35,7 +35,8 @@ bool sameBits(const RefImage& a, const RefImage& b) {
     // The tolerance's inputs too: the per-pixel sensitivities, the unrounded values and ranges.
     return same(a.color.pixels, b.color.pixels) && same(a.coverage, b.coverage) &&
            same(a.candidateBegin, b.candidateBegin) && same(a.candidates, b.candidates) &&
-           same(a.sensitivity, b.sensitivity) && same(a.unrounded, b.unrounded) &&
+           same(a.sensitivity, b.sensitivity) &&
+           same(a.candidateSensitivity, b.candidateSensitivity) && same(a.unrounded, b.unrounded) &&
            same(a.unroundedCandidates, b.unroundedCandidates) && same(a.ranges, b.ranges);
 }
 

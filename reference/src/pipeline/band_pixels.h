@@ -1,6 +1,7 @@
 // The storage of one band of rows while its fragments arrive: per pixel the reference's own
-// colour and depth and the candidates GL may leave there (fragment.cpp decides what goes in).
-// Laid out so that the common pixel, with one candidate, touches one cache line.
+// colour and depth and the candidates GL may leave there, each with its sensitivity (fragment.cpp
+// decides what goes in). Laid out so that the common pixel, with one candidate, touches one cache
+// line of state and one sensitivity.
 #pragma once
 
 #include "glint/reference/render.h"
@@ -16,22 +17,34 @@
 
 namespace glint::pipeline {
 
+// The sensitivity of two fragments' values at once: the larger of each part.
+inline void mergeSensitivity(PixelSensitivity& into, const PixelSensitivity& s) {
+    into.interpolation = std::max(into.interpolation, s.interpolation);
+    into.pow = std::max(into.pow, s.pow);
+    into.lighting = std::max(into.lighting, s.lighting);
+}
+
 struct Candidate {
     glm::vec4 color{0.0f};
     double zNear = 0;  // z − e, e rounded to float: the nearest its depth may be
 };
 
-// What a pixel rarely needs, kept beside its band's pixels: candidates beyond the first, and
-// fragments uncertain at one shared edge waiting for the neighbour across it (once both have
-// arrived the pair surely covers the pixel, no farther than the farther of the two).
+// What a pixel rarely needs, kept beside its band's pixels: candidates beyond the first, with
+// their sensitivities, and fragments uncertain at one shared edge waiting for the neighbour across
+// it (once both have arrived the pair surely covers the pixel, no farther than the farther of the
+// two).
 struct PixelExtra {
     struct HalfPair {
         int edge = -1;
         double zFar = 0;
     };
+    struct More {
+        Candidate candidate;
+        PixelSensitivity sensitivity;
+    };
     std::array<HalfPair, 4> halves{};
     std::uint8_t halfCount = 0;
-    std::vector<Candidate> more;
+    std::vector<More> more;
 };
 
 // Trivially copyable and one cache line, so that a band's pixels reset by assignment and each
@@ -52,7 +65,11 @@ struct alignas(64) PixelState {
 static_assert(sizeof(PixelState) == 64);
 
 // The pixel state of one band of rows and its extras; candidates of a pixel are `first` followed
-// by its extra's `more`, in the order they were pushed.
+// by its extra's `more`, in the order they were pushed. Each candidate carries the sensitivity of
+// the fragments that gave it (render.h: PixelSensitivity; the largest, where several gave one
+// colour): the first's beside the pixel states, the others' in `more`. A candidate removed
+// because a certain fragment hides it takes its sensitivity with it, so a pixel's tolerance is
+// that of the fragments GL may still leave there, never of one surely drawn over.
 class BandPixels {
 public:
     // Every pixel back to its initial state. Lazily: resolveBand hands each pixel back cleared as
@@ -67,25 +84,18 @@ public:
         clean_ = false;
         extras_.clear();
     }
-    // Pixel i's state and sensitivity for the last time before the next reset, leaving both in
-    // their initial state; its extra (candidate(), candidateCount()) stays readable until then.
-    [[nodiscard]] PixelState take(std::size_t i, PixelSensitivity& sensitivity) {
+    // Pixel i's state and its first candidate's sensitivity for the last time before the next
+    // reset, leaving both in their initial state; its extra (candidate(), candidateCount(),
+    // candidateSensitivity()) stays readable until then.
+    [[nodiscard]] PixelState take(std::size_t i, PixelSensitivity& firstSensitivity) {
         const PixelState px = pixels_[i];
         pixels_[i] = PixelState{};
-        sensitivity = sensitivity_[i];
+        firstSensitivity = sensitivity_[i];
         sensitivity_[i] = PixelSensitivity{};
         return px;
     }
     // Every pixel that fragments can have reached since reset was taken: the band is clean.
     void markTaken() { clean_ = true; }
-    // The largest sensitivity of the fragments drawn at pixel i (render.h: PixelSensitivity).
-    void addSensitivity(std::size_t i, const PixelSensitivity& s) {
-        PixelSensitivity& t = sensitivity_[i];
-        t.interpolation = std::max(t.interpolation, s.interpolation);
-        t.pow = std::max(t.pow, s.pow);
-        t.lighting = std::max(t.lighting, s.lighting);
-    }
-    [[nodiscard]] const PixelSensitivity& sensitivity(std::size_t i) const { return sensitivity_[i]; }
     [[nodiscard]] PixelState& operator[](std::size_t i) { return pixels_[i]; }
     [[nodiscard]] const PixelState& operator[](std::size_t i) const { return pixels_[i]; }
     [[nodiscard]] PixelExtra& extra(PixelState& px) {
@@ -100,19 +110,25 @@ public:
         return 1 + (px.extra >= 0 ? extras_[std::size_t(px.extra)].more.size() : 0);
     }
     [[nodiscard]] const Candidate& candidate(const PixelState& px, std::size_t i) const {
-        return i == 0 ? px.first : extras_[std::size_t(px.extra)].more[i - 1];
+        return i == 0 ? px.first : extras_[std::size_t(px.extra)].more[i - 1].candidate;
+    }
+    // Candidate i > 0's sensitivity (the first's is take()'s).
+    [[nodiscard]] const PixelSensitivity& moreSensitivity(const PixelState& px, std::size_t i) const {
+        return extras_[std::size_t(px.extra)].more[i - 1].sensitivity;
     }
     // Candidates of one colour are one value: they merge into the first of them, at the nearest
-    // depth any of them may have, which eraseIf removes only when it would have removed them all.
-    // A pixel's list is then as long as its distinct colours, not its fragments (N coplanar copies
-    // of a triangle made it N long, each fragment scanning it: quadratic).
-    void push(PixelState& px, const Candidate& c) {
+    // depth any of them may have and the largest sensitivity, which eraseIf removes only when it
+    // would have removed them all. A pixel's list is then as long as its distinct colours, not its
+    // fragments (N coplanar copies of a triangle made it N long, each fragment scanning it:
+    // quadratic). `px` is one of this band's pixels.
+    void push(PixelState& px, const Candidate& c, const PixelSensitivity& s) {
         if (!px.hasFirst) {
             px.first = c;
             px.hasFirst = true;
+            sensitivity_[index(px)] = s;
             return;
         }
-        pushAnother(px, c);
+        pushAnother(px, c, s);
     }
     // The common pixel has at most its first candidate: decided here, inline.
     template <class Pred> void eraseIf(PixelState& px, Pred pred) {
@@ -125,40 +141,62 @@ public:
     }
 
 private:
+    [[nodiscard]] std::size_t index(const PixelState& px) const { return std::size_t(&px - pixels_.data()); }
     template <class Pred> [[gnu::noinline]] void eraseIfExtra(PixelState& px, Pred pred) {
         const std::size_t total = candidateCount(px);
-        std::vector<Candidate>* more = px.extra >= 0 ? &extras_[std::size_t(px.extra)].more : nullptr;
+        std::vector<PixelExtra::More>* more = px.extra >= 0 ? &extras_[std::size_t(px.extra)].more : nullptr;
+        PixelSensitivity& firstSensitivity = sensitivity_[index(px)];
         std::size_t w = 0;
         for (std::size_t r = 0; r < total; ++r) {
-            const Candidate c = candidate(px, r);
-            if (pred(c)) continue;
-            if (w == 0) px.first = c;
-            else (*more)[w - 1] = c;  // compaction only moves left: index w − 1 exists
+            const PixelExtra::More m =
+                r == 0 ? PixelExtra::More{px.first, firstSensitivity} : (*more)[r - 1];
+            if (pred(m.candidate)) continue;
+            if (w == 0) {
+                px.first = m.candidate;
+                firstSensitivity = m.sensitivity;
+            } else {
+                (*more)[w - 1] = m;  // compaction only moves left: index w − 1 exists
+            }
             ++w;
         }
         px.hasFirst = w > 0;
         if (more) more->resize(w > 0 ? w - 1 : 0);
     }
 
-    std::vector<PixelSensitivity> sensitivity_;
+    std::vector<PixelSensitivity> sensitivity_;  // per pixel: its first candidate's
     // Out of line: most pixels get one candidate, and push() inlined whole made each fragment a call.
-    [[gnu::noinline]] void pushAnother(PixelState& px, const Candidate& c) {
+    [[gnu::noinline]] void pushAnother(PixelState& px, const Candidate& c, const PixelSensitivity& s) {
         if (px.first.color == c.color) {
             px.first.zNear = std::min(px.first.zNear, c.zNear);
+            mergeSensitivity(sensitivity_[index(px)], s);
             return;
         }
-        std::vector<Candidate>& more = extra(px).more;
-        for (Candidate& m : more) {
-            if (m.color != c.color) continue;
-            m.zNear = std::min(m.zNear, c.zNear);
+        std::vector<PixelExtra::More>& more = extra(px).more;
+        for (PixelExtra::More& m : more) {
+            if (m.candidate.color != c.color) continue;
+            m.candidate.zNear = std::min(m.candidate.zNear, c.zNear);
+            mergeSensitivity(m.sensitivity, s);
             return;
         }
-        more.push_back(c);
+        more.push_back({c, s});
     }
 
     std::vector<PixelState> pixels_;
     std::vector<PixelExtra> extras_;
     bool clean_ = false;  // every pixel in its initial state (all taken since the last reset)
+};
+
+// One band's ambiguous pixels' candidates as resolveBand leaves them, joined into RefImage's CSR
+// arrays by the renderer: their values, the same before rounding (rgba8 only), and their
+// sensitivities (RefImage::candidateSensitivity).
+struct BandCandidates {
+    std::vector<glm::vec4> colors, unrounded;
+    std::vector<PixelSensitivity> sensitivity;
+    void clear() {
+        colors.clear();
+        unrounded.clear();
+        sensitivity.clear();
+    }
 };
 
 }  // namespace glint::pipeline

@@ -290,9 +290,11 @@ double planeMagnitude(const RasterPrimitive& prim, const std::array<double, 3>& 
 // its source: Debian's mesa_22.3.6 orig tarball, `apt-get source mesa`; each float operation's
 // result carries a relative error ≤ u, summed to first order), from the plane's own
 // terms (texture.cpp, softpipePlaneRounding) rather than a bound on them: g = (∂f/∂x, ∂f/∂y),
-// (x0, y0) the window position of vmin (the vertex lowest in the driver's y, which runs either
-// way up: each vertex that may be vmin either way, within its float window error, is taken and
-// the largest bound kept), a0 = f(vmin) − g·(x0 − ½, y0 − ½) its actual value there, X and Y the
+// (x0, y0) the window position of vmin (the vertex lowest in the driver's y: OSMesa's
+// window-system buffer runs top-down, y' = H − y, a framebuffer object as GL's y, Policy::windowRows,
+// and both are taken where that is not known; each vertex that may be vmin, within its float window
+// error, is taken and the largest bound kept), a0 = f(vmin) − g·(x0 − ½, y0 − ½) its actual value
+// there, X and Y the
 // largest |x| and |y| a quad's corner can have (planeExtent, that way up), V_q = max|f_i| +
 // (|∂f/∂x| + |∂f/∂y|)·(1 + err) the largest value any pixel of a quad holds (each lies within a
 // pixel, in x and in y, of a pixel centre inside GL's triangle).
@@ -337,15 +339,26 @@ double planeError(const Policy& policy, const RasterPrimitive& prim, const std::
                   const PlaneExtent& extent, int height, bool premultiplied) {
     const double p = planeMagnitude(prim, f, extent);
     if (policy.planeArithmetic == PlaneArithmetic::fusedAtPixel) return p;
-    const double rounding = softpipePlaneRounding(prim, f, height, policy.subpixelBits, premultiplied);
+    const double rounding =
+        softpipePlaneRounding(prim, f, height, policy.subpixelBits, premultiplied, policy.windowRows);
     if (rounding >= 0) return rounding / 3;
     return (premultiplied ? 9 : 8) * p / 3;  // no plane: planeMagnitude's fallback, the whole spread
 }
 
+// One attribute's plane rounding bound, in units of 3u: at a pixel whose w is w, perW·w + fixed
+// (perspective-correct interpolation divides the plane of f/w by the plane of 1/w, which scales
+// both planes' errors by w; linear interpolation has perW = 0), and atMax that at the primitive's
+// largest w, which holds at every pixel.
+struct PlaneBound {
+    double perW = 0, fixed = 0, atMax = 0;
+};
+
 // Each plane rounding bound (planeError; under perspective with the 1/w plane's and the
-// division's) of attributes [begin, begin + out.size()) of `prim`, into `out`: max(0, bound), 0
-// past the attributes in use. What they share (the extent, w_max, the 1/w plane's bound) once.
-void attributeBounds(const Pipeline& pipeline, const RasterPrimitive& prim, std::size_t begin, std::span<double> out) {
+// division's) of attributes [begin, begin + out.size()) of `prim`, into `out`: atMax = max(0,
+// bound), 0 past the attributes in use. What they share (the extent, w_max, the 1/w plane's
+// bound) once.
+void attributeBounds(const Pipeline& pipeline, const RasterPrimitive& prim, std::size_t begin,
+                     std::span<PlaneBound> out) {
     const int height = pipeline.scene.height;
     const PlaneExtent extent = planeExtent(prim, height);
     const Policy& policy = pipeline.policy;
@@ -357,7 +370,7 @@ void attributeBounds(const Pipeline& pipeline, const RasterPrimitive& prim, std:
     const double division = policy.planeArithmetic == PlaneArithmetic::softpipeQuad ? 1.0 : 0.0;
     for (std::size_t j = 0; j < out.size(); ++j) {
         const std::size_t k = begin + j;
-        out[j] = 0;
+        out[j] = PlaneBound{};
         if (k >= pipeline.attrsUsed) continue;
         std::array<double, 3> f{}, fOverW{};
         double fMax = 0;
@@ -366,24 +379,42 @@ void attributeBounds(const Pipeline& pipeline, const RasterPrimitive& prim, std:
             fOverW[i] = f[i] * prim.invW[i];
             fMax = std::max(fMax, std::abs(f[i]));
         }
-        out[j] = std::max(0.0, perspective ? wMax * (planeError(policy, prim, fOverW, extent, height, true) +
-                                                     fMax * invWMagnitude) +
-                                                 division * fMax
-                                           : planeError(policy, prim, f, extent, height, false));
+        PlaneBound& b = out[j];
+        if (perspective) {
+            b.perW = std::max(0.0, planeError(policy, prim, fOverW, extent, height, true) + fMax * invWMagnitude);
+            b.fixed = division * fMax;
+            b.atMax = std::max(0.0, wMax * b.perW + b.fixed);
+        } else {
+            b.fixed = b.atMax = std::max(0.0, planeError(policy, prim, f, extent, height, false));
+        }
     }
 }
 
 // A bound that is not finite allows anything.
 double finiteBound(double m) { return std::isfinite(m) ? m : std::numeric_limits<double>::max(); }
 
-// The largest plane rounding bound (attributeBounds) over attributes [begin, end) of `prim`.
-double attributeMagnitude(const Pipeline& pipeline, const RasterPrimitive& prim, std::size_t begin, std::size_t end) {
-    std::array<double, kAttrs> bounds{};
-    const std::span<double> used(bounds.data(), end - begin);
+// A bound on every plane rounding bound (attributeBounds) over attributes [begin, end) of
+// `prim`: each part the largest of theirs (the largest of affine functions of w lies below the
+// affine function of their largest coefficients).
+PlaneBound attributeMagnitude(const Pipeline& pipeline, const RasterPrimitive& prim, std::size_t begin,
+                              std::size_t end) {
+    std::array<PlaneBound, kAttrs> bounds{};
+    const std::span<PlaneBound> used(bounds.data(), end - begin);
     attributeBounds(pipeline, prim, begin, used);
-    double m = 0;
-    for (const double b : used) m = std::max(m, b);
-    return finiteBound(m);
+    PlaneBound m;
+    for (const PlaneBound& b : used) {
+        m.perW = std::max(m.perW, b.perW);
+        m.fixed = std::max(m.fixed, b.fixed);
+        m.atMax = std::max(m.atMax, b.atMax);
+    }
+    return {finiteBound(m.perW), finiteBound(m.fixed), finiteBound(m.atMax)};
+}
+
+// The colour's part of a primitive's plane magnitudes.
+void setColor(PlaneMagnitudes& m, const PlaneBound& b) {
+    m.color = b.atMax;
+    m.colorPerW = b.perW;
+    m.colorFixed = b.fixed;
 }
 
 PlaneMagnitudes planeMagnitudes(const Pipeline& pipeline, const RasterPrimitive& prim) {
@@ -395,23 +426,26 @@ PlaneMagnitudes planeMagnitudes(const Pipeline& pipeline, const RasterPrimitive&
         // texture coordinates' planes decide which texel, in the candidates (texture.cpp).
         const std::optional<TextureDesc>& texture = pipeline.expanded.batches[std::size_t(prim.batch)].texture;
         if (texture && texture->env == TextureEnv::replace) {
-            m.color = std::max(attributeMagnitude(pipeline, prim, gouraud::frontSecondary, gouraud::frontSecondary + 4),
-                               attributeMagnitude(pipeline, prim, gouraud::backSecondary, gouraud::backSecondary + 4));
+            const PlaneBound front =
+                attributeMagnitude(pipeline, prim, gouraud::frontSecondary, gouraud::frontSecondary + 4);
+            const PlaneBound back = attributeMagnitude(pipeline, prim, gouraud::backSecondary, gouraud::backSecondary + 4);
+            setColor(m, {std::max(front.perW, back.perW), std::max(front.fixed, back.fixed),
+                         std::max(front.atMax, back.atMax)});
             return m;
         }
-        m.color = attributeMagnitude(pipeline, prim, 0, texcoord::s);
+        setColor(m, attributeMagnitude(pipeline, prim, 0, texcoord::s));
         return m;
     }
     // Per component (a box each), in one pass over the shared setup.
-    std::array<double, 3> normal{}, position{};
+    std::array<PlaneBound, 3> normal{}, position{};
     attributeBounds(pipeline, prim, phong::normal, normal);
     attributeBounds(pipeline, prim, phong::position, position);
     for (int k = 0; k < 3; ++k) {
-        m.normal[k] = finiteBound(normal[std::size_t(k)]);
-        m.position[k] = finiteBound(position[std::size_t(k)]);
+        m.normal[k] = finiteBound(normal[std::size_t(k)].atMax);
+        m.position[k] = finiteBound(position[std::size_t(k)].atMax);
     }
     if (!pipeline.batches[std::size_t(prim.batch)].prepared)
-        m.color = attributeMagnitude(pipeline, prim, phong::color, phong::color + 4);
+        m.color = attributeMagnitude(pipeline, prim, phong::color, phong::color + 4).atMax;
     return m;
 }
 
@@ -458,18 +492,36 @@ PixelSensitivity gouraudSensitivity(const RasterPrimitive& prim, const PlaneMagn
     return {float(m.color), prim.sensitivity.pow, prim.sensitivity.rounding};
 }
 
+// The same at fragment f under perspective-correct interpolation, the planes' error scaled by the
+// fragment's own w rather than the primitive's largest (PlaneMagnitudes::colorPerW): 1/w at the
+// pixel is the plane of the vertices' 1/w (screen-space weights), taken within their range, as
+// at every pixel GL's triangle keeps (a convex combination of them).
+PixelSensitivity gouraudSensitivityAt(const RasterPrimitive& prim, const PlaneMagnitudes& m, const raster::Fragment& f) {
+    PixelSensitivity s = gouraudSensitivity(prim, m);
+    const double invW = prim.invW[0] + f.lambda[1] * (prim.invW[1] - prim.invW[0]) +
+                        f.lambda[2] * (prim.invW[2] - prim.invW[0]);
+    const auto [lo, hi] = std::minmax({prim.invW[0], prim.invW[1], prim.invW[2]});
+    const double w = 1.0 / std::clamp(invW, lo, hi);
+    s.interpolation = float(std::min(m.color, m.colorPerW * w + m.colorFixed));
+    return s;
+}
+
 // --- Depth test and candidates -------------------------------------------------------------------
 
 // A fragment's possible fates under GL_LESS with depth values known to ±e: it cannot be the final
 // colour when a certain fragment drawn before it is surely no farther (z_f − e_f ≥ z_g + e_g), or
 // one drawn after it is surely nearer (z_g + e_g < z_f − e_f); everything else stays a candidate.
 // The reference's own result is the exact depth test over the fragments it covers.
+// `sense()` gives the fragment's sensitivity (render.h: PixelSensitivity), which its candidates
+// carry; it is asked only of a fragment that may be GL's final one, so a surely hidden Phong
+// fragment costs no sensitivity bound.
 // Inlined into the rasterizer's loop, once with and once without a texture (the batch's, or
 // null): a call per fragment with the fragment passed through memory was a sixth of its cost.
-template <bool Textured>
+template <bool Textured, class Sense>
 [[gnu::always_inline]] inline void processFragment(const Pipeline& pipeline, const RasterPrimitive& prim,
                                                    const TextureDesc* texture, const raster::Fragment& f,
-                                                   const Attrs* attrs, BandPixels& band, PixelState& px) {
+                                                   const Attrs* attrs, BandPixels& band, PixelState& px,
+                                                   Sense&& sense) {
     // Relative to z_0, so that a constant depth interpolates exactly (coplanar ties stay ties).
     const double z = prim.z[0] + f.lambda[1] * (prim.z[1] - prim.z[0]) + f.lambda[2] * (prim.z[2] - prim.z[0]);
     const double e = prim.zErr;
@@ -481,9 +533,10 @@ template <bool Textured>
         else return shadeFragment(pipeline, prim, f, attrs);
     };
     const auto pushAll = [&](const glm::vec4& color) __attribute__((always_inline)) {
-        band.push(px, {color, z - double(float(e))});
+        const PixelSensitivity s = sense();
+        band.push(px, {color, z - double(float(e))}, s);
         if constexpr (Textured)
-            for (const glm::vec4& other : texels.others) band.push(px, {other, z - double(float(e))});
+            for (const glm::vec4& other : texels.others) band.push(px, {other, z - double(float(e))}, s);
     };
     if (pipeline.scene.depthTest) {
         const bool refPasses = f.covered && z < px.refDepth;
@@ -579,22 +632,26 @@ void rasterizeBand(const Pipeline& pipeline, const std::vector<std::uint32_t>& b
             // both callers, so that an interior run's known classification folds its tests away.
             const auto phongAt = [&](const raster::Fragment& f, std::size_t at) __attribute__((always_inline)) {
                 const Attrs a = interpolateAttrs(pipeline, prim, f);
-                processFragment<kTextured>(pipeline, prim, texture, f, &a, pixels, pixels[at]);
-                pixels.addSensitivity(at, phongSensitivity(pipeline, prim, a, magnitudes));
+                processFragment<kTextured>(pipeline, prim, texture, f, &a, pixels, pixels[at],
+                                           [&] { return phongSensitivity(pipeline, prim, a, magnitudes); });
             };
+            // A Gouraud fragment's sensitivity is its primitive's (gouraudSensitivity reads no
+            // fragment); flat shading records none.
+            const PixelSensitivity primSensitivity =
+                sensitive ? gouraudSensitivity(prim, magnitudes) : PixelSensitivity{};
+            const bool perFragment = sensitive && magnitudes.colorPerW > 0;
             auto emit = [&](const raster::Fragment& f) {
                 const std::size_t at = std::size_t(f.y - window.yBegin) * width + std::size_t(f.x);
                 if (pipeline.shading == Shading::phong) {
                     phongAt(f, at);
                     return;
                 }
-                processFragment<kTextured>(pipeline, prim, texture, f, nullptr, pixels, pixels[at]);
-                if (sensitive) pixels.addSensitivity(at, gouraudSensitivity(prim, magnitudes));
+                processFragment<kTextured>(pipeline, prim, texture, f, nullptr, pixels, pixels[at], [&] {
+                    return perFragment ? gouraudSensitivityAt(prim, magnitudes, f) : primSensitivity;
+                });
             };
             // The surely covered runs: the same per fragment, with the fragment's classification
-            // known here (covered and certain, no shared edge), so that its tests fold away. A
-            // Gouraud fragment's sensitivity is its primitive's (gouraudSensitivity reads no
-            // fragment): taken once per run.
+            // known here (covered and certain, no shared edge), so that its tests fold away.
             auto emitInterior = [&](const raster::InteriorSpan& span) {
                 const std::size_t row = std::size_t(span.y - window.yBegin) * width;
                 if (pipeline.shading == Shading::phong) {
@@ -602,13 +659,13 @@ void rasterizeBand(const Pipeline& pipeline, const std::vector<std::uint32_t>& b
                     for (int x = span.xBegin; x <= span.xEnd; ++x) phongAt(span.fragment(x), row + std::size_t(x));
                     return;
                 }
-                const PixelSensitivity spanSensitivity =
-                    sensitive ? gouraudSensitivity(prim, magnitudes) : PixelSensitivity{};
                 for (int x = span.xBegin; x <= span.xEnd; ++x) {
                     const raster::Fragment f = span.fragment(x);
-                    const std::size_t at = row + std::size_t(x);
-                    processFragment<kTextured>(pipeline, prim, texture, f, nullptr, pixels, pixels[at]);
-                    if (sensitive) pixels.addSensitivity(at, spanSensitivity);
+                    processFragment<kTextured>(pipeline, prim, texture, f, nullptr, pixels, pixels[row + std::size_t(x)],
+                                               [&] {
+                                                   return perFragment ? gouraudSensitivityAt(prim, magnitudes, f)
+                                                                      : primSensitivity;
+                                               });
                 }
             };
             if (prim.point) raster::point(prim.window[0], window, emit);
@@ -620,51 +677,71 @@ void rasterizeBand(const Pipeline& pipeline, const std::vector<std::uint32_t>& b
 }
 
 void resolveBand(const Pipeline& pipeline, BandPixels& pixels, std::size_t first, std::size_t count,
-                 glm::vec4 background, RefImage& out, std::vector<glm::vec4>& candidates,
-                 std::vector<glm::vec4>& unroundedCandidates) {
+                 glm::vec4 background, RefImage& out, BandCandidates& band) {
     const FramebufferFormat fb = pipeline.scene.framebuffer;
     const bool fixedPoint = fb != FramebufferFormat::float32;
     // The background as the fixed-point conversion sees it: clamped, not rounded.
     const glm::vec4 backgroundUnrounded = glm::clamp(glm::vec4(pipeline.scene.background), 0.0f, 1.0f);
-    // Distinct values before rounding (rgba8; float: the values themselves), and what each stores.
+    // Distinct values before rounding (rgba8; float: the values themselves), what each stores, and
+    // the largest sensitivity of the candidates that give it.
     std::vector<glm::vec4> distinct, distinctStored;
+    std::vector<PixelSensitivity> distinctSensitivity;
     for (std::size_t j = 0; j < count; ++j) {
         const std::size_t i = first + j;
-        const PixelState px = pixels.take(j, out.sensitivity[i]);
+        PixelSensitivity firstSensitivity;
+        const PixelState px = pixels.take(j, firstSensitivity);
         // Read only for a fixed-point frame.
         const glm::vec4 ownUnrounded =
             !fixedPoint ? glm::vec4(0.0f) : px.refSet ? glm::clamp(px.refColor, 0.0f, 1.0f) : backgroundUnrounded;
         const glm::vec4 own = px.refSet ? quantize(px.refColor, fb) : background;
         out.color.pixels[i] = own;
         if (fixedPoint) out.unrounded[i] = ownUnrounded;
-        out.candidateBegin[i] = std::uint32_t(candidates.size());
+        out.candidateBegin[i] = std::uint32_t(band.colors.size());
         // The common cases first: nothing may cover it, or exactly one fragment must.
         if (pixels.candidateCount(px) == 0 && !px.refSet) {
             out.coverage[i] = Coverage::background;
+            out.sensitivity[i] = PixelSensitivity{};
             continue;
         }
         if (pixels.candidateCount(px) == 1 && !px.mayShowBackground() && px.refSet &&
             px.first.color == px.refColor) {
             out.coverage[i] = Coverage::interior;
+            out.sensitivity[i] = firstSensitivity;
             continue;
         }
         const auto key = [&](const glm::vec4& c) { return fixedPoint ? glm::clamp(c, 0.0f, 1.0f) : c; };
         distinct.assign(1, fixedPoint ? ownUnrounded : own);
         distinctStored.assign(1, own);
-        auto add = [&](const glm::vec4& unrounded, const glm::vec4& stored) {
-            if (std::find(distinct.begin(), distinct.end(), unrounded) != distinct.end()) return;
+        distinctSensitivity.assign(1, PixelSensitivity{});
+        bool ownFromCandidate = false;
+        auto add = [&](const glm::vec4& unrounded, const glm::vec4& stored, const PixelSensitivity& s) {
+            const auto at = std::find(distinct.begin(), distinct.end(), unrounded);
+            if (at != distinct.end()) {
+                const std::size_t k = std::size_t(at - distinct.begin());
+                ownFromCandidate = ownFromCandidate || k == 0;
+                mergeSensitivity(distinctSensitivity[k], s);
+                return;
+            }
             distinct.push_back(unrounded);
             distinctStored.push_back(stored);
+            distinctSensitivity.push_back(s);
         };
         for (std::size_t k = 0; k < pixels.candidateCount(px); ++k) {
             const glm::vec4& c = pixels.candidate(px, k).color;
-            add(key(c), quantize(c, fb));
+            add(key(c), quantize(c, fb), k == 0 ? firstSensitivity : pixels.moreSensitivity(px, k));
         }
-        if (px.mayShowBackground()) add(fixedPoint ? backgroundUnrounded : background, background);
+        // The background is exact. The reference's own colour is one of the candidates (its
+        // fragment passes every test a candidate must); should it not be, it takes the largest.
+        if (px.mayShowBackground()) add(fixedPoint ? backgroundUnrounded : background, background, PixelSensitivity{});
+        PixelSensitivity largest;
+        for (const PixelSensitivity& s : distinctSensitivity) mergeSensitivity(largest, s);
+        if (px.refSet && !ownFromCandidate) distinctSensitivity[0] = largest;
+        out.sensitivity[i] = largest;
         if (distinct.size() > 1) {
             out.coverage[i] = Coverage::ambiguous;
-            candidates.insert(candidates.end(), distinctStored.begin(), distinctStored.end());
-            if (fixedPoint) unroundedCandidates.insert(unroundedCandidates.end(), distinct.begin(), distinct.end());
+            band.colors.insert(band.colors.end(), distinctStored.begin(), distinctStored.end());
+            band.sensitivity.insert(band.sensitivity.end(), distinctSensitivity.begin(), distinctSensitivity.end());
+            if (fixedPoint) band.unrounded.insert(band.unrounded.end(), distinct.begin(), distinct.end());
         } else {
             out.coverage[i] = px.refSet ? Coverage::interior : Coverage::background;
         }

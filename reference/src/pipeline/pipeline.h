@@ -95,6 +95,9 @@ struct ScanlinePolygon {
 // changes fastest, the lighting's slopes weigh each by its own bound: sensitivity.h).
 struct PlaneMagnitudes {
     double color = 0;
+    // Under perspective-correct interpolation the colour's bound at a pixel whose w is w:
+    // colorPerW·w + colorFixed (`color` is that at the primitive's largest w); 0 and 0 otherwise.
+    double colorPerW = 0, colorFixed = 0;
     glm::dvec3 normal{0.0}, position{0.0};
 };
 

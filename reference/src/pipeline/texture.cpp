@@ -50,8 +50,8 @@ double floatWindowError(const raster::WindowVertex& v, int subpixelBits) {
 }
 
 // Whether setup_sort_vertices may take vertex o as vmin: the lowest in the driver's window y,
-// which runs either way up (`flipped`: y' = H − y), so the lowest or the highest here, ties and
-// the float positions' error included.
+// which runs as GL's or the other way up (`flipped`: y' = H − y; policy.h, WindowRows), so the
+// lowest or the highest here, ties and the float positions' error included.
 bool vminCandidate(const RasterPrimitive& prim, std::size_t o, bool flipped, int subpixelBits) {
     const std::array<raster::WindowVertex, 3>& w = prim.window;
     const double eo = floatWindowError(w[o], subpixelBits);
@@ -118,9 +118,9 @@ double softpipeGradientError(const RasterPrimitive& prim, const std::array<doubl
 }
 
 // softpipe's whole rounding of one plane (fragment.cpp derives each term, above planeError), from
-// the plane's own a0 and products at each vmin and each way up y may run.
+// the plane's own a0 and products at each vmin, its rows running as `rows` says (or each way).
 double softpipePlaneRounding(const RasterPrimitive& prim, const std::array<double, 3>& f, int height,
-                             int subpixelBits, bool premultiplied) {
+                             int subpixelBits, bool premultiplied, WindowRows rows) {
     const std::array<raster::WindowVertex, 3>& w = prim.window;
     const double x1 = w[1].x - w[0].x, y1 = w[1].y - w[0].y, x2 = w[2].x - w[0].x, y2 = w[2].y - w[0].y;
     const double det = x1 * y2 - x2 * y1;
@@ -143,6 +143,7 @@ double softpipePlaneRounding(const RasterPrimitive& prim, const std::array<doubl
     const double products = premultiplied ? fMax : 0.0;
     double worst = 0;
     for (const bool flipped : {false, true}) {
+        if (rows != WindowRows::either && flipped != (rows == WindowRows::topDown)) continue;
         const auto yOf = [&](const raster::WindowVertex& v) { return flipped ? double(height) - v.y : v.y; };
         const double gyRun = flipped ? -gy : gy;
         double X = 0, Y = 0;  // the quad corners' |x| and |y| (planeExtent)

@@ -54,10 +54,11 @@ struct TexelChoice {
 
 // softpipe's whole rounding of the plane through f (setup, evaluation at the quad and the
 // gradients' term; fragment.cpp, above planeError), in units of 2^-24, from the plane's own a0
-// and products at each vertex that may be vmin, both ways up a window of `height` rows;
-// `premultiplied`: f holds the float products f_i·(1/w_i). −1 for a triangle of zero area.
+// and products at each vertex that may be vmin, its rows running `rows` in a window of `height`
+// (WindowRows::either: the larger of both ways); `premultiplied`: f holds the float products
+// f_i·(1/w_i). −1 for a triangle of zero area.
 [[nodiscard]] double softpipePlaneRounding(const RasterPrimitive& prim, const std::array<double, 3>& f, int height,
-                                           int subpixelBits, bool premultiplied);
+                                           int subpixelBits, bool premultiplied, WindowRows rows);
 
 // The texture environment of an RGBA texture (table 3.22) on the fragment's primary colour.
 [[nodiscard]] Vec4<float> textureEnvironment(TextureEnv env, const Vec4<float>& fragment, const glm::vec4& texel);

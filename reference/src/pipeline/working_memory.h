@@ -23,8 +23,7 @@ struct WorkingMemory {
     std::vector<std::vector<RasterPrimitive>> primitiveParts;  // assembly: the chunks after the first
     EdgeTable edges;
     std::vector<std::vector<std::uint32_t>> bins;        // per band: the primitives that may touch it
-    std::vector<std::vector<glm::vec4>> bandCandidates;  // per band: its ambiguous pixels' candidates
-    std::vector<std::vector<glm::vec4>> bandUnroundedCandidates;  // the same before rounding (rgba8)
+    std::vector<BandCandidates> bandCandidates;  // per band: its ambiguous pixels' candidates
     std::vector<BandPixels> bandPixels;                  // per worker
 };
 

@@ -64,6 +64,17 @@ enum class PlaneArithmetic {
                    // (tgsi_exec.c eval_linear_coef / eval_perspective_coef, sp_fs_exec.c)
 };
 
+// Which way the driver's own window rows run, where a rounding bound depends on it (softpipe's
+// planes are anchored at the vertex lowest in its y: fragment.cpp, above planeError). Gallium
+// drivers draw a window-system framebuffer (FlipY, Y_0_TOP) with the viewport's y negated, y' = H
+// − y (Mesa 22.3.6 st_atom_viewport.c; main/framebuffer.c sets FlipY on every window-system
+// framebuffer, OSMesa's included), and a framebuffer object as GL's y runs.
+enum class WindowRows {
+    either,     // not known: a bound takes both
+    bottomUp,   // as GL's window y (a framebuffer object)
+    topDown,    // y' = H − y (OSMesa's buffer)
+};
+
 // How the implementation computes a vertex's window position before snapping it to its subpixel
 // grid. GL leaves that arithmetic open (float, within its precision); it decides the snap only of
 // a vertex within a rounding of a tie (half a grid step), and there, under
@@ -132,6 +143,7 @@ struct Policy {
     // the rounding bound on an interpolated value (fragment.cpp: planeError; texture.cpp;
     // suite/compare.cpp).
     PlaneArithmetic planeArithmetic = PlaneArithmetic::fusedAtPixel;
+    WindowRows windowRows = WindowRows::either;  // the tolerance model only, like planeArithmetic
     PowEvaluation powEvaluation = PowEvaluation::libm;  // the tolerance model only, like planeArithmetic
     // GL_QUADS_FOLLOW_PROVOKING_VERTEX_CONVENTION (ARB_provoking_vertex): false makes quads and
     // quad strips use their last vertex under both conventions (Mesa's gallium drivers report

@@ -78,8 +78,15 @@ struct RefImage {
     // before rounding is ambiguous.
     std::vector<glm::vec4> unrounded;
     std::vector<glm::vec4> unroundedCandidates;
-    // Per pixel (width × height); empty from a RefImage made by hand: then τ is global.
+    // Per pixel (width × height), the largest of the fragments GL may leave there; empty from a
+    // RefImage made by hand: then τ is global.
     std::vector<PixelSensitivity> sensitivity;
+    // Parallel to `candidates` where `sensitivity` is set: each candidate's own, that of the
+    // fragments that give its value (the background's is zero), so that GL's value is judged by
+    // the tolerance of the fragment it may be, not by the largest of a pixel's (a silhouette's
+    // sliver beside the triangle that surely covers the pixel). Empty: each candidate takes its
+    // pixel's.
+    std::vector<PixelSensitivity> candidateSensitivity;
     // Sorted by pixel, several per pixel where it has several candidates; empty where no vertex's
     // decision can flip (the common case).
     std::vector<CandidateRange> ranges;

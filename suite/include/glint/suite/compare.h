@@ -39,7 +39,9 @@ struct PixelTolerance {
     FramebufferFormat framebuffer = FramebufferFormat::float32;
     // Per pixel, from the reference's RefImage::sensitivity where it has one:
     //   τ_i = base + interpolation · sensitivity_i.interpolation + pow · sensitivity_i.pow
-    //         + lighting · sensitivity_i.lighting, never above `abs`.
+    //         + lighting · sensitivity_i.lighting, never above `abs`;
+    // and the same per candidate of an ambiguous pixel from RefImage::candidateSensitivity where
+    // the reference gives it (GL's value is judged against each candidate by that candidate's τ).
     bool perPixel = false;
     float base = 0, interpolation = 0, pow = 0, lighting = 0;
 };
