@@ -496,6 +496,10 @@ PixelSensitivity gouraudSensitivity(const RasterPrimitive& prim, const PlaneMagn
 // fragment's own w rather than the primitive's largest (PlaneMagnitudes::colorPerW): 1/w at the
 // pixel is the plane of the vertices' 1/w (screen-space weights), taken within their range, as
 // at every pixel GL's triangle keeps (a convex combination of them).
+// Where the primitive's w varies by less than this factor, its bound at w_max is within as much of
+// each fragment's.
+constexpr double kPerFragmentW = 1.25;
+
 PixelSensitivity gouraudSensitivityAt(const RasterPrimitive& prim, const PlaneMagnitudes& m, const raster::Fragment& f) {
     PixelSensitivity s = gouraudSensitivity(prim, m);
     const double invW = prim.invW[0] + f.lambda[1] * (prim.invW[1] - prim.invW[0]) +
@@ -639,7 +643,11 @@ void rasterizeBand(const Pipeline& pipeline, const std::vector<std::uint32_t>& b
             // fragment); flat shading records none.
             const PixelSensitivity primSensitivity =
                 sensitive ? gouraudSensitivity(prim, magnitudes) : PixelSensitivity{};
-            const bool perFragment = sensitive && magnitudes.colorPerW > 0;
+            // Per fragment where w varies enough across the primitive to matter (a division per
+            // fragment; the primitive's bound, at its largest w, holds at every one).
+            const bool perFragment = sensitive && magnitudes.colorPerW > 0 &&
+                                     std::max({prim.invW[0], prim.invW[1], prim.invW[2]}) >
+                                         kPerFragmentW * std::min({prim.invW[0], prim.invW[1], prim.invW[2]});
             auto emit = [&](const raster::Fragment& f) {
                 const std::size_t at = std::size_t(f.y - window.yBegin) * width + std::size_t(f.x);
                 if (pipeline.shading == Shading::phong) {
@@ -688,8 +696,9 @@ void resolveBand(const Pipeline& pipeline, BandPixels& pixels, std::size_t first
     std::vector<PixelSensitivity> distinctSensitivity;
     for (std::size_t j = 0; j < count; ++j) {
         const std::size_t i = first + j;
-        PixelSensitivity firstSensitivity;
-        const PixelState px = pixels.take(j, firstSensitivity);
+        // The first candidate's sensitivity, which is the pixel's unless it has others.
+        PixelSensitivity& sensitivity = out.sensitivity[i];
+        const PixelState px = pixels.take(j, sensitivity);
         // Read only for a fixed-point frame.
         const glm::vec4 ownUnrounded =
             !fixedPoint ? glm::vec4(0.0f) : px.refSet ? glm::clamp(px.refColor, 0.0f, 1.0f) : backgroundUnrounded;
@@ -700,13 +709,12 @@ void resolveBand(const Pipeline& pipeline, BandPixels& pixels, std::size_t first
         // The common cases first: nothing may cover it, or exactly one fragment must.
         if (pixels.candidateCount(px) == 0 && !px.refSet) {
             out.coverage[i] = Coverage::background;
-            out.sensitivity[i] = PixelSensitivity{};
+            sensitivity = PixelSensitivity{};
             continue;
         }
         if (pixels.candidateCount(px) == 1 && !px.mayShowBackground() && px.refSet &&
             px.first.color == px.refColor) {
             out.coverage[i] = Coverage::interior;
-            out.sensitivity[i] = firstSensitivity;
             continue;
         }
         const auto key = [&](const glm::vec4& c) { return fixedPoint ? glm::clamp(c, 0.0f, 1.0f) : c; };
@@ -728,7 +736,7 @@ void resolveBand(const Pipeline& pipeline, BandPixels& pixels, std::size_t first
         };
         for (std::size_t k = 0; k < pixels.candidateCount(px); ++k) {
             const glm::vec4& c = pixels.candidate(px, k).color;
-            add(key(c), quantize(c, fb), k == 0 ? firstSensitivity : pixels.moreSensitivity(px, k));
+            add(key(c), quantize(c, fb), k == 0 ? sensitivity : pixels.moreSensitivity(px, k));
         }
         // The background is exact. The reference's own colour is one of the candidates (its
         // fragment passes every test a candidate must); should it not be, it takes the largest.
@@ -736,7 +744,7 @@ void resolveBand(const Pipeline& pipeline, BandPixels& pixels, std::size_t first
         PixelSensitivity largest;
         for (const PixelSensitivity& s : distinctSensitivity) mergeSensitivity(largest, s);
         if (px.refSet && !ownFromCandidate) distinctSensitivity[0] = largest;
-        out.sensitivity[i] = largest;
+        sensitivity = largest;
         if (distinct.size() > 1) {
             out.coverage[i] = Coverage::ambiguous;
             band.colors.insert(band.colors.end(), distinctStored.begin(), distinctStored.end());
