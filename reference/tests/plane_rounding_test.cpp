@@ -9,6 +9,7 @@
 // other way up, softpipe's rows top-down; the bound for the wrong way is a negative control.
 #include "pipeline/pipeline.h"
 #include "pipeline/texture.h"
+#include "softpipe_emulation.h"
 
 #include <catch2/catch.hpp>
 
@@ -44,28 +45,14 @@ enum class Control {
 // part, fragment.cpp: gouraudSensitivityAt).
 double softpipeError(const std::array<Vertex, 3>& in, bool perspective, Control control = Control::none,
                      double* perW = nullptr) {
-    std::array<Vertex, 3> s = in;  // setup_sort_vertices: by y
-    std::sort(s.begin(), s.end(), [](const Vertex& a, const Vertex& b) { return a.y < b.y; });
-    const Vertex &vmin = s[0], &vmid = s[1], &vmax = s[2];
-    const float ebotDx = vmid.x - vmin.x, ebotDy = vmid.y - vmin.y;
-    const float emajDx = vmax.x - vmin.x, emajDy = vmax.y - vmin.y;
-    const float area = emajDx * ebotDy - ebotDx * emajDy;
-    const float oneOverArea = 1.0f / area;
-    // tri_linear_coeff on v (tri_persp_coeff premultiplies by 1/w first).
-    struct Coef {
-        float a0, dadx, dady;
-    };
-    const auto coeff = [&](float v0, float v1, float v2) {
-        const float botda = v1 - v0, majda = v2 - v0;
-        const float a = ebotDy * majda - botda * emajDy;
-        const float b = emajDx * botda - majda * ebotDx;
-        const float dadx = a * oneOverArea, dady = b * oneOverArea;
-        const float offset = control == Control::noPixelOffset ? 0.0f : 0.5f;
-        return Coef{v0 - (dadx * (vmin.x - offset) + dady * (vmin.y - offset)), dadx, dady};
-    };
-    const Coef c =
-        perspective ? coeff(vmin.v * vmin.q, vmid.v * vmid.q, vmax.v * vmax.q) : coeff(vmin.v, vmid.v, vmax.v);
-    const Coef w = coeff(vmin.q, vmid.q, vmax.q);
+    const glint::test::SoftpipeSetup setup({glint::test::SoftpipeVertex{in[0].x, in[0].y}, {in[1].x, in[1].y},
+                                            {in[2].x, in[2].y}});
+    const float offset = control == Control::noPixelOffset ? 0.0f : 0.5f;
+    // tri_persp_coeff premultiplies by 1/w, then is tri_linear_coeff.
+    const glint::test::SoftpipePlane c =
+        perspective ? setup.plane({in[0].v * in[0].q, in[1].v * in[1].q, in[2].v * in[2].q}, offset)
+                    : setup.plane({in[0].v, in[1].v, in[2].v}, offset);
+    const glint::test::SoftpipePlane w = setup.plane({in[0].q, in[1].q, in[2].q}, offset);
     // The exact interpolation through the float vertices.
     const double x1 = double(in[1].x) - in[0].x, y1 = double(in[1].y) - in[0].y;
     const double x2 = double(in[2].x) - in[0].x, y2 = double(in[2].y) - in[0].y;
@@ -84,18 +71,9 @@ double softpipeError(const std::array<Vertex, 3>& in, bool perspective, Control 
             const double l2 = (x1 * (cy - in[0].y) - (cx - in[0].x) * y1) / det;
             const double l0 = 1 - l1 - l2;
             if (l1 < 0 || l2 < 0 || l0 < 0) continue;
-            // The quad's corner, then + dadx, + dady (plain C: no fused multiply-add).
-            const bool right = (px & 1) && control != Control::withoutOffsets;
-            const bool up = (py & 1) && control != Control::withoutOffsets;
-            const float qx = float(px & ~1), qy = float(py & ~1);
-            const auto eval = [&](const Coef& k) {
-                const float a = k.a0 + k.dadx * qx + k.dady * qy;
-                if (right && up) return a + k.dadx + k.dady;
-                if (right) return a + k.dadx;
-                if (up) return a + k.dady;
-                return a;
-            };
-            const float value = perspective ? eval(c) / eval(w) : eval(c);
+            const bool offsets = control != Control::withoutOffsets;
+            const float value =
+                perspective ? c.at(px, py, offsets) / w.at(px, py, offsets) : c.at(px, py, offsets);
             const double qs = l0 * in[0].q + l1 * in[1].q + l2 * in[2].q;
             const double exact = perspective ? (l0 * double(in[0].v) * in[0].q + l1 * double(in[1].v) * in[1].q +
                                                 l2 * double(in[2].v) * in[2].q) / qs

@@ -2,6 +2,9 @@
 file(GLOB glint_suite_tests_sources CONFIGURE_DEPENDS *_test.cpp)
 add_executable(glint_suite_tests ${glint_suite_tests_sources} support/gl_error_injection.cpp)
 target_link_libraries(glint_suite_tests PRIVATE glint_suite glint_test_main glint_warnings)
+# softpipe_rows_test.cpp checks the reference tests' emulation of softpipe's float planes
+# (reference/tests/softpipe_emulation.h) against the driver itself.
+target_include_directories(glint_suite_tests PRIVATE ${PROJECT_SOURCE_DIR}/reference/tests)
 catch_discover_tests(glint_suite_tests PROPERTIES LABELS unit)
 # Hidden from the all-tests run: gallium picks one driver per process, and the tests above
 # create llvmpipe contexts. Each ctest entry is a process of its own.

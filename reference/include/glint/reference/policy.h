@@ -68,7 +68,8 @@ enum class PlaneArithmetic {
 // planes are anchored at the vertex lowest in its y: fragment.cpp, above planeError). Gallium
 // drivers draw a window-system framebuffer (FlipY, Y_0_TOP) with the viewport's y negated, y' = H
 // − y (Mesa 22.3.6 st_atom_viewport.c; main/framebuffer.c sets FlipY on every window-system
-// framebuffer, OSMesa's included), and a framebuffer object as GL's y runs.
+// framebuffer, OSMesa's included), and a framebuffer object as GL's y runs. Measured on the drivers
+// (suite/tests/softpipe_rows_test.cpp): softpipe's float planes reproduced bit for bit that way up.
 enum class WindowRows {
     either,     // not known: a bound takes both
     bottomUp,   // as GL's window y (a framebuffer object)
