@@ -36,7 +36,7 @@ using pipeline::Shading;
 struct Renderer::State {
     pipeline::WorkingMemory memory;
     std::unique_ptr<runtime::Team> team;
-    std::vector<std::uint32_t> binCursors;  // drawBands' binning: per chunk of primitives and band
+    std::vector<std::uint32_t> binCursors;  // binPrimitives': per chunk of primitives and band
     // Per band of the decision frames: whether some primitive in it flips (RasterPrimitive::flips);
     // the others are drawn as in the reference frame and neither drawn again nor compared.
     std::vector<char> bandFlips;
@@ -128,22 +128,17 @@ void binPrimitives(const Pipeline& p, int bands, std::vector<std::vector<std::ui
     });
 }
 
-// `bandFlips` null: every band; else only the bands where it is true (the decision frames), the
-// others' pixels left as they were.
-void drawBands(const Pipeline& p, pipeline::WorkingMemory& memory, std::vector<std::uint32_t>& binCursors,
-               RefImage& out, std::vector<char>* bandFlips = nullptr) {
+int bandCount(const SceneDesc& scene) { return (scene.height + kBand - 1) / kBand; }
+
+// Draws the bands of memory.bins (binPrimitives'). `bandFlips` null: every band; else only the
+// bands where it is true (the decision frames), the others' pixels left as they were.
+void drawBands(const Pipeline& p, pipeline::WorkingMemory& memory, RefImage& out,
+               const std::vector<char>* bandFlips = nullptr) {
     const SceneDesc& scene = p.scene;
     const int W = scene.width, H = scene.height;
     const raster::Grid grid{p.policy.subpixelBits, p.policy.fillConvention, p.policy.planesThroughSnappedVertices};
-    const int bands = (H + kBand - 1) / kBand;
-    std::vector<std::vector<std::uint32_t>>& bins = memory.bins;
-    binPrimitives(p, bands, bins, binCursors);
-    if (bandFlips) {
-        bandFlips->assign(bins.size(), 0);
-        for (std::size_t b = 0; b < bins.size(); ++b)
-            (*bandFlips)[b] = std::any_of(bins[b].begin(), bins[b].end(),
-                                          [&](std::uint32_t i) { return p.primitives[i].flips; });
-    }
+    const int bands = bandCount(scene);
+    const std::vector<std::vector<std::uint32_t>>& bins = memory.bins;
 
     out.color.width = W;
     out.color.height = H;
@@ -307,12 +302,16 @@ void Renderer::render(const SceneDesc& scene, const ExpandedScene& expanded, con
     p.team = &team;
     // Policy::backLightProducts: one replay of Mesa's vbo state for all batches and frames.
     const std::vector<std::array<bool, 3>> backFromFront = pipeline::backFromFrontOfBatches(p);
-    // One frame: the stages over every batch, then the bands.
-    auto frame = [&](pipeline::DecisionFrame which, RefImage& into) {
-        p.decisionFrame = which;
+    auto backFromFrontOf = [&](std::size_t batch) {
+        return backFromFront.empty() ? std::array<bool, 3>{} : backFromFront[batch];
+    };
+    // The reference frame: the stages over every batch, then the bands.
+    auto referenceFrame = [&] {
+        p.decisionFrame = pipeline::DecisionFrame::reference;
         p.batches.clear();
         p.polygons.clear();
         p.nextEdgeId = 0;
+        memory.flipping.clear();
         // The list keeps its length from the frame before, cut to this frame's at the end: what
         // assembly overwrites needs no construction (assembleBatch).
         std::size_t used = 0;
@@ -320,25 +319,43 @@ void Renderer::render(const SceneDesc& scene, const ExpandedScene& expanded, con
             const DrawBatch& batch = expanded.batches[i];
             const pipeline::BatchMaterials& materials = p.batches.emplace_back(materialsOf(p, batch));
             const std::size_t firstPrimitive = used;
-            pipeline::shadeVertices(p, batch, materials, backFromFront.empty() ? std::array<bool, 3>{} : backFromFront[i],
-                                    memory.distinctVertices, memory.shaded);
+            pipeline::shadeVertices(p, batch, materials, backFromFrontOf(i), memory.distinctVertices, memory.shaded);
             used = pipeline::assembleBatch(p, batch, int(i), memory.shaded, memory.distinctVertices, used,
-                                           memory.primitiveParts);
+                                           memory.primitiveParts, memory.flipping);
             p.nextEdgeId = pipeline::markInternalEdges(p.primitives, firstPrimitive, used, p.nextEdgeId, memory.edges,
                                                        team, p.threads);
         }
         memory.primitives.resize(used);
-        drawBands(p, memory, state_->binCursors, into,
-                  which == pipeline::DecisionFrame::reference ? nullptr : &state_->bandFlips);
+        binPrimitives(p, bandCount(scene), memory.bins, state_->binCursors);
+        drawBands(p, memory, out);
+    };
+    // A decision frame: the reference frame's primitives, bins and shared edges, only the flipping
+    // primitives' colours made again, from their vertices lit at `which` end (only colours differ
+    // between the frames: ShadedVertex::flips); drawn in the bands that hold such a primitive.
+    auto decisionFrame = [&](pipeline::DecisionFrame which, RefImage& into) {
+        p.decisionFrame = which;
+        for (const pipeline::FlippingBatch& flipping : memory.flipping) {
+            const std::size_t i = std::size_t(flipping.batch);
+            const DrawBatch& batch = expanded.batches[i];
+            pipeline::shadeInputs(p, batch, p.batches[i], backFromFrontOf(i), flipping.inputs, memory.shaded);
+            // The vertex stage's map from input vertex to shaded vertex serves for these alone.
+            pipeline::recolorBatch(p, batch, flipping, memory.shaded, memory.distinctVertices.distinctOf);
+        }
+        drawBands(p, memory, into, &state_->bandFlips);
     };
     try {
-        frame(pipeline::DecisionFrame::reference, out);
+        referenceFrame();
         out.ranges.clear();
         // Some vertex's lighting decision can flip within GL's error: the frames at both ends of
         // the vertices' intervals bound what GL may draw (pipeline/decisions.h).
         if (p.flippableVertices.load() > 0) {
-            frame(pipeline::DecisionFrame::low, state_->low);
-            frame(pipeline::DecisionFrame::high, state_->high);
+            const std::vector<std::vector<std::uint32_t>>& bins = memory.bins;
+            state_->bandFlips.assign(bins.size(), 0);
+            for (std::size_t b = 0; b < bins.size(); ++b)
+                state_->bandFlips[b] = std::any_of(bins[b].begin(), bins[b].end(),
+                                                   [&](std::uint32_t i) { return p.primitives[i].flips; });
+            decisionFrame(pipeline::DecisionFrame::low, state_->low);
+            decisionFrame(pipeline::DecisionFrame::high, state_->high);
             decisionRanges(scene, out, state_->low, state_->high, state_->bandFlips);
         }
     } catch (...) {

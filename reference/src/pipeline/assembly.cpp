@@ -186,22 +186,30 @@ struct ClippedVertex {
     std::uint32_t id;
 };
 
+// Window coordinates stay within ±2^20 pixels: fixed point below 2^28, edge products below 2^59.
+double guardBand(const SceneDesc& s) { return std::ldexp(1.0, 21) / std::max(s.width, s.height) - 1; }
+
+// Inside the clip volume and the guard band, no plane clips anything: the vertices' own window
+// values serve.
+bool runsClipper(bool clipping, double guard) { return clipping || guard < 1; }
+
 // What assembleBatch's primitives share.
 struct BatchAssembly {
     Pipeline& pipeline;
     const DrawBatch& batch;
     int batchIndex;
     const std::vector<ShadedVertex>& shaded;
-    const DistinctVertices& vertices;
+    std::span<const std::uint32_t> slotOf;  // per input vertex: its index in `shaded`
     const std::vector<AssembledPrimitive>& primitives;
     double guard;     // the guard band, in units of w
     bool clipper;     // run the clipper (else no plane can clip anything)
     std::uint64_t createdBase;  // ids of clipper-made vertices start here
+    std::vector<ScanlinePolygon>& polygons;  // where whole polygons go
 
     // Input vertex i, shaded.
-    [[nodiscard]] const ShadedVertex& vertex(std::size_t i) const { return shaded[vertices.distinctOf[i]]; }
+    [[nodiscard]] const ShadedVertex& vertex(std::size_t i) const { return shaded[slotOf[i]]; }
 
-    template <class Sink> void point(const AssembledPrimitive& p, Sink&& next) const {
+    template <class Sink> void point(const AssembledPrimitive& p, std::size_t index, Sink&& next) const {
         const ShadedVertex& shadedVertex = vertex(p.vertices[0]);
         const ClipVertex& v = shadedVertex.vertex;
         // A point is discarded when its vertex is outside the clip volume (§2.12).
@@ -209,6 +217,7 @@ struct BatchAssembly {
         RasterPrimitive& prim = next();
         prim.point = true;
         prim.batch = batchIndex;
+        prim.source = std::uint32_t(index);
         prim.window = {shadedVertex.window, shadedVertex.window, shadedVertex.window};
         prim.z = {shadedVertex.z, shadedVertex.z, shadedVertex.z};
         prim.invW = {shadedVertex.invW, shadedVertex.invW, shadedVertex.invW};
@@ -238,7 +247,7 @@ struct BatchAssembly {
         for (std::size_t index = begin; index < end; ++index) {
             const AssembledPrimitive& p = primitives[index];
             if (batch.primitive == Primitive::points) {
-                point(p, next);
+                point(p, index, next);
                 continue;
             }
             std::span<const ClippedVertex> clipped;
@@ -302,14 +311,15 @@ struct BatchAssembly {
                     polygon.window.emplace_back(v.window.x, v.window.y);
                     polygon.attrs.push_back(v.vertex->a);
                 }
-                polygonIndex = int(pipeline.polygons.size());
-                pipeline.polygons.push_back(std::move(polygon));
+                polygonIndex = int(polygons.size());
+                polygons.push_back(std::move(polygon));
             }
             // The clipped polygon is convex: a fan from its first vertex covers it exactly once.
             for (std::size_t k = 1; k + 1 < clipped.size(); ++k) {
                 const std::array<std::size_t, 3> fan = {0, k, k + 1};
                 RasterPrimitive& prim = next();
                 prim.batch = batchIndex;
+                prim.source = std::uint32_t(index);
                 prim.back = useBack;
                 prim.flatColor = flat;
                 prim.polygon = polygonIndex;
@@ -339,14 +349,40 @@ struct BatchAssembly {
     }
 };
 
+// The batch's primitives of the frame [first, end) that some flipping vertex makes, if any
+// (FlippingBatch).
+void listFlipping(const Pipeline& pipeline, int batchIndex, bool clipping,
+                  const std::vector<AssembledPrimitive>& primitives, std::size_t first, std::size_t end,
+                  std::vector<FlippingBatch>& flipping) {
+    FlippingBatch f;
+    f.batch = batchIndex;
+    f.clipping = clipping;
+    for (std::size_t i = first; i < end; ++i) {
+        const RasterPrimitive& prim = pipeline.primitives[i];
+        // A clipped primitive's later triangles follow its first.
+        if (!prim.flips || (i > first && pipeline.primitives[i - 1].source == prim.source)) continue;
+        const AssembledPrimitive& source = primitives[prim.source];
+        f.sources.push_back(source);
+        f.firsts.push_back(i);
+        if (source.wholePolygon) {
+            for (std::size_t v = 0; v < source.polygonSize; ++v) f.inputs.push_back(std::uint32_t(v));
+        } else {
+            for (std::size_t v : source.vertices) f.inputs.push_back(std::uint32_t(v));
+        }
+    }
+    if (f.sources.empty()) return;
+    std::sort(f.inputs.begin(), f.inputs.end());
+    f.inputs.erase(std::unique(f.inputs.begin(), f.inputs.end()), f.inputs.end());
+    flipping.push_back(std::move(f));
+}
+
 }  // namespace
 
 std::size_t assembleBatch(Pipeline& pipeline, const DrawBatch& batch, int batchIndex,
                           const std::vector<ShadedVertex>& shaded, const DistinctVertices& vertices, std::size_t used,
-                          std::vector<std::vector<RasterPrimitive>>& parts) {
+                          std::vector<std::vector<RasterPrimitive>>& parts, std::vector<FlippingBatch>& flipping) {
     const SceneDesc& s = pipeline.scene;
-    // Window coordinates stay within ±2^20 pixels: fixed point below 2^28, edge products below 2^59.
-    const double guard = std::ldexp(1.0, 21) / std::max(s.width, s.height) - 1;
+    const double guard = guardBand(s);
     const bool clipping = std::any_of(shaded.begin(), shaded.end(), [](const ShadedVertex& v) {
         const glm::dvec4& c = v.vertex.clip;
         return !(std::abs(c.x) <= c.w && std::abs(c.y) <= c.w && std::abs(c.z) <= c.w);
@@ -359,10 +395,9 @@ std::size_t assembleBatch(Pipeline& pipeline, const DrawBatch& batch, int batchI
     const std::uint64_t maxPolygon = primitives.size() == 1 ? primitives[0].polygonSize + 8 : 16;
     if (createdBase + 16 * std::uint64_t(primitives.size()) + maxPolygon > kMaxVertexId)
         throw std::length_error("render: a batch has too many vertices");
-    // Inside the clip volume and the guard band, no plane clips anything: the vertices' own window
-    // values serve.
-    const bool clipper = clipping || guard < 1;
-    const BatchAssembly assembly{pipeline, batch, batchIndex, shaded, vertices, primitives, guard, clipper, createdBase};
+    const bool clipper = runsClipper(clipping, guard);
+    const BatchAssembly assembly{pipeline, batch,   batchIndex, shaded,     vertices.distinctOf, primitives,
+                                 guard,    clipper, createdBase, pipeline.polygons};
 
     // Primitives are independent but for whole polygons, which append to pipeline.polygons: those
     // batches, and small ones, are assembled by this thread alone; the others in contiguous
@@ -379,43 +414,85 @@ std::size_t assembleBatch(Pipeline& pipeline, const DrawBatch& batch, int batchI
     auto room = [&](std::size_t count) {
         if (out.size() < used + count) out.resize(used + count);
     };
+    std::size_t end = used;
     if (!clipper && !wholePolygons) {
         // At most one primitive each: every chunk writes its own in place, from its first
         // primitive's position on, and the chunks close up behind the first (which moves
         // nothing unless some were culled or discarded).
         room(primitives.size());
         std::array<std::size_t, kMaxRenderThreads> begins{}, counts{};
-        pipeline.team->run(primitives.size(), int(chunks), 1024, [&](std::size_t c, std::size_t begin, std::size_t end) {
+        pipeline.team->run(primitives.size(), int(chunks), 1024, [&](std::size_t c, std::size_t begin, std::size_t stop) {
             RasterPrimitive* const first = out.data() + used + begin;
             RasterPrimitive* at = first;
-            assembly.run(begin, end, [&]() -> RasterPrimitive& { return *std::construct_at(at++); });
+            assembly.run(begin, stop, [&]() -> RasterPrimitive& { return *std::construct_at(at++); });
             begins[c] = begin;
             counts[c] = std::size_t(at - first);
         });
-        std::size_t end = used + counts[0];
+        end = used + counts[0];
         for (std::size_t c = 1; c < chunks; ++c) {
             const auto from = out.begin() + std::ptrdiff_t(used + begins[c]);
             if (end != used + begins[c]) std::copy(from, from + std::ptrdiff_t(counts[c]), out.begin() + std::ptrdiff_t(end));
             end += counts[c];
         }
-        return end;
+    } else {
+        // Clipping can make several primitives of one: each chunk into its own list, then all of
+        // them into place, each chunk's by its own thread.
+        parts.resize(std::max(parts.size(), chunks));
+        pipeline.team->run(primitives.size(), int(chunks), 1024, [&](std::size_t c, std::size_t begin, std::size_t stop) {
+            std::vector<RasterPrimitive>& part = parts[c];
+            part.clear();
+            assembly.run(begin, stop, [&]() -> RasterPrimitive& { return part.emplace_back(); });
+        });
+        std::array<std::size_t, kMaxRenderThreads + 1> offsets{};
+        for (std::size_t c = 0; c < chunks; ++c) offsets[c + 1] = offsets[c] + parts[c].size();
+        room(offsets[chunks]);
+        pipeline.team->run(chunks, int(chunks), 1, [&](std::size_t, std::size_t begin, std::size_t stop) {
+            for (std::size_t c = begin; c < stop; ++c)
+                std::copy(parts[c].begin(), parts[c].end(), out.begin() + std::ptrdiff_t(used + offsets[c]));
+        });
+        end = used + offsets[chunks];
     }
-    // Clipping can make several primitives of one: each chunk into its own list, then all of them
-    // into place, each chunk's by its own thread.
-    parts.resize(std::max(parts.size(), chunks));
-    pipeline.team->run(primitives.size(), int(chunks), 1024, [&](std::size_t c, std::size_t begin, std::size_t end) {
-        std::vector<RasterPrimitive>& part = parts[c];
-        part.clear();
-        assembly.run(begin, end, [&]() -> RasterPrimitive& { return part.emplace_back(); });
-    });
-    std::array<std::size_t, kMaxRenderThreads + 1> offsets{};
-    for (std::size_t c = 0; c < chunks; ++c) offsets[c + 1] = offsets[c] + parts[c].size();
-    room(offsets[chunks]);
-    pipeline.team->run(chunks, int(chunks), 1, [&](std::size_t, std::size_t begin, std::size_t end) {
-        for (std::size_t c = begin; c < end; ++c)
-            std::copy(parts[c].begin(), parts[c].end(), out.begin() + std::ptrdiff_t(used + offsets[c]));
-    });
-    return used + offsets[chunks];
+    // Only a frame with flipping vertices so far has flipping primitives.
+    if (pipeline.flippableVertices.load(std::memory_order_relaxed) > 0)
+        listFlipping(pipeline, batchIndex, clipping, primitives, used, end, flipping);
+    return end;
+}
+
+void recolorBatch(Pipeline& pipeline, const DrawBatch& batch, const FlippingBatch& flipping,
+                  const std::vector<ShadedVertex>& shaded, std::vector<std::uint32_t>& slotOf) {
+    slotOf.resize(batch.vertices.size());
+    for (std::size_t k = 0; k < flipping.inputs.size(); ++k) slotOf[flipping.inputs[k]] = std::uint32_t(k);
+    const double guard = guardBand(pipeline.scene);
+    std::vector<ScanlinePolygon> polygons;
+    // The clipper's own vertices' ids (createdBase) do not matter here: the frame keeps its shared edges.
+    const BatchAssembly assembly{pipeline, batch, flipping.batch, shaded, slotOf, flipping.sources, guard,
+                                 runsClipper(flipping.clipping, guard), 0, polygons};
+    std::vector<RasterPrimitive> made;
+    for (std::size_t r = 0; r < flipping.sources.size(); ++r) {
+        made.clear();
+        polygons.clear();
+        assembly.run(r, r + 1, [&]() -> RasterPrimitive& { return made.emplace_back(); });
+        // The same geometry makes the same primitives (culling, clipping, the fan), in the same
+        // places: checked, as the frames' correspondence rests on it (decisionRanges).
+        const std::vector<RasterPrimitive>& frame = pipeline.primitives;
+        const std::size_t first = flipping.firsts[r], next = first + made.size();
+        auto ofSource = [&](std::size_t i) {
+            return i < frame.size() && frame[i].batch == flipping.batch && frame[i].source == frame[first].source;
+        };
+        auto same = [](const raster::WindowVertex& a, const raster::WindowVertex& b) { return a.x == b.x && a.y == b.y; };
+        bool matches = !ofSource(next);
+        for (std::size_t j = 0; j < made.size() && matches; ++j)
+            matches = ofSource(first + j) && same(frame[first + j].window[0], made[j].window[0]) &&
+                      same(frame[first + j].window[1], made[j].window[1]) && same(frame[first + j].window[2], made[j].window[2]);
+        if (!matches) throw std::logic_error("render: a decision frame assembled other primitives than the reference frame");
+        for (std::size_t j = 0; j < made.size(); ++j) {
+            RasterPrimitive& prim = pipeline.primitives[first + j];
+            prim.a = made[j].a;
+            prim.flatColor = made[j].flatColor;
+            prim.planes = made[j].planes;
+        }
+        if (!polygons.empty()) pipeline.polygons[std::size_t(pipeline.primitives[first].polygon)].attrs = polygons[0].attrs;
+    }
 }
 
 }  // namespace glint::pipeline

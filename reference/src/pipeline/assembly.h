@@ -13,6 +13,7 @@
 #include "glint/reference/geometry.h"
 
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 namespace glint::pipeline {
@@ -31,14 +32,34 @@ struct AssembledPrimitive {
 [[nodiscard]] std::vector<AssembledPrimitive> assemble(Primitive mode, std::size_t n, const SceneDesc& scene,
                                                        const Policy& policy, bool clipping);
 
+// The primitives of one batch that some flipping vertex makes (RasterPrimitive::flips), with what
+// their assembly needs to make them again in the decision frames (recolorBatch).
+struct FlippingBatch {
+    int batch = 0;
+    bool clipping = false;                    // assembleBatch's: the quad split, and whether the clipper runs
+    std::vector<AssembledPrimitive> sources;  // the assembled primitives, in order
+    std::vector<std::size_t> firsts;          // each one's first RasterPrimitive in pipeline.primitives
+    std::vector<std::uint32_t> inputs;        // the input vertices they use, ascending, each once
+};
+
 // The batch's primitives, clipped, face-determined and culled, written in submission order to
 // pipeline.primitives from `used` on (a whole polygon also to pipeline.polygons); returns the end
 // of what it wrote. The list is grown as needed but never shrunk: what lies past its `used` (a
 // former frame's primitives, kept so that they need not be constructed again) is overwritten, and
 // the caller cuts the list to its used length once the frame's batches are done. `shaded` and
-// `vertices` are the vertex stage's (shadeVertices); `parts` is working space.
+// `vertices` are the vertex stage's (shadeVertices); `parts` is working space. Those of its
+// primitives that flip are appended to `flipping` as one FlippingBatch, if there are any.
 [[nodiscard]] std::size_t assembleBatch(Pipeline& pipeline, const DrawBatch& batch, int batchIndex,
                                         const std::vector<ShadedVertex>& shaded, const DistinctVertices& vertices,
-                                        std::size_t used, std::vector<std::vector<RasterPrimitive>>& parts);
+                                        std::size_t used, std::vector<std::vector<RasterPrimitive>>& parts,
+                                        std::vector<FlippingBatch>& flipping);
+
+// A decision frame's primitives (render.cpp), from the reference frame's: the batch's flipping
+// ones made again from `shaded`, the vertex stage's of flipping.inputs (shadeInputs), and what of
+// them depends on the vertices' colours written over the frame's: their attributes, flat colour
+// and plane magnitudes, and a whole polygon's attributes. Nothing else differs between the frames
+// (ShadedVertex::flips). `slotOf` is working space: input vertex i is shaded[slotOf[i]].
+void recolorBatch(Pipeline& pipeline, const DrawBatch& batch, const FlippingBatch& flipping,
+                  const std::vector<ShadedVertex>& shaded, std::vector<std::uint32_t>& slotOf);
 
 }  // namespace glint::pipeline

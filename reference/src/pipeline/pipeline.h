@@ -120,6 +120,7 @@ struct RasterPrimitive {
     // Some vertex it is made from flips (ShadedVertex::flips): it may draw other colours in the
     // decision frames. Only counted while the frame has such vertices.
     bool flips = false;
+    std::uint32_t source = 0;  // the AssembledPrimitive of its batch it was made from (assembly.h)
 };
 
 struct Pipeline;

@@ -415,6 +415,48 @@ raster::WindowVertex swiftshaderWindow(const glm::mat4& mvpf, const glm::dvec3& 
     return {(double(fx) + 8) / 16, (double(fy) + 8) / 16, err};
 }
 
+// What every vertex of one batch is shaded with (shadeVertices, shadeInputs).
+struct BatchShading {
+    BatchVertexSetup setup;
+    Viewport viewport;
+    bool floatWindows;  // Policy::windowArithmetic = swiftshaderFloat
+    glm::mat4 mvpf;     // its float P·MV
+
+    BatchShading(const Pipeline& pipeline, const DrawBatch& batch, std::array<bool, 3> backFromFront)
+        : setup(setupOf(pipeline, batch, backFromFront)), viewport{pipeline.scene.width, pipeline.scene.height},
+          floatWindows(pipeline.policy.windowArithmetic == WindowArithmetic::swiftshaderFloat),
+          mvpf(glm::mat4(pipeline.expanded.projection) * glm::mat4(batch.modelview)) {}
+
+    static BatchVertexSetup setupOf(const Pipeline& pipeline, const DrawBatch& batch, std::array<bool, 3> backFromFront) {
+        const SceneDesc& s = pipeline.scene;
+        return {normalMatrix<float>(batch.modelview), rescaleFactor<float>(batch.modelview),
+                // Policy::normalization is the fixed-function program's; the Phong program normalizes in GLSL.
+                NormalOptions{s.rescaleNormal, s.normalize,
+                              pipeline.shading == Shading::phong ? VectorNormalization::safe : pipeline.policy.normalization},
+                s.framebuffer == FramebufferFormat::rgba8,
+                VertexErrorModel(pipeline.expanded.projection, batch.modelview, s.width, s.height, pipeline.policy.subpixelBits),
+                s.lighting && pipeline.shading != Shading::phong, batch.modelview, normalMatrix<double>(batch.modelview),
+                rescaleFactor<double>(batch.modelview), rowsOf(batch.modelview), rowsOf(normalMatrix<double>(batch.modelview)),
+                backFromFront};
+    }
+
+    // Input vertex i of the batch, with its window position, depth and 1/w (its id left unset).
+    [[nodiscard]] ShadedVertex operator()(const Pipeline& pipeline, const DrawBatch& batch, const BatchMaterials& materials,
+                                          std::size_t i) const {
+        const SceneDesc& s = pipeline.scene;
+        // A material change between vertices: this vertex's state (materialOf).
+        const BatchMaterials& m = batch.materialOf.empty() ? materials : materials.states[batch.materialOf[i]];
+        ShadedVertex shaded = shadeVertex(pipeline, batch, m, setup, batch.vertices[i]);
+        shaded.window = viewport.window(shaded.vertex);
+        // Only a vertex GL has a finite window position for; the clipper takes the others.
+        if (floatWindows && shaded.vertex.clip.w > 0)
+            shaded.window = swiftshaderWindow(mvpf, batch.vertices[i].position, s.width, s.height, shaded.window.err);
+        shaded.z = viewport.depth(shaded.vertex);
+        shaded.invW = 1 / shaded.vertex.clip.w;
+        return shaded;
+    }
+};
+
 }  // namespace
 
 std::vector<std::array<bool, 3>> backFromFrontOfBatches(const Pipeline& pipeline) {
@@ -431,38 +473,24 @@ std::vector<std::array<bool, 3>> backFromFrontOfBatches(const Pipeline& pipeline
 
 void shadeVertices(const Pipeline& pipeline, const DrawBatch& batch, const BatchMaterials& materials,
                    std::array<bool, 3> backFromFront, DistinctVertices& vertices, std::vector<ShadedVertex>& out) {
-    const SceneDesc& s = pipeline.scene;
-    BatchVertexSetup setup{
-        normalMatrix<float>(batch.modelview), rescaleFactor<float>(batch.modelview),
-        // Policy::normalization is the fixed-function program's; the Phong program normalizes in GLSL.
-        NormalOptions{s.rescaleNormal, s.normalize,
-                      pipeline.shading == Shading::phong ? VectorNormalization::safe : pipeline.policy.normalization},
-        s.framebuffer == FramebufferFormat::rgba8,
-        VertexErrorModel(pipeline.expanded.projection, batch.modelview, s.width, s.height, pipeline.policy.subpixelBits),
-        s.lighting && pipeline.shading != Shading::phong, batch.modelview, normalMatrix<double>(batch.modelview),
-        rescaleFactor<double>(batch.modelview), rowsOf(batch.modelview), rowsOf(normalMatrix<double>(batch.modelview)),
-        backFromFront};
+    const BatchShading shade(pipeline, batch, backFromFront);
     findDistinctVertices(batch.vertices, batch.materialOf, *pipeline.team, pipeline.threads, vertices);
     out.resize(vertices.distinct.size());
-    const Viewport viewport{s.width, s.height};
-    const bool floatWindows = pipeline.policy.windowArithmetic == WindowArithmetic::swiftshaderFloat;
-    const glm::mat4 mvpf = glm::mat4(pipeline.expanded.projection) * glm::mat4(batch.modelview);
     // Each vertex on its own: the result does not depend on how they are shared out.
     pipeline.team->run(vertices.distinct.size(), pipeline.threads, 1024, [&](std::size_t, std::size_t begin, std::size_t end) {
         for (std::size_t k = begin; k < end; ++k) {
-            ShadedVertex& shaded = out[k];
-            const std::size_t i = vertices.distinct[k];
-            // A material change between vertices: this vertex's state (materialOf).
-            const BatchMaterials& m = batch.materialOf.empty() ? materials : materials.states[batch.materialOf[i]];
-            shaded = shadeVertex(pipeline, batch, m, setup, batch.vertices[i]);
-            shaded.vertex.id = vertices.positionId[k];
-            shaded.window = viewport.window(shaded.vertex);
-            // Only a vertex GL has a finite window position for; the clipper takes the others.
-            if (floatWindows && shaded.vertex.clip.w > 0)
-                shaded.window = swiftshaderWindow(mvpf, batch.vertices[i].position, s.width, s.height, shaded.window.err);
-            shaded.z = viewport.depth(shaded.vertex);
-            shaded.invW = 1 / shaded.vertex.clip.w;
+            out[k] = shade(pipeline, batch, materials, vertices.distinct[k]);
+            out[k].vertex.id = vertices.positionId[k];
         }
+    });
+}
+
+void shadeInputs(const Pipeline& pipeline, const DrawBatch& batch, const BatchMaterials& materials,
+                 std::array<bool, 3> backFromFront, std::span<const std::uint32_t> inputs, std::vector<ShadedVertex>& out) {
+    const BatchShading shade(pipeline, batch, backFromFront);
+    out.resize(inputs.size());
+    pipeline.team->run(inputs.size(), pipeline.threads, 1024, [&](std::size_t, std::size_t begin, std::size_t end) {
+        for (std::size_t k = begin; k < end; ++k) out[k] = shade(pipeline, batch, materials, inputs[k]);
     });
 }
 

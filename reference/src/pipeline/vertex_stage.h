@@ -18,6 +18,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 namespace glint::pipeline {
@@ -84,5 +85,11 @@ struct DistinctVertices {
 // (all false where that is empty).
 void shadeVertices(const Pipeline& pipeline, const DrawBatch& batch, const BatchMaterials& materials,
                    std::array<bool, 3> backFromFront, DistinctVertices& vertices, std::vector<ShadedVertex>& out);
+
+// The decision frames' vertex stage (render.cpp): only the batch's input vertices `inputs`, into
+// out[k] for inputs[k], each as shadeVertices shades it but for its id (left kCreated: the frame
+// keeps the reference frame's shared edges).
+void shadeInputs(const Pipeline& pipeline, const DrawBatch& batch, const BatchMaterials& materials,
+                 std::array<bool, 3> backFromFront, std::span<const std::uint32_t> inputs, std::vector<ShadedVertex>& out);
 
 }  // namespace glint::pipeline

@@ -4,6 +4,7 @@
 // one frame in three several times slower).
 #pragma once
 
+#include "pipeline/assembly.h"
 #include "pipeline/band_pixels.h"
 #include "pipeline/pipeline.h"
 #include "pipeline/shared_edges.h"
@@ -22,6 +23,7 @@ struct WorkingMemory {
     DistinctVertices distinctVertices;
     std::vector<std::vector<RasterPrimitive>> primitiveParts;  // assembly: the chunks after the first
     EdgeTable edges;
+    std::vector<FlippingBatch> flipping;  // the reference frame's, for the decision frames
     std::vector<std::vector<std::uint32_t>> bins;        // per band: the primitives that may touch it
     std::vector<std::vector<glm::vec4>> bandCandidates;  // per band: its ambiguous pixels' candidates
     std::vector<std::vector<glm::vec4>> bandUnroundedCandidates;  // the same before rounding (rgba8)
