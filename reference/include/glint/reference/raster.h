@@ -190,17 +190,28 @@ struct RowBounds {
     int yMin = 0, yMax = -1;
 };
 [[nodiscard]] inline RowBounds triangleRows(const std::array<WindowVertex, 3>& vertices, int width, int height) {
-    std::array<WindowVertex, 3> v{};
-    if (!bandVertices(vertices, v)) return {};
-    const double maxErr = std::max({v[0].err, v[1].err, v[2].err});
-    const double minX = std::min({v[0].x, v[1].x, v[2].x}) - maxErr;
-    const double maxX = std::max({v[0].x, v[1].x, v[2].x}) + maxErr;
-    const double minY = std::min({v[0].y, v[1].y, v[2].y}) - maxErr;
-    const double maxY = std::max({v[0].y, v[1].y, v[2].y}) + maxErr;
-    const int x0 = pixelBound(std::floor(minX - 0.5), 0, width);
-    const int x1 = pixelBound(std::ceil(maxX - 0.5), -1, width - 1);
+    // Vertices within the band (nearly all; NaN and ±∞ are not) are their own banded copies: only
+    // the others are copied and pulled back (bandVertices), which was a third of this function.
+    const auto inBand = [](const WindowVertex& w) { return std::abs(w.x) <= 0x1p21 && std::abs(w.y) <= 0x1p21; };
+    std::array<WindowVertex, 3> banded{};
+    const bool copy = !(inBand(vertices[0]) && inBand(vertices[1]) && inBand(vertices[2]));
+    if (copy && !bandVertices(vertices, banded)) return {};
+    const std::array<WindowVertex, 3>& v = copy ? banded : vertices;
+    // std::min({a, b, c}) and std::max({…}) as min_element and max_element take them (the first
+    // extreme, NaN as they order it), without the initializer lists' copies.
+    const auto min3 = [](double a, double b, double c) { return c < (b < a ? b : a) ? c : (b < a ? b : a); };
+    const auto max3 = [](double a, double b, double c) { return (a < b ? b : a) < c ? c : (a < b ? b : a); };
+    const double maxErr = max3(v[0].err, v[1].err, v[2].err);
+    const double minX = min3(v[0].x, v[1].x, v[2].x) - maxErr;
+    const double maxX = max3(v[0].x, v[1].x, v[2].x) + maxErr;
+    const double minY = min3(v[0].y, v[1].y, v[2].y) - maxErr;
+    const double maxY = max3(v[0].y, v[1].y, v[2].y) + maxErr;
+    // floorBound and ceilBound: pixelBound of the floor and the ceiling (triangleInBand's
+    // expressions), without the rounding sequences.
+    const int x0 = floorBound(minX - 0.5, 0, width);
+    const int x1 = ceilBound(maxX - 0.5, -1, width - 1);
     if (x0 > x1) return {};
-    return {pixelBound(std::floor(minY - 0.5), -1, height), pixelBound(std::ceil(maxY - 0.5), -1, height)};
+    return {floorBound(minY - 0.5, -1, height), ceilBound(maxY - 0.5, -1, height)};
 }
 
 // Calls emit(Fragment) for every pixel of `window` that the triangle may cover, row by row.
