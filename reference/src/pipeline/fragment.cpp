@@ -260,6 +260,9 @@ using Weights = std::array<double, 3>;
 // w_max·(mag(f/w) + max|f|·mag(1/w)).
 struct PlaneExtent {
     double x = 0, y = 0;  // X and Y above
+    // The edges from vertex 0 and their cross product: what every plane of the primitive shares,
+    // computed once per primitive, not once per attribute.
+    double x1 = 0, y1 = 0, x2 = 0, y2 = 0, det = 0;
 };
 
 // y is taken both ways up (|y| and |H − y|): OSMesa's rows are flipped against an FBO's, and
@@ -270,13 +273,17 @@ PlaneExtent planeExtent(const RasterPrimitive& prim, int height) {
         e.x = std::max(e.x, std::abs(w.x) + w.err + 1);
         e.y = std::max(e.y, std::max(std::abs(w.y), std::abs(double(height) - w.y)) + w.err + 1);
     }
+    const std::array<raster::WindowVertex, 3>& w = prim.window;
+    e.x1 = w[1].x - w[0].x;
+    e.y1 = w[1].y - w[0].y;
+    e.x2 = w[2].x - w[0].x;
+    e.y2 = w[2].y - w[0].y;
+    e.det = e.x1 * e.y2 - e.x2 * e.y1;
     return e;
 }
 
-double planeMagnitude(const RasterPrimitive& prim, const std::array<double, 3>& f, const PlaneExtent& extent) {
-    const std::array<raster::WindowVertex, 3>& w = prim.window;
-    const double x1 = w[1].x - w[0].x, y1 = w[1].y - w[0].y, x2 = w[2].x - w[0].x, y2 = w[2].y - w[0].y;
-    const double det = x1 * y2 - x2 * y1;
+double planeMagnitude(const std::array<double, 3>& f, const PlaneExtent& extent) {
+    const double x1 = extent.x1, y1 = extent.y1, x2 = extent.x2, y2 = extent.y2, det = extent.det;
     const double f1 = f[1] - f[0], f2 = f[2] - f[0];
     const double fMax = std::max({std::abs(f[0]), std::abs(f[1]), std::abs(f[2])});
     // A triangle of zero area has no plane; GL draws none of its pixels or a line of them, and its
@@ -335,7 +342,7 @@ double planeMagnitude(const RasterPrimitive& prim, const std::array<double, 3>& 
 // as derived above.
 double planeError(const Policy& policy, const RasterPrimitive& prim, const std::array<double, 3>& f,
                   const PlaneExtent& extent, int height, bool premultiplied) {
-    const double p = planeMagnitude(prim, f, extent);
+    const double p = planeMagnitude(f, extent);
     if (policy.planeArithmetic == PlaneArithmetic::fusedAtPixel) return p;
     const double rounding = softpipePlaneRounding(prim, f, height, policy.subpixelBits, premultiplied);
     if (rounding >= 0) return rounding / 3;
@@ -355,10 +362,11 @@ void attributeBounds(const Pipeline& pipeline, const RasterPrimitive& prim, std:
     const double invWMagnitude = perspective ? planeError(policy, prim, prim.invW, extent, height, false) : 0;
     // softpipe's 1/w_i and the division (above), in units of 3u.
     const double division = policy.planeArithmetic == PlaneArithmetic::softpipeQuad ? 1.0 : 0.0;
-    for (std::size_t j = 0; j < out.size(); ++j) {
+    // Past the attributes in use: 0, without a loop that skips each.
+    const std::size_t used = std::min(out.size(), pipeline.attrsUsed > begin ? pipeline.attrsUsed - begin : 0);
+    std::fill(out.begin() + std::ptrdiff_t(used), out.end(), 0.0);
+    for (std::size_t j = 0; j < used; ++j) {
         const std::size_t k = begin + j;
-        out[j] = 0;
-        if (k >= pipeline.attrsUsed) continue;
         std::array<double, 3> f{}, fOverW{};
         double fMax = 0;
         for (std::size_t i = 0; i < 3; ++i) {
@@ -378,8 +386,9 @@ double finiteBound(double m) { return std::isfinite(m) ? m : std::numeric_limits
 
 // The largest plane rounding bound (attributeBounds) over attributes [begin, end) of `prim`.
 double attributeMagnitude(const Pipeline& pipeline, const RasterPrimitive& prim, std::size_t begin, std::size_t end) {
+    // Those past the attributes in use are 0, which the maximum (from 0) ignores.
     std::array<double, kAttrs> bounds{};
-    const std::span<double> used(bounds.data(), end - begin);
+    const std::span<double> used(bounds.data(), std::clamp(pipeline.attrsUsed, begin, end) - begin);
     attributeBounds(pipeline, prim, begin, used);
     double m = 0;
     for (const double b : used) m = std::max(m, b);
