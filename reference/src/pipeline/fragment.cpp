@@ -449,13 +449,35 @@ PlaneMagnitudes planeMagnitudes(const Pipeline& pipeline, const RasterPrimitive&
     return m;
 }
 
+// What a Phong fragment's sensitivity reads that is the same at every fragment of a primitive:
+// its planes' error boxes, and the batch's material with the lights where colour material does
+// not change it per fragment. Made at the primitive's first fragment that asks (a surely hidden
+// primitive asks none).
+struct PhongPrimitive {
+    bool ready = false;
+    PhongErrors errors;
+    PhongMaterial material;  // `materials.prepared` only
+};
+
+void preparePhongPrimitive(const Pipeline& pipeline, const RasterPrimitive& prim, const PhongLights& lights,
+                           const PlaneMagnitudes& m, PhongPrimitive& out) {
+    const double perUnit = interpolationRoundingPerUnit();
+    out.errors = phongErrors(perUnit * m.normal, perUnit * m.position);
+    const BatchMaterials& materials = pipeline.batches[std::size_t(prim.batch)];
+    if (materials.prepared)
+        out.material = phongMaterial(lights, pipeline.scene.lightModel, prim.back ? materials.back : materials.front);
+    out.ready = true;
+}
+
 // A Phong fragment's sensitivity at its own attributes, `a` as the shading interpolated them:
 // each component of the normal and of the position is known to interpolationRoundingPerUnit()
 // times its own planes' magnitude (PlaneMagnitudes' boxes); sensitivity.h bounds how far errors
 // inside those boxes can move the colour (not to first order only: sound at the highlight's peak
-// too), returned per unit of the comparator's interpolation term.
+// too), returned per unit of the comparator's interpolation term. `lights` and `primitive`
+// (prepared here at its first call) are phongSensitivity()'s parts that do not vary per fragment.
 PixelSensitivity phongSensitivity(const Pipeline& pipeline, const RasterPrimitive& prim, const Attrs& a,
-                                  const PlaneMagnitudes& m) {
+                                  const PlaneMagnitudes& m, const PhongLights& lights, PhongPrimitive& primitive) {
+    if (!primitive.ready) preparePhongPrimitive(pipeline, prim, lights, m, primitive);
     const SceneDesc& scene = pipeline.scene;
     const Vec3<double> pos(a[phong::position], a[phong::position + 1], a[phong::position + 2]);
     const Vec3<double> nRaw(a[phong::normal], a[phong::normal + 1], a[phong::normal + 2]);
@@ -463,18 +485,18 @@ PixelSensitivity phongSensitivity(const Pipeline& pipeline, const RasterPrimitiv
     const Vec3<double> n = (prim.back ? -1.0 : 1.0) * (nLength > 0 ? nRaw / nLength : nRaw);
     const BatchMaterials& materials = pipeline.batches[std::size_t(prim.batch)];
     const double perUnit = interpolationRoundingPerUnit();
-    const auto litWith = [&](const Material& material) {
-        return pipeline::phongSensitivity(std::span<const Light>(pipeline.expanded.lightsEye), scene.lightModel,
-                                          pipeline.policy, material, pos, n, nLength, perUnit * m.normal,
-                                          perUnit * m.position);
+    const auto litWith = [&](const PhongMaterial& material) {
+        return pipeline::phongSensitivity(lights, material, primitive.errors, pos, n, nLength);
     };
-    // The batch's own material, not a copy per fragment, unless colour material changes it here.
-    const Material& batchMaterial = prim.back ? materials.back : materials.front;
+    // The batch's own material, prepared once per primitive, unless colour material changes it here.
     const auto colored = [&] {
+        const Material& batchMaterial = prim.back ? materials.back : materials.front;
         const Color current(a[phong::color], a[phong::color + 1], a[phong::color + 2], a[phong::color + 3]);
-        return applyColorMaterial(batchMaterial, scene.colorMaterial, prim.back ? Face::back : Face::front, current);
+        return phongMaterial(lights, scene.lightModel,
+                             applyColorMaterial(batchMaterial, scene.colorMaterial,
+                                                prim.back ? Face::back : Face::front, current));
     };
-    const PhongSensitivity p = materials.prepared ? litWith(batchMaterial) : litWith(colored());
+    const PhongSensitivity p = materials.prepared ? litWith(primitive.material) : litWith(colored());
     // The current colour's planes move the colour only through colour material: the general
     // pipeline interpolates them regardless (`materials.prepared` is the specialized pipeline's).
     const double color = scene.colorMaterial.enabled ? m.color : 0.0;
@@ -621,7 +643,14 @@ void rasterizeBand(const Pipeline& pipeline, const std::vector<std::uint32_t>& b
         for (std::size_t line = 0; line < sizeof(RasterPrimitive); line += 64) __builtin_prefetch(p + line);
     };
     for (std::size_t j = 0; j < std::min(kAhead, bin.size()); ++j) prefetch(j);
+    // What every Phong fragment's sensitivity reads of the lights, once per band.
+    const PhongLights phongLightSet =
+        pipeline.shading == Shading::phong
+            ? phongLights(std::span<const Light>(pipeline.expanded.lightsEye), pipeline.scene.lightModel, pipeline.policy)
+            : PhongLights{};
+    PhongPrimitive phongPrimitive;  // the current primitive's, made again for each
     for (std::size_t j = 0; j < bin.size(); ++j) {
+        phongPrimitive.ready = false;
         if (j + kAhead < bin.size()) prefetch(j + kAhead);
         const std::uint32_t i = bin[j];
         const RasterPrimitive& prim = pipeline.primitives[i];
@@ -636,8 +665,9 @@ void rasterizeBand(const Pipeline& pipeline, const std::vector<std::uint32_t>& b
             // both callers, so that an interior run's known classification folds its tests away.
             const auto phongAt = [&](const raster::Fragment& f, std::size_t at) __attribute__((always_inline)) {
                 const Attrs a = interpolateAttrs(pipeline, prim, f);
-                processFragment<kTextured>(pipeline, prim, texture, f, &a, pixels, pixels[at],
-                                           [&] { return phongSensitivity(pipeline, prim, a, magnitudes); });
+                processFragment<kTextured>(pipeline, prim, texture, f, &a, pixels, pixels[at], [&] {
+                    return phongSensitivity(pipeline, prim, a, magnitudes, phongLightSet, phongPrimitive);
+                });
             };
             // A Gouraud fragment's sensitivity is its primitive's (gouraudSensitivity reads no
             // fragment); flat shading records none.

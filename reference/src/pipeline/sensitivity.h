@@ -34,6 +34,7 @@
 #include <limits>
 #include <numbers>
 #include <span>
+#include <stdexcept>
 
 namespace glint::pipeline {
 
@@ -178,12 +179,29 @@ struct UnitMove {
     }
 };
 
-inline UnitMove unitMove(const Vec3<double>& a, const Vec3<double>& error) {
+// v split along â: v·â and v⊥ = v − (v·â)·â, which (M) and 5.'s pull on the normal both read.
+struct Across {
+    double along = 0;             // v·â
+    Vec3<double> rest{0.0};       // v⊥
+};
+
+inline Across across(const UnitMove& m, const Vec3<double>& v) {
+    const double va = glm::dot(v, m.unit);
+    return {va, v - va * m.unit};
+}
+
+// along(v) from v's split (the same value, the split computed once).
+inline double alongSplit(const UnitMove& m, const Vec3<double>& v, const Across& split) {
+    if (m.still) return 0;
+    if (!m.bounded) return 2 * glm::length(v);
+    return boxDot(m.error, split.rest) / m.denominator + std::abs(split.along) * m.oneMinusCos;
+}
+
+// `length` = ‖a‖ and `rho` = ‖e‖ where the caller has them.
+inline UnitMove unitMove(const Vec3<double>& a, double length, const Vec3<double>& error, double rho) {
     UnitMove m;
-    const double length = glm::length(a);
     m.unit = length > 0 ? a / length : a;
     m.error = error;
-    const double rho = glm::length(error);
     m.still = !(rho > 0);
     if (m.still) return m;
     m.bounded = rho < length;
@@ -197,6 +215,10 @@ inline UnitMove unitMove(const Vec3<double>& a, const Vec3<double>& error) {
     m.oneMinusCos = sine * sine / (1 + std::sqrt(std::max(0.0, (1 - sine) * (1 + sine))));  // 1 − cos, unrounded
     m.chord = std::min(2.0, std::sqrt(2 * m.oneMinusCos));
     return m;
+}
+
+inline UnitMove unitMove(const Vec3<double>& a, const Vec3<double>& error) {
+    return unitMove(a, glm::length(a), error, glm::length(error));
 }
 
 // A factor known to lie in [lo, hi] around the reference's value.
@@ -251,87 +273,212 @@ inline Vec3<double> channelProduct(const Color& a, const Color& b) {
     return {std::abs(a.r * b.r), std::abs(a.g * b.g), std::abs(a.b * b.b)};
 }
 
-inline PhongSensitivity phongSensitivity(std::span<const Light> lights, const LightModel& model,
-                                         const Policy& policy, const Material& m, const Vec3<double>& eye,
-                                         const Vec3<double>& n, double nLength, const Vec3<double>& normalError,
-                                         const Vec3<double>& positionError) {
-    PhongSensitivity out;
+// What the bound reads of a light that is the same at every fragment, computed once (per band of
+// the frame) by the expressions the per-fragment path used, so that no value changes.
+struct PhongLight {
+    const Light* light = nullptr;
+    bool positional = false;
+    bool attenuated = false;          // positional, with an attenuation other than GL's default
+    bool spotted = false;             // a spot factor other than 1 (a cone, and positional or the Policy's spot on directional)
+    int factors = 1;                  // the rounding term's count of relative errors (lightingSensitivity())
+    Vec3<double> position{0.0};       // P/w of a positional light
+    Vec3<double> direction{0.0};      // vpUnit() of a directional light
+    Vec3<double> halfway{0.0};        // a directional light's ĥ under the infinite viewer,
+    double sumLength = 0;             // and ‖VP̂ + VP̂_e‖
+    Vec3<double> spotDirection{0.0};  // ŝ of a spotted light
+    double cosCutoff = 0, spotExponent = 0;
+};
+
+struct PhongLights {
+    std::array<PhongLight, kMaxLights> lights{};
+    std::size_t count = 0;
+    const Policy* policy = nullptr;
+    bool local = false;  // the local viewer
+    bool blinn = true;
+};
+
+inline PhongLights phongLights(std::span<const Light> lights, const LightModel& model, const Policy& policy) {
+    if (lights.size() > std::size_t(kMaxLights)) throw std::invalid_argument("phongSensitivity: more than 8 lights");
+    PhongLights out;
+    out.count = lights.size();
+    out.policy = &policy;
+    out.local = model.localViewer;
+    out.blinn = policy.specularModel == SpecularModel::blinnHalfway;
+    for (std::size_t i = 0; i < lights.size(); ++i) {
+        const Light& l = lights[i];
+        PhongLight& p = out.lights[i];
+        p.light = &l;
+        p.positional = l.isPositional();
+        p.attenuated = p.positional && !l.attenuation.isDefault();
+        p.spotted = !l.spotCutoff.isOmni() && (p.positional || policy.spotOnDirectional);
+        if (p.attenuated) ++p.factors;
+        if (!l.spotCutoff.isOmni()) ++p.factors;
+        if (p.positional) {
+            p.position = Vec3<double>(l.positionEye) / l.positionEye.w;
+        } else {
+            p.direction = vpUnit<double>(l, Vec3<double>(0.0));
+            if (!out.local) {
+                const Vec3<double> sum = p.direction + vpEye<double>(Vec3<double>(0.0), false);
+                p.sumLength = glm::length(sum);
+                p.halfway = p.sumLength > 0 ? sum / p.sumLength : sum;
+            }
+        }
+        if (p.spotted) {
+            p.spotDirection = safeNormalize(vec3Of<double>(l.spotDirectionEye));
+            p.cosCutoff = cosDegrees<double>(l.spotCutoff.degrees());
+            if (policy.clampSpotCosToZero) p.cosCutoff = std::max(p.cosCutoff, 0.0);
+            p.spotExponent = l.spotExponent.value();
+        }
+    }
+    return out;
+}
+
+// A material's coefficients with each light (channelProduct()s and their largest channel), and
+// the scene's two global terms of the rounding sum: per primitive where the material is the
+// batch's, per fragment where colour material changes it.
+struct PhongTerms {
+    Vec3<double> ka{0.0}, kd{0.0}, ks{0.0};
+    double kaMax = 0, kdMax = 0, ksMax = 0;
+};
+
+struct PhongMaterial {
+    double shininess = 0;
+    double rounding = 0;  // e_cm and a_cm·a_cs's share of PhongSensitivity::rounding
+    std::array<PhongTerms, kMaxLights> terms{};
+};
+
+inline PhongMaterial phongMaterial(const PhongLights& lights, const LightModel& model, const Material& m) {
+    PhongMaterial out;
+    out.shininess = m.shininess.value();
     out.rounding = std::max({std::abs(m.emission.r), std::abs(m.emission.g), std::abs(m.emission.b)}) +
                    maxChannelProduct(m.ambient, model.ambient);
-    const double s = m.shininess.value();
+    for (std::size_t i = 0; i < lights.count; ++i) {
+        const Light& l = *lights.lights[i].light;
+        PhongTerms& k = out.terms[i];
+        k.ka = channelProduct(m.ambient, l.ambient);
+        k.kd = channelProduct(m.diffuse, l.diffuse);
+        k.ks = channelProduct(m.specular, l.specular);
+        k.kaMax = std::max({k.ka.x, k.ka.y, k.ka.z});
+        k.kdMax = std::max({k.kd.x, k.kd.y, k.kd.z});
+        k.ksMax = std::max({k.ks.x, k.ks.y, k.ks.z});
+    }
+    return out;
+}
+
+// The interpolation's error boxes and their lengths ρ: the same for every fragment of a primitive.
+struct PhongErrors {
+    Vec3<double> normal{0.0}, position{0.0};
+    double rhoN = 0, rhoP = 0;
+};
+
+inline PhongErrors phongErrors(const Vec3<double>& normalError, const Vec3<double>& positionError) {
+    return {normalError, positionError, glm::length(normalError), glm::length(positionError)};
+}
+
+inline PhongSensitivity phongSensitivity(const PhongLights& lights, const PhongMaterial& m, const PhongErrors& errors,
+                                         const Vec3<double>& eye, const Vec3<double>& n, double nLength) {
+    const Policy& policy = *lights.policy;
+    PhongSensitivity out;
+    out.rounding = m.rounding;
+    const double s = m.shininess;
     // ‖n̂‖: 1 but for rounding; the rounding term bounds n̂ ⊙ VP̂ by max(‖n̂‖, 1).
     const double unitLength = glm::length(n);
-    const bool local = model.localViewer;
+    const bool local = lights.local;
     const Vec3<double> vpe = vpEye<double>(eye, local);
-    const bool blinn = policy.specularModel == SpecularModel::blinnHalfway;
+    const bool blinn = lights.blinn;
+    const Vec3<double>& normalError = errors.normal;
+    const Vec3<double>& positionError = errors.position;
+    const double rhoN = errors.rhoN, rhoP = errors.rhoP;
     // n̂'s move: n itself is `n`·nLength (its sign aside, which the box does not see).
-    const UnitMove moveN = unitMove(n * nLength, normalError);
-    const UnitMove moveV = local ? unitMove(-eye, positionError) : UnitMove{};
-    const double rhoN = glm::length(normalError), rhoP = glm::length(positionError);
-    const double phiN = turnAngle(rhoN, nLength);
-    const double phiV = local ? turnAngle(rhoP, glm::length(eye)) : 0.0;
+    const Vec3<double> nScaled = n * nLength;
+    const UnitMove moveN = unitMove(nScaled, glm::length(nScaled), normalError, rhoN);
+    const UnitMove moveV = local ? unitMove(-eye, glm::length(-eye), positionError, rhoP) : UnitMove{};
+    // The classic model's isotropic turns (2. above); the halfway model's bound reads none.
+    const double phiN = blinn ? 0.0 : turnAngle(rhoN, nLength);
+    const double phiV = !blinn && local ? turnAngle(rhoP, glm::length(eye)) : 0.0;
     // 5.: per channel, δn·G's vector and everything else.
     std::array<Vec3<double>, 3> pull{};
     Vec3<double> rest(0.0);
-    const auto addLinear = [&](const Vec3<double>& k, double slope, const Vec3<double>& u) {
-        const Vec3<double> across = u - glm::dot(u, moveN.unit) * moveN.unit;
+    const auto addLinear = [&](const Vec3<double>& k, double slope, const Vec3<double>& across) {
         for (int c = 0; c < 3; ++c) pull[std::size_t(c)] += (k[c] * slope) * across;
     };
-    for (const Light& l : lights) {
-        const Vec3<double> vp = vpUnit<double>(l, eye);
-        const bool positional = l.isPositional();
-        const Vec3<double> toLight = positional ? Vec3<double>(l.positionEye) / l.positionEye.w - eye : Vec3<double>(0.0);
-        const double d = glm::length(toLight);
-        const UnitMove moveL = positional ? unitMove(toLight, positionError) : UnitMove{};
-        const double phiL = positional ? turnAngle(rhoP, d) : 0.0;
-        const double attValue = attenuation<double>(l, eye);
+    for (std::size_t i = 0; i < lights.count; ++i) {
+        const PhongLight& pl = lights.lights[i];
+        const Light& l = *pl.light;
+        const PhongTerms& k = m.terms[i];
+        const bool positional = pl.positional;
+        Vec3<double> vp = pl.direction;
+        double d = 0;
+        UnitMove moveL{};
+        double attValue = 1;
+        if (positional) {
+            const Vec3<double> toLight = pl.position - eye;
+            vp = safeNormalize(toLight);
+            d = glm::length(toLight);
+            moveL = unitMove(toLight, d, positionError, rhoP);
+            attValue = attenuationAt(l.attenuation, d);  // attenuation() at this d
+        }
         Span att{attValue, attValue, attValue};
-        if (positional && !l.attenuation.isDefault() && rhoP > 0) {
+        if (pl.attenuated && rhoP > 0) {
             double deltaD = rhoP;
             if (rhoP < d) deltaD = std::min(deltaD, boxDot(positionError, vp) + rhoP * rhoP / (2 * (d - rhoP)));
             att.lo = std::min(attValue, attenuationAt(l.attenuation, d + deltaD));
             att.hi = std::max(attValue, attenuationAt(l.attenuation, std::max(d - deltaD, 0.0)));
         }
-        const double spotValue = spotFactor<double>(l, vp, policy);
-        const bool spotted = !l.spotCutoff.isOmni() && (positional || policy.spotOnDirectional);
-        const double e = l.spotExponent.value();
-        const Vec3<double> spotDirection = spotted ? safeNormalize(vec3Of<double>(l.spotDirectionEye)) : Vec3<double>(0.0);
-        const double cAny = spotted ? clampedDot(-vp, spotDirection) : 0.0;
+        // spotFactor(): c^e inside the cone, 0 outside; the rounding term takes c^e either way.
+        const bool spotted = pl.spotted;
+        const double e = pl.spotExponent;
+        const double cAny = spotted ? clampedDot(-vp, pl.spotDirection) : 0.0;
+        const double spotPow = spotted ? lightingPow(cAny, e, policy) : 1.0;
+        double spotValue = 1;
+        if (spotted) {
+            const bool inside =
+                policy.spotBoundary == SpotBoundary::inclusive ? cAny >= pl.cosCutoff : pl.cosCutoff < cAny;
+            spotValue = inside ? spotPow : 0.0;
+        }
         Span spot{spotValue, spotValue, spotValue};
         if (spotted && positional) {
             // A directional light's cone does not move with the position.
-            const double deltaC = moveL.along(spotDirection);
-            double cosCutoff = cosDegrees<double>(l.spotCutoff.degrees());
-            if (policy.clampSpotCosToZero) cosCutoff = std::max(cosCutoff, 0.0);
-            const Span c = powSpan(cAny, deltaC, e, policy);
-            spot.lo = std::min(spotValue, cAny - deltaC > cosCutoff ? c.lo : 0.0);
-            spot.hi = std::max(spotValue, cAny + deltaC >= cosCutoff ? c.hi : 0.0);
+            const double deltaC = moveL.along(pl.spotDirection);
+            const double cosCutoff = pl.cosCutoff;
+            spot.lo = std::min(spotValue,
+                               cAny - deltaC > cosCutoff ? lightingPow(std::max(cAny - deltaC, 0.0), e, policy) : 0.0);
+            spot.hi = std::max(spotValue,
+                               cAny + deltaC >= cosCutoff ? lightingPow(std::min(cAny + deltaC, 1.0), e, policy) : 0.0);
         }
-        const Vec3<double> ka = channelProduct(m.ambient, l.ambient);
-        const Vec3<double> kd = channelProduct(m.diffuse, l.diffuse), ks = channelProduct(m.specular, l.specular);
-        const double ksMax = std::max({ks.x, ks.y, ks.z});
+        const Vec3<double>& ka = k.ka;
+        const Vec3<double>& kd = k.kd;
+        const Vec3<double>& ks = k.ks;
+        const double ksMax = k.ksMax;
         // 2.: n̂ ⊙ VP̂ moves by its n̂ part (the linear one and the rest) and its VP̂ part.
         const double nl = glm::dot(n, vp);
-        const double nlRest = std::abs(nl) * moveN.oneMinusCos + moveL.along(n) + moveN.chord * moveL.chord;
-        const double deltaNl = moveN.along(vp) + moveL.along(n) + moveN.chord * moveL.chord;
+        const Across vpAcross = across(moveN, vp);
+        const double lightPart = moveL.along(n);
+        const double chords = moveN.chord * moveL.chord;
+        const double nlRest = std::abs(nl) * moveN.oneMinusCos + lightPart + chords;
+        const double deltaNl = alongSplit(moveN, vp, vpAcross) + lightPart + chords;
         const double diffuseValue = std::max(nl, 0.0);
         const Span diffuse{std::max(diffuseValue - deltaNl, 0.0), diffuseValue, std::min(diffuseValue + deltaNl, 1.0)};
         const Span scale = productSpan(att, spot);
         const bool fixedScale = scale.lo == scale.value && scale.hi == scale.value;
         // n ⊙ ĥ (r ⊙ VP̂_e under the classic model), and how far the errors can move it.
         double x = 0, deltaX = 0, xRest = 0;
-        Vec3<double> halfway(0.0);
+        Across halfAcross;
         if (ksMax > 0) {
             if (blinn) {
-                const Vec3<double> sum = vp + vpe;
-                const double sumLength = glm::length(sum);
-                halfway = sumLength > 0 ? sum / sumLength : sum;
+                Vec3<double> halfway = pl.halfway;
+                double sumLength = pl.sumLength;
+                if (positional || local) {
+                    const Vec3<double> sum = vp + vpe;
+                    sumLength = glm::length(sum);
+                    halfway = sumLength > 0 ? sum / sumLength : sum;
+                }
                 x = glm::dot(n, halfway);
-                const Vec3<double> w = n - x * halfway;
                 const double beta = moveL.chord + moveV.chord;
                 double hPart = 0, hChord = 0;  // ≥ |n̂·(ĥ' − ĥ)| and ‖ĥ' − ĥ‖
                 if (beta > 0) {
                     if (beta < sumLength) {
+                        const Vec3<double> w = n - x * halfway;
                         const double sine = beta / sumLength;
                         const double oneMinusCos = sine * sine / (1 + std::sqrt(std::max(0.0, (1 - sine) * (1 + sine))));
                         hPart = (moveL.along(w) + moveV.along(w)) / (sumLength - beta) + std::abs(x) * oneMinusCos;
@@ -341,21 +488,34 @@ inline PhongSensitivity phongSensitivity(std::span<const Light> lights, const Li
                         hChord = 2;
                     }
                 }
-                xRest = std::abs(x) * moveN.oneMinusCos + hPart + moveN.chord * hChord;
-                deltaX = moveN.along(halfway) + hPart + moveN.chord * hChord;
+                halfAcross = across(moveN, halfway);
+                const double nPart = moveN.chord * hChord;
+                xRest = std::abs(x) * moveN.oneMinusCos + hPart + nPart;
+                deltaX = alongSplit(moveN, halfway, halfAcross) + hPart + nPart;
             } else {
+                const double phiL = positional ? turnAngle(rhoP, d) : 0.0;
                 x = glm::dot(reflectionVector(n, vp), vpe);
                 deltaX = cosineChange(x, 2 * phiN + phiL + phiV);
             }
         }
         // 5.: the diffuse term through G where its clamp cannot act.
         if (fixedScale && moveN.bounded && nl - deltaNl > 0) {
-            addLinear(kd, scale.value, vp);
+            addLinear(kd, scale.value, vpAcross.rest);
             rest += kd * (scale.value * nlRest);
         } else {
             rest += kd * spanChange(productSpan(scale, diffuse));
         }
         rest += ka * spanChange(scale);
+        // x^s at the point's own x (s > 0, or x > 1 for the rounding term), taken once for the
+        // interval, the pow sensitivity and the rounding term.
+        const double xAny = std::max(0.0, x);
+        bool haveXs = false;
+        double xs = 0;
+        const auto xPow = [&] {
+            if (!haveXs) xs = lightingPow(xAny, s, policy);
+            haveXs = true;
+            return xs;
+        };
         if (ksMax > 0) {
             const bool gateOpen = nl - deltaNl > 0;
             if (blinn && fixedScale && moveN.bounded && gateOpen && s >= 1 && x - deltaX > 0) {
@@ -363,30 +523,28 @@ inline PhongSensitivity phongSensitivity(std::span<const Light> lights, const Li
                 const double slope = s * std::pow(x, s - 1);
                 const double curvature = std::max(std::abs(s * std::pow(hi, s - 1) - slope),
                                                   std::abs(slope - s * std::pow(lo, s - 1)));
-                addLinear(ks, scale.value * slope, halfway);
+                addLinear(ks, scale.value * slope, halfAcross.rest);
                 rest += ks * (scale.value * (slope * xRest + curvature * deltaX));
             } else if (gateOpen || nl + deltaNl > 0) {  // else the gate stays shut: no specular at all
-                const Span power = powSpan(std::max(0.0, x), deltaX, s, policy);
+                // powSpan(x⁺, δx, s), its value shared.
+                const Span power{lightingPow(std::max(xAny - deltaX, 0.0), s, policy), xPow(),
+                                 lightingPow(std::min(xAny + deltaX, 1.0), s, policy)};
                 Span specular;
                 if (gateOpen) specular = power;                       // the gate is open for every error
                 else specular = {0.0, nl > 0 ? power.value : 0.0, power.hi};  // either way
                 rest += ks * spanChange(productSpan(scale, specular));
             }
         }
+        // std::max(x, 0.0) as before: −0 and NaN, which x⁺ = std::max(0.0, x) turns into +0, stay.
         if (ksMax > 0 && s > 0 && nl > 0)
-            out.pow += ksMax * attValue * spotValue * std::max(s, 1.0) * std::pow(std::max(x, 0.0), s);
+            out.pow += ksMax * attValue * spotValue * std::max(s, 1.0) * (x > 0 ? xPow() : std::pow(std::max(x, 0.0), s));
         // The rounding term, as lightingSensitivity() counts it: the spot factor without its cutoff
         // and the specular term whether or not the gate is open.
-        const double scaleAny = attValue * (spotted ? lightingPow(cAny, e, policy) : 1.0);
+        const double scaleAny = attValue * spotPow;
         if (!(scaleAny > 0)) continue;  // 0 exactly: nothing of this light reaches the colour
-        const double xAny = std::max(0.0, x);
-        const double specularAny = ksMax > 0 ? ksMax * (xAny > 1 ? std::pow(xAny, s) : 1.0) : 0.0;  // ks·max(x, 1)^s
-        const double light = scaleAny * (std::max({ka.x, ka.y, ka.z}) + std::max({kd.x, kd.y, kd.z}) *
-                                         std::max(unitLength, 1.0) + specularAny);
-        int factors = 1;
-        if (positional && !l.attenuation.isDefault()) ++factors;
-        if (!l.spotCutoff.isOmni()) ++factors;
-        out.rounding += factors * light;
+        const double specularAny = ksMax > 0 ? ksMax * (xAny > 1 ? xPow() : 1.0) : 0.0;  // ks·max(x, 1)^s
+        const double light = scaleAny * (k.kaMax + k.kdMax * std::max(unitLength, 1.0) + specularAny);
+        out.rounding += pl.factors * light;
     }
     for (int c = 0; c < 3; ++c) {
         // Nothing joined G where n̂ could turn anywhere (and the denominator is then 0).
@@ -400,6 +558,16 @@ inline PhongSensitivity phongSensitivity(std::span<const Light> lights, const Li
     if (!std::isfinite(out.change)) out.change = std::numeric_limits<double>::max();
     if (!std::isfinite(out.rounding)) out.rounding = std::numeric_limits<double>::max();
     return out;
+}
+
+// The same from the scene's values, everything prepared at the call (the tests' entry).
+inline PhongSensitivity phongSensitivity(std::span<const Light> lights, const LightModel& model,
+                                         const Policy& policy, const Material& m, const Vec3<double>& eye,
+                                         const Vec3<double>& n, double nLength, const Vec3<double>& normalError,
+                                         const Vec3<double>& positionError) {
+    const PhongLights prepared = phongLights(lights, model, policy);
+    return phongSensitivity(prepared, phongMaterial(prepared, model, m), phongErrors(normalError, positionError), eye,
+                            n, nLength);
 }
 
 }  // namespace glint::pipeline
