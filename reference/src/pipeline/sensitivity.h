@@ -240,6 +240,24 @@ inline double spanChange(const Span& a) {
     return std::max(a.hi - a.value, a.value - a.lo);
 }
 
+// An upper bound on |(1 + u)^k − 1|, k ≥ 0 (5.'s remainder: |S'(x(1 + u)) − S'(x)| = S'(x)·that,
+// u = lo/x − 1 or hi/x − 1), without a pow where the step is small; a negative result where it is
+// not and the caller takes the pows. With |u| ≤ 2^-12 and k·|u| ≤ 2^-12, Taylor's theorem with
+// Lagrange's remainder to third order: (1 + u)^k − 1 = c1·u + c2·u² + c3·u³ + c4·(1 + ξ)^(k−4)·u⁴,
+// c_j = k(k − 1)…(k − j + 1)/j!, ξ between 0 and u; (1 + ξ)^(k−4) ≤ (1 + |u|)^k ≤ e^(k·|u|) for
+// k ≥ 4, ≤ (1 − |u|)^-4 for k < 4, both below 1.001. So |…| ≤ |c1·u + c2·u² + c3·u³| +
+// 1.001·|c4|·u⁴: never below the exact value, above it by at most 2.002·|c4|·u⁴, relatively
+// (k·|u|)³/12 ≤ 2^-39 of it; the two pows it replaces differed by their own rounding, 2^-53
+// of x^k each, 2^-41 of their difference at k·|u| = 2^-12.
+inline double powStepBound(double k, double u) {
+    constexpr double kSmall = 0x1p-12;
+    const double au = std::abs(u);
+    if (!(au <= kSmall && k * au <= kSmall)) return -1;
+    const double c1 = k, c2 = c1 * (k - 1) / 2, c3 = c2 * (k - 2) / 3, c4 = c3 * (k - 3) / 4;
+    const double u2 = u * u;
+    return std::abs(u * (c1 + u * (c2 + u * c3))) + 1.001 * std::abs(c4) * (u2 * u2);
+}
+
 // 1/(k0 + k1·d + k2·d²) as attenuation() computes it, at distance d.
 inline double attenuationAt(const Attenuation& k, double d) {
     const double denom = k.constant() + k.linear() * d + k.quadratic() * d * d;
@@ -520,9 +538,18 @@ inline PhongSensitivity phongSensitivity(const PhongLights& lights, const PhongM
             const bool gateOpen = nl - deltaNl > 0;
             if (blinn && fixedScale && moveN.bounded && gateOpen && s >= 1 && x - deltaX > 0) {
                 const double lo = x - deltaX, hi = std::min(x + deltaX, 1.0);
-                const double slope = s * std::pow(x, s - 1);
-                const double curvature = std::max(std::abs(s * std::pow(hi, s - 1) - slope),
-                                                  std::abs(slope - s * std::pow(lo, s - 1)));
+                const double xk = std::pow(x, s - 1);
+                const double slope = s * xk;
+                // |S'(hi|lo) − S'(x)| = S'(x)·|(hi|lo / x)^(s−1) − 1| (powStepBound), the pows
+                // where the step is not small.
+                const double stepHi = powStepBound(s - 1, (hi - x) / x), stepLo = powStepBound(s - 1, (lo - x) / x);
+                const double curvature = stepHi >= 0 && stepLo >= 0
+                                             ? slope * std::max(stepHi, stepLo)
+                                             : std::max(std::abs(s * std::pow(hi, s - 1) - slope),
+                                                        std::abs(slope - s * std::pow(lo, s - 1)));
+                // x^s from x^(s−1): the same up to a rounding (x > 0 here).
+                xs = x * xk;
+                haveXs = true;
                 addLinear(ks, scale.value * slope, halfAcross.rest);
                 rest += ks * (scale.value * (slope * xRest + curvature * deltaX));
             } else if (gateOpen || nl + deltaNl > 0) {  // else the gate stays shut: no specular at all
