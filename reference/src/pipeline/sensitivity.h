@@ -197,10 +197,10 @@ inline double alongSplit(const UnitMove& m, const Vec3<double>& v, const Across&
     return boxDot(m.error, split.rest) / m.denominator + std::abs(split.along) * m.oneMinusCos;
 }
 
-// `length` = ‖a‖ and `rho` = ‖e‖ where the caller has them.
-inline UnitMove unitMove(const Vec3<double>& a, double length, const Vec3<double>& error, double rho) {
+// a's move from its unit vector `unit` and `length` = ‖a‖, and `rho` = ‖e‖.
+inline UnitMove unitMoveOf(const Vec3<double>& unit, double length, const Vec3<double>& error, double rho) {
     UnitMove m;
-    m.unit = length > 0 ? a / length : a;
+    m.unit = unit;
     m.error = error;
     m.still = !(rho > 0);
     if (m.still) return m;
@@ -215,6 +215,11 @@ inline UnitMove unitMove(const Vec3<double>& a, double length, const Vec3<double
     m.oneMinusCos = sine * sine / (1 + std::sqrt(std::max(0.0, (1 - sine) * (1 + sine))));  // 1 − cos, unrounded
     m.chord = std::min(2.0, std::sqrt(2 * m.oneMinusCos));
     return m;
+}
+
+// `length` = ‖a‖ and `rho` = ‖e‖ where the caller has them.
+inline UnitMove unitMove(const Vec3<double>& a, double length, const Vec3<double>& error, double rho) {
+    return unitMoveOf(length > 0 ? a / length : a, length, error, rho);
 }
 
 inline UnitMove unitMove(const Vec3<double>& a, const Vec3<double>& error) {
@@ -407,9 +412,10 @@ inline PhongSensitivity phongSensitivity(const PhongLights& lights, const PhongM
     const Vec3<double>& normalError = errors.normal;
     const Vec3<double>& positionError = errors.position;
     const double rhoN = errors.rhoN, rhoP = errors.rhoP;
-    // n̂'s move: n itself is `n`·nLength (its sign aside, which the box does not see).
-    const Vec3<double> nScaled = n * nLength;
-    const UnitMove moveN = unitMove(nScaled, glm::length(nScaled), normalError, rhoN);
+    // n̂'s move: n itself is `n`·nLength (its sign aside, which the box does not see), whose
+    // direction is n̂ and length nLength (up to a rounding, against n·nLength's own).
+    const UnitMove moveN = std::isfinite(nLength) && nLength > 0 ? unitMoveOf(n, nLength, normalError, rhoN)
+                                                                : unitMove(n * nLength, normalError);
     const UnitMove moveV = local ? unitMove(-eye, glm::length(-eye), positionError, rhoP) : UnitMove{};
     // The classic model's isotropic turns (2. above); the halfway model's bound reads none.
     const double phiN = blinn ? 0.0 : turnAngle(rhoN, nLength);
@@ -431,8 +437,10 @@ inline PhongSensitivity phongSensitivity(const PhongLights& lights, const PhongM
         double attValue = 1;
         if (positional) {
             const Vec3<double> toLight = pl.position - eye;
-            vp = safeNormalize(toLight);
             d = glm::length(toLight);
+            // VP/‖VP‖ as vpUnit() would give it up to a rounding, where ‖VP‖ neither overflows
+            // nor loses bits to underflow; vpUnit()'s safeNormalize() otherwise.
+            vp = d > 0x1p-500 && d < 0x1p500 ? toLight / d : safeNormalize(toLight);
             moveL = unitMove(toLight, d, positionError, rhoP);
             attValue = attenuationAt(l.attenuation, d);  // attenuation() at this d
         }
