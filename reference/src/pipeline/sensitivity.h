@@ -163,7 +163,7 @@ inline double boxDot(const Vec3<double>& e, const Vec3<double>& v) {
 // How the unit vector a/‖a‖ can move when a moves within the box `e` (1. above).
 struct UnitMove {
     Vec3<double> unit{0.0};  // â
-    Vec3<double> error{0.0};  // the box
+    const Vec3<double>* error = nullptr;  // the box (the caller's, which outlives the move); read unless `still`
     double denominator = 0;  // ‖a‖ − ρ ≤ ‖a + δ‖
     double oneMinusCos = 0;  // ≥ 1 − cos α
     double chord = 0;        // ≥ ‖â' − â‖
@@ -175,7 +175,7 @@ struct UnitMove {
         if (still) return 0;
         if (!bounded) return 2 * glm::length(v);
         const double va = glm::dot(v, unit);
-        return boxDot(error, v - va * unit) / denominator + std::abs(va) * oneMinusCos;
+        return boxDot(*error, v - va * unit) / denominator + std::abs(va) * oneMinusCos;
     }
 };
 
@@ -194,14 +194,14 @@ inline Across across(const UnitMove& m, const Vec3<double>& v) {
 inline double alongSplit(const UnitMove& m, const Vec3<double>& v, const Across& split) {
     if (m.still) return 0;
     if (!m.bounded) return 2 * glm::length(v);
-    return boxDot(m.error, split.rest) / m.denominator + std::abs(split.along) * m.oneMinusCos;
+    return boxDot(*m.error, split.rest) / m.denominator + std::abs(split.along) * m.oneMinusCos;
 }
 
 // a's move from its unit vector `unit` and `length` = ‖a‖, and `rho` = ‖e‖.
 inline UnitMove unitMoveOf(const Vec3<double>& unit, double length, const Vec3<double>& error, double rho) {
     UnitMove m;
     m.unit = unit;
-    m.error = error;
+    m.error = &error;
     m.still = !(rho > 0);
     if (m.still) return m;
     m.bounded = rho < length;
