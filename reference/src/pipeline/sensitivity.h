@@ -398,17 +398,20 @@ inline PhongErrors phongErrors(const Vec3<double>& normalError, const Vec3<doubl
     return {normalError, positionError, glm::length(normalError), glm::length(positionError)};
 }
 
-inline PhongSensitivity phongSensitivity(const PhongLights& lights, const PhongMaterial& m, const PhongErrors& errors,
-                                         const Vec3<double>& eye, const Vec3<double>& n, double nLength) {
+// One instantiation per viewer and specular model (PhongLights::local, ::blinn), so that each
+// leaves out the other's terms.
+template <bool Local, bool Blinn>
+PhongSensitivity phongSensitivityFor(const PhongLights& lights, const PhongMaterial& m, const PhongErrors& errors,
+                                     const Vec3<double>& eye, const Vec3<double>& n, double nLength) {
     const Policy& policy = *lights.policy;
     PhongSensitivity out;
     out.rounding = m.rounding;
     const double s = m.shininess;
     // ‖n̂‖: 1 but for rounding; the rounding term bounds n̂ ⊙ VP̂ by max(‖n̂‖, 1).
     const double unitLength = glm::length(n);
-    const bool local = lights.local;
+    constexpr bool local = Local;
     const Vec3<double> vpe = vpEye<double>(eye, local);
-    const bool blinn = lights.blinn;
+    constexpr bool blinn = Blinn;
     const Vec3<double>& normalError = errors.normal;
     const Vec3<double>& positionError = errors.position;
     const double rhoN = errors.rhoN, rhoP = errors.rhoP;
@@ -593,6 +596,15 @@ inline PhongSensitivity phongSensitivity(const PhongLights& lights, const PhongM
     if (!std::isfinite(out.change)) out.change = std::numeric_limits<double>::max();
     if (!std::isfinite(out.rounding)) out.rounding = std::numeric_limits<double>::max();
     return out;
+}
+
+inline PhongSensitivity phongSensitivity(const PhongLights& lights, const PhongMaterial& m, const PhongErrors& errors,
+                                         const Vec3<double>& eye, const Vec3<double>& n, double nLength) {
+    if (lights.local)
+        return lights.blinn ? phongSensitivityFor<true, true>(lights, m, errors, eye, n, nLength)
+                            : phongSensitivityFor<true, false>(lights, m, errors, eye, n, nLength);
+    return lights.blinn ? phongSensitivityFor<false, true>(lights, m, errors, eye, n, nLength)
+                        : phongSensitivityFor<false, false>(lights, m, errors, eye, n, nLength);
 }
 
 // The same from the scene's values, everything prepared at the call (the tests' entry).
