@@ -99,6 +99,15 @@ double backgroundError(const glm::vec4& gl, const glm::vec4& bg, FramebufferForm
     return e;
 }
 
+// Whether a value GL's pixel is at `excess` from, allowed τ `tau`, explains it better than the best
+// so far: it explains it (excess ≤ 0) and the best does not or needs a larger τ (the verdict is the
+// same for any that explains it; the smallest τ is what the pixel needed), or neither does and it
+// is missed by less.
+bool explainsBetter(double excess, double tau, double bestExcess, double bestTau) {
+    const bool explains = excess <= 0, explained = bestExcess <= 0;
+    return explains ? !explained || tau < bestTau : excess < bestExcess;
+}
+
 }  // namespace
 
 const char* toString(Verdict v) {
@@ -220,10 +229,8 @@ CompareResult compare(const RefImage& ref, const Image& gl, const PixelTolerance
                 // render.h: the pixel's own colour is always a candidate.
                 if (std::find(p.candidates.begin(), p.candidates.end(), f) == p.candidates.end())
                     p.candidates.push_back(f);
-                // The candidate that explains GL's value with the smallest τ (a candidate's τ is
-                // what its fragments' error may be: the verdict is the same for any that explains
-                // it, and the smallest is the τ this pixel needed); when none does, the one it
-                // misses by least.
+                // The candidate that explains GL's value best (explainsBetter; a candidate's τ is
+                // what its fragments' error may be).
                 Distance best{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
                 glm::vec4 nearest = f;
                 double nearestTau = tau;
@@ -232,8 +239,7 @@ CompareResult compare(const RefImage& ref, const Image& gl, const PixelTolerance
                     const double t = perCandidate && k < listed ? tauOf(ref.candidateSensitivity[b + k]) : tau;
                     const Distance d = distance(g, p.candidates[k], t, rounding, tol.framebuffer);
                     nearestError = std::min(nearestError, d.error);
-                    const bool explains = d.excess <= 0, explained = best.excess <= 0;
-                    if (explains ? !explained || t < nearestTau : d.excess < best.excess) {
+                    if (explainsBetter(d.excess, t, best.excess, nearestTau)) {
                         best = d;
                         nearest = p.candidates[k];
                         nearestTau = t;
@@ -279,9 +285,7 @@ CompareResult compare(const RefImage& ref, const Image& gl, const PixelTolerance
                 p.candidates.push_back(range.high);
                 const Distance d = rangeDistance(g, range, tau, rounding, tol.framebuffer);
                 p.error = std::min(p.error, float(d.error));
-                // As among candidates: what explains GL's value with the smallest τ.
-                const bool explains = d.excess <= 0, explained = p.excess <= 0;
-                if (explains ? !explained || tau < p.tau : d.excess < p.excess) {
+                if (explainsBetter(d.excess, tau, p.excess, p.tau)) {
                     p.excess = float(d.excess);
                     p.tau = float(tau);
                     p.allowedLow = range.low - glm::vec4(allowed);

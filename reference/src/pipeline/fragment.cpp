@@ -360,6 +360,12 @@ struct PlaneBound {
     double perW = 0, fixed = 0, atMax = 0;
 };
 
+// A bound on both: each part the larger (the larger of two affine functions of w lies below the
+// affine function of their larger coefficients).
+PlaneBound largerOf(const PlaneBound& a, const PlaneBound& b) {
+    return {std::max(a.perW, b.perW), std::max(a.fixed, b.fixed), std::max(a.atMax, b.atMax)};
+}
+
 // Each plane rounding bound (planeError; under perspective with the 1/w plane's and the
 // division's) of attributes [begin, begin + out.size()) of `prim`, into `out`: atMax = max(0,
 // bound), 0 past the attributes in use. What they share (the extent, w_max, the 1/w plane's
@@ -402,8 +408,7 @@ void attributeBounds(const Pipeline& pipeline, const RasterPrimitive& prim, std:
 double finiteBound(double m) { return std::isfinite(m) ? m : std::numeric_limits<double>::max(); }
 
 // A bound on every plane rounding bound (attributeBounds) over attributes [begin, end) of
-// `prim`: each part the largest of theirs (the largest of affine functions of w lies below the
-// affine function of their largest coefficients).
+// `prim` (largerOf over them).
 PlaneBound attributeMagnitude(const Pipeline& pipeline, const RasterPrimitive& prim, std::size_t begin,
                               std::size_t end) {
     // Those past the attributes in use are 0, which the maximum (from 0) ignores.
@@ -411,11 +416,7 @@ PlaneBound attributeMagnitude(const Pipeline& pipeline, const RasterPrimitive& p
     const std::span<PlaneBound> used(bounds.data(), std::clamp(pipeline.attrsUsed, begin, end) - begin);
     attributeBounds(pipeline, prim, begin, used);
     PlaneBound m;
-    for (const PlaneBound& b : used) {
-        m.perW = std::max(m.perW, b.perW);
-        m.fixed = std::max(m.fixed, b.fixed);
-        m.atMax = std::max(m.atMax, b.atMax);
-    }
+    for (const PlaneBound& b : used) m = largerOf(m, b);
     return {finiteBound(m.perW), finiteBound(m.fixed), finiteBound(m.atMax)};
 }
 
@@ -438,8 +439,7 @@ PlaneMagnitudes planeMagnitudes(const Pipeline& pipeline, const RasterPrimitive&
             const PlaneBound front =
                 attributeMagnitude(pipeline, prim, gouraud::frontSecondary, gouraud::frontSecondary + 4);
             const PlaneBound back = attributeMagnitude(pipeline, prim, gouraud::backSecondary, gouraud::backSecondary + 4);
-            setColor(m, {std::max(front.perW, back.perW), std::max(front.fixed, back.fixed),
-                         std::max(front.atMax, back.atMax)});
+            setColor(m, largerOf(front, back));
             return m;
         }
         setColor(m, attributeMagnitude(pipeline, prim, 0, texcoord::s));
@@ -523,20 +523,20 @@ PixelSensitivity gouraudSensitivity(const RasterPrimitive& prim, const PlaneMagn
     return {float(m.color), prim.sensitivity.pow, prim.sensitivity.rounding};
 }
 
-// The same at fragment f under perspective-correct interpolation, the planes' error scaled by the
-// fragment's own w rather than the primitive's largest (PlaneMagnitudes::colorPerW): 1/w at the
-// pixel is the plane of the vertices' 1/w (screen-space weights), taken within their range, as
-// at every pixel GL's triangle keeps (a convex combination of them).
 // Where the primitive's w varies by less than this factor, its bound at w_max is within as much of
-// each fragment's.
+// each fragment's (gouraudSensitivityAt is then not worth its division per fragment).
 constexpr double kPerFragmentW = 1.25;
 
-PixelSensitivity gouraudSensitivityAt(const RasterPrimitive& prim, const PlaneMagnitudes& m, const raster::Fragment& f) {
-    PixelSensitivity s = gouraudSensitivity(prim, m);
+// The same at fragment f under perspective-correct interpolation, from `s` (gouraudSensitivity's),
+// the planes' error scaled by the fragment's own w rather than the primitive's largest
+// (PlaneMagnitudes::colorPerW): 1/w at the pixel is the plane of the vertices' 1/w (screen-space
+// weights), taken within their range [invWLo, invWHi], as at every pixel GL's triangle keeps (a
+// convex combination of them).
+PixelSensitivity gouraudSensitivityAt(PixelSensitivity s, const RasterPrimitive& prim, const PlaneMagnitudes& m,
+                                      double invWLo, double invWHi, const raster::Fragment& f) {
     const double invW = prim.invW[0] + f.lambda[1] * (prim.invW[1] - prim.invW[0]) +
                         f.lambda[2] * (prim.invW[2] - prim.invW[0]);
-    const auto [lo, hi] = std::minmax({prim.invW[0], prim.invW[1], prim.invW[2]});
-    const double w = 1.0 / std::clamp(invW, lo, hi);
+    const double w = 1.0 / std::clamp(invW, invWLo, invWHi);
     s.interpolation = float(std::min(m.color, m.colorPerW * w + m.colorFixed));
     return s;
 }
@@ -684,18 +684,20 @@ void rasterizeBand(const Pipeline& pipeline, const std::vector<std::uint32_t>& b
                 sensitive ? gouraudSensitivity(prim, magnitudes) : PixelSensitivity{};
             // Per fragment where w varies enough across the primitive to matter (a division per
             // fragment; the primitive's bound, at its largest w, holds at every one).
-            const bool perFragment = sensitive && magnitudes.colorPerW > 0 &&
-                                     std::max({prim.invW[0], prim.invW[1], prim.invW[2]}) >
-                                         kPerFragmentW * std::min({prim.invW[0], prim.invW[1], prim.invW[2]});
+            const auto [invWLo, invWHi] = std::minmax({prim.invW[0], prim.invW[1], prim.invW[2]});
+            const bool perFragment = sensitive && magnitudes.colorPerW > 0 && invWHi > kPerFragmentW * invWLo;
+            const auto gouraudSense = [&](const raster::Fragment& f) __attribute__((always_inline)) {
+                return perFragment ? gouraudSensitivityAt(primSensitivity, prim, magnitudes, invWLo, invWHi, f)
+                                   : primSensitivity;
+            };
             auto emit = [&](const raster::Fragment& f) {
                 const std::size_t at = std::size_t(f.y - window.yBegin) * width + std::size_t(f.x);
                 if (pipeline.shading == Shading::phong) {
                     phongAt(f, at);
                     return;
                 }
-                processFragment<kTextured>(pipeline, prim, texture, f, nullptr, pixels, pixels[at], [&] {
-                    return perFragment ? gouraudSensitivityAt(prim, magnitudes, f) : primSensitivity;
-                });
+                processFragment<kTextured>(pipeline, prim, texture, f, nullptr, pixels, pixels[at],
+                                           [&] { return gouraudSense(f); });
             };
             // The surely covered runs: the same per fragment, with the fragment's classification
             // known here (covered and certain, no shared edge), so that its tests fold away.
@@ -709,10 +711,7 @@ void rasterizeBand(const Pipeline& pipeline, const std::vector<std::uint32_t>& b
                 for (int x = span.xBegin; x <= span.xEnd; ++x) {
                     const raster::Fragment f = span.fragment(x);
                     processFragment<kTextured>(pipeline, prim, texture, f, nullptr, pixels, pixels[row + std::size_t(x)],
-                                               [&] {
-                                                   return perFragment ? gouraudSensitivityAt(prim, magnitudes, f)
-                                                                      : primSensitivity;
-                                               });
+                                               [&] { return gouraudSense(f); });
                 }
             };
             if (prim.point) raster::point(prim.window[0], window, emit);
