@@ -396,14 +396,20 @@ TEST_CASE("reference.raster.triangle_rows_bound_every_fragment", "[unit]") {
         if (shape == 3) t[1].err = 1e30 * unit(rng);  // a clipper-made vertex's bound can be huge
         if (shape == 4 && i % 20 == 4) t[2].y = std::numeric_limits<double>::quiet_NaN();
         const raster::RowBounds rows = raster::triangleRows(t, window.width, window.height);
+        const raster::PixelBox box = raster::trianglePixels(t, window.width, window.height);
+        REQUIRE(box.yMin == rows.yMin);
+        REQUIRE(box.yMax == rows.yMax);
         const raster::Grid grid{8, FillConvention::topLeft};
         bool any = false, onBound = false;
         raster::triangle(t, grid, window, [&](const raster::Fragment& f) {
             INFO("triangle " << i << ": (" << t[0].x << "," << t[0].y << "," << t[0].err << ") (" << t[1].x << ","
                              << t[1].y << "," << t[1].err << ") (" << t[2].x << "," << t[2].y << "," << t[2].err
-                             << ") rows [" << rows.yMin << ", " << rows.yMax << "], fragment row " << f.y);
+                             << ") rows [" << rows.yMin << ", " << rows.yMax << "], columns [" << box.xMin << ", "
+                             << box.xMax << "], fragment " << f.x << "," << f.y);
             REQUIRE(f.y >= rows.yMin);
             REQUIRE(f.y <= rows.yMax);
+            REQUIRE(f.x >= box.xMin);
+            REQUIRE(f.x <= box.xMax);
             any = true;
             onBound = onBound || f.y <= rows.yMin + 1 || f.y >= rows.yMax - 1;
         });
@@ -415,4 +421,72 @@ TEST_CASE("reference.raster.triangle_rows_bound_every_fragment", "[unit]") {
     CHECK(withFragments > 500);
     CHECK(onBoundRow > withFragments * 9 / 10);
     CHECK(emptyBounds > 0);
+}
+
+TEST_CASE("reference.raster.a_narrowed_window_draws_the_whole_rows_fragments_in_its_columns", "[unit]") {
+    // The decision frames draw windows narrowed to some columns: over random triangles (exact and
+    // inexact, small and large, reaching past the picture's sides) and points, triangleSpans in a
+    // window of columns [a, b) emits, in order and field for field, exactly the fragments the
+    // whole rows' call emits in those columns, interior runs expanded; pointPixels' columns bound
+    // every fragment of a point. Negative control: the fragments of the whole rows are not those
+    // of the narrowed window (most triangles reach outside it).
+    std::mt19937_64 rng(20261225);
+    std::uniform_real_distribution<double> pos(-30.0, 130.0), unit(0.0, 1.0);
+    const raster::Window whole{100, 60, 7, 53};
+    const auto same = [](const std::vector<raster::Fragment>& a, const std::vector<raster::Fragment>& b) {
+        if (a.size() != b.size()) return false;
+        for (std::size_t f = 0; f < a.size(); ++f)
+            if (a[f].x != b[f].x || a[f].y != b[f].y || a[f].covered != b[f].covered || a[f].certain != b[f].certain ||
+                a[f].watertight != b[f].watertight || a[f].sharedEdge != b[f].sharedEdge || a[f].lambda != b[f].lambda)
+                return false;
+        return true;
+    };
+    std::size_t compared = 0, differentWhole = 0, withFragments = 0;
+    for (int i = 0; i < 2000; ++i) {
+        std::array<raster::WindowVertex, 3> t{};
+        for (std::size_t k = 0; k < 3; ++k) {
+            t[k] = {pos(rng), pos(rng) * 0.6, unit(rng) < 0.3 ? 0.0 : std::pow(10.0, -4 + 4 * unit(rng))};
+            if (i % 3 == 1 && k > 0) t[k] = {t[0].x + 8 * (unit(rng) - 0.5), t[0].y + 8 * (unit(rng) - 0.5), t[k].err};
+        }
+        const raster::Grid grid{i % 3 == 0 ? 4 : 8, i % 2 == 0 ? FillConvention::topLeft : FillConvention::bottomLeft,
+                                i % 4 == 1};
+        const std::array<bool, 3> internal{unit(rng) < 0.5, unit(rng) < 0.5, unit(rng) < 0.5};
+        raster::Window narrow = whole;
+        narrow.xBegin = int(unit(rng) * 80);
+        narrow.xEnd = narrow.xBegin + 1 + int(unit(rng) * 20);
+        const auto draw = [&](const raster::Window& window) {
+            std::vector<raster::Fragment> out;
+            raster::triangleSpans(
+                t, grid, window, internal, [&](const raster::Fragment& f) { out.push_back(f); },
+                [&](const raster::InteriorSpan& run) {
+                    for (int x = run.xBegin; x <= run.xEnd; ++x) out.push_back(run.fragment(x));
+                });
+            return out;
+        };
+        const std::vector<raster::Fragment> all = draw(whole), inside = draw(narrow);
+        std::vector<raster::Fragment> expected;
+        for (const raster::Fragment& f : all)
+            if (f.x >= narrow.xBegin && f.x < narrow.xEnd) expected.push_back(f);
+        INFO("triangle " << i << ", columns [" << narrow.xBegin << ", " << narrow.xEnd << ")");
+        REQUIRE(same(inside, expected));
+        ++compared;
+        withFragments += inside.empty() ? 0 : 1;
+        differentWhole += same(all, inside) ? 0 : 1;
+
+        const raster::WindowVertex point{pos(rng), pos(rng) * 0.6, i % 2 == 0 ? 0.0 : 0.3 * unit(rng)};
+        const raster::PixelBox box = raster::pointPixels(point, whole.width, whole.height);
+        std::vector<raster::Fragment> pointAll, pointInside;
+        raster::point(point, whole, [&](const raster::Fragment& f) {
+            REQUIRE(f.x >= box.xMin);
+            REQUIRE(f.x <= box.xMax);
+            REQUIRE(f.y >= box.yMin);
+            REQUIRE(f.y <= box.yMax);
+            if (f.x >= narrow.xBegin && f.x < narrow.xEnd) pointAll.push_back(f);
+        });
+        raster::point(point, narrow, [&](const raster::Fragment& f) { pointInside.push_back(f); });
+        REQUIRE(same(pointInside, pointAll));
+    }
+    CHECK(compared == 2000);
+    CHECK(withFragments > 500);
+    CHECK(differentWhole > 1000);
 }

@@ -39,10 +39,14 @@ struct Grid {
     bool planesThroughSnappedVertices = false;
 };
 
-// The pixels a call may touch: columns [0, width), rows [yBegin, yEnd).
+// The pixels a call may touch: columns [xBegin, xEnd), rows [yBegin, yEnd), of a picture `width`
+// wide. Every column unless narrowed (the renderer's decision frames draw only the columns where
+// their colours can differ): a fragment inside a narrowed window is the very one the whole row's
+// call makes there.
 struct Window {
     int width = 0, height = 0;
     int yBegin = 0, yEnd = 0;
+    int xBegin = 0, xEnd = width;
 };
 
 struct Fragment {
@@ -180,16 +184,18 @@ void triangleInBand(const std::array<WindowVertex, 3>& v, const Grid& grid, cons
     return true;
 }
 
-// The rows [yMin, yMax] (within [−1, height]) outside which triangle() visits no pixel of a
-// window `width` wide: the bounds triangleInBand takes, from the same vertices (pulled back to the
-// band) and by the same expressions, before it clamps them to its window. Empty (yMax < yMin) for
-// a triangle that draws nothing anywhere: a vertex that is not finite, or columns outside
-// [0, width). A renderer that lists a triangle in the bands of rows these bounds meet draws the
-// same pixels as one that lists it in every band.
-struct RowBounds {
-    int yMin = 0, yMax = -1;
+// The columns [xMin, xMax] (within [0, width − 1]) and rows [yMin, yMax] (within [−1, height])
+// outside which triangle() visits no pixel of a window `width` wide: the bounds triangleInBand
+// takes, from the same vertices (pulled back to the band) and by the same expressions, before it
+// clamps them to its window. Empty (yMax < yMin, and then xMax < xMin too) for a triangle that
+// draws nothing anywhere: a vertex that is not finite, or columns outside [0, width). A renderer
+// that lists a triangle in the bands of rows these bounds meet draws the same pixels as one that
+// lists it in every band, and one that draws a window narrowed to some columns needs only the
+// triangles whose columns meet them.
+struct PixelBox {
+    int xMin = 0, xMax = -1, yMin = 0, yMax = -1;
 };
-[[nodiscard]] inline RowBounds triangleRows(const std::array<WindowVertex, 3>& vertices, int width, int height) {
+[[nodiscard]] inline PixelBox trianglePixels(const std::array<WindowVertex, 3>& vertices, int width, int height) {
     // Vertices within the band (nearly all; NaN and ±∞ are not) are their own banded copies: only
     // the others are copied and pulled back (bandVertices), which was a third of this function.
     const auto inBand = [](const WindowVertex& w) { return std::abs(w.x) <= 0x1p21 && std::abs(w.y) <= 0x1p21; };
@@ -211,7 +217,24 @@ struct RowBounds {
     const int x0 = floorBound(minX - 0.5, 0, width);
     const int x1 = ceilBound(maxX - 0.5, -1, width - 1);
     if (x0 > x1) return {};
-    return {floorBound(minY - 0.5, -1, height), ceilBound(maxY - 0.5, -1, height)};
+    return {x0, x1, floorBound(minY - 0.5, -1, height), ceilBound(maxY - 0.5, -1, height)};
+}
+
+// trianglePixels' rows alone.
+struct RowBounds {
+    int yMin = 0, yMax = -1;
+};
+[[nodiscard]] inline RowBounds triangleRows(const std::array<WindowVertex, 3>& vertices, int width, int height) {
+    const PixelBox box = trianglePixels(vertices, width, height);
+    return {box.yMin, box.yMax};
+}
+
+// The columns [xMin, xMax] outside which point() visits no pixel of a window `width` wide (empty
+// for a point that draws nothing anywhere).
+[[nodiscard]] inline PixelBox pointPixels(const WindowVertex& v, int width, int height) {
+    if (!(v.x >= -2.0 && v.x < width + 2.0 && v.y >= -2.0 && v.y < height + 2.0)) return {};
+    const int rx = int(std::floor(v.x)), ry = int(std::floor(v.y));
+    return {std::max(rx - 1, 0), std::min(rx + 1, width - 1), ry - 1, ry + 1};
 }
 
 // Calls emit(Fragment) for every pixel of `window` that the triangle may cover, row by row.
@@ -281,8 +304,8 @@ void triangleInBand(const std::array<WindowVertex, 3>& v, const Grid& grid, cons
     // Centres (i + 0.5) inside [min, max]. The bounds already include maxErr, which covers where
     // GL's snapped vertices and the reference's own snapped ones may lie, so no further margin.
     // Before the edges' setup: a triangle binned to a band it misses costs no more than this.
-    const int x0 = pixelBound(std::floor(minX - 0.5), 0, window.width);
-    const int x1 = pixelBound(std::ceil(maxX - 0.5), -1, window.width - 1);
+    const int x0 = pixelBound(std::floor(minX - 0.5), window.xBegin, window.xEnd);
+    const int x1 = pixelBound(std::ceil(maxX - 0.5), window.xBegin - 1, window.xEnd - 1);
     const int y0 = pixelBound(std::floor(minY - 0.5), window.yBegin, window.yEnd);
     const int y1 = pixelBound(std::ceil(maxY - 0.5), window.yBegin - 1, window.yEnd - 1);
     if (x0 > x1 || y0 > y1) return;
@@ -536,7 +559,9 @@ template <class Emit> void point(const WindowVertex& v, const Window& window, Em
     // The pixels below lie within one of (⌊x⌋, ⌊y⌋): a point farther than two pixels outside the
     // window touches none of it. Tested first, so that the int conversions stay in range (a point
     // far off-screen can be 1e300 pixels away); a NaN position draws nothing either.
-    if (!(v.x >= -2.0 && v.x < window.width + 2.0 && v.y >= window.yBegin - 2.0 && v.y < window.yEnd + 2.0)) return;
+    if (!(v.x >= window.xBegin - 2.0 && v.x < window.xEnd + 2.0 && v.y >= window.yBegin - 2.0 &&
+          v.y < window.yEnd + 2.0))
+        return;
     const int rx = int(std::floor(v.x)), ry = int(std::floor(v.y));
     auto nearBoundary = [&](double c) {
         const double d = std::abs(c - std::round(c));
@@ -547,7 +572,7 @@ template <class Emit> void point(const WindowVertex& v, const Window& window, Em
     for (int y = ay ? cy - 1 : ry; y <= (ay ? cy : ry); ++y) {
         if (y < window.yBegin || y >= window.yEnd) continue;
         for (int x = ax ? cx - 1 : rx; x <= (ax ? cx : rx); ++x) {
-            if (x < 0 || x >= window.width) continue;
+            if (x < window.xBegin || x >= window.xEnd) continue;
             Fragment f;
             f.x = x;
             f.y = y;
