@@ -33,13 +33,30 @@ namespace glint {
 using pipeline::Pipeline;
 using pipeline::Shading;
 
+namespace {
+
+// Per band, the runs of columns [x0, x1] where a primitive that flips (RasterPrimitive::flips)
+// may draw, sorted and disjoint (findFlipColumns). The decision frames draw and compare only
+// these: every other pixel is reached by the reference frame's fragments alone, colours included.
+// Band b's runs are runs[begin[b], begin[b + 1]).
+struct FlipColumns {
+    std::vector<std::uint32_t> begin;
+    std::vector<std::array<int, 2>> runs;
+    [[nodiscard]] std::span<const std::array<int, 2>> of(std::size_t band) const {
+        return {runs.data() + begin[band], runs.data() + begin[band + 1]};
+    }
+};
+
+}  // namespace
+
 struct Renderer::State {
     pipeline::WorkingMemory memory;
     std::unique_ptr<runtime::Team> team;
     std::vector<std::uint32_t> binCursors;  // binPrimitives': per chunk of primitives and band
-    // Per band of the decision frames: whether some primitive in it flips (RasterPrimitive::flips);
-    // the others are drawn as in the reference frame and neither drawn again nor compared.
-    std::vector<char> bandFlips;
+    FlipColumns flipColumns;                // where the decision frames are drawn
+    // Per worker of a decision frame: a band's primitives' columns, and those that meet one run.
+    std::vector<std::vector<std::array<int, 2>>> binColumns;
+    std::vector<std::vector<std::uint32_t>> runBins;
     RefImage low, high;  // the decision frames (pipeline/decisions.h), drawn only when needed
 };
 
@@ -130,10 +147,47 @@ void binPrimitives(const Pipeline& p, int bands, std::vector<std::vector<std::ui
 
 int bandCount(const SceneDesc& scene) { return (scene.height + kBand - 1) / kBand; }
 
-// Draws the bands of memory.bins (binPrimitives'). `bandFlips` null: every band; else only the
-// bands where it is true (the decision frames), the others' pixels left as they were.
-void drawBands(const Pipeline& p, pipeline::WorkingMemory& memory, RefImage& out,
-               const std::vector<char>* bandFlips = nullptr) {
+// The columns [x0, x1] a primitive may draw in, by the rasterizer's own bounds (empty: x1 < x0).
+std::array<int, 2> primitiveColumns(const Pipeline& p, const pipeline::RasterPrimitive& prim) {
+    const raster::PixelBox box = prim.point ? raster::pointPixels(prim.window[0], p.scene.width, p.scene.height)
+                                            : raster::trianglePixels(prim.window, p.scene.width, p.scene.height);
+    return {box.xMin, box.xMax};
+}
+
+// Runs closer than this many columns are drawn as one: each run scans its band's primitives, and
+// a few pixels drawn twice over cost less than another scan.
+constexpr int kRunGap = 16;
+
+// FlipColumns of the bins: per band, the columns of its flipping primitives, merged.
+void findFlipColumns(const Pipeline& p, const std::vector<std::vector<std::uint32_t>>& bins, FlipColumns& out) {
+    out.begin.assign(1, 0);
+    out.runs.clear();
+    std::vector<std::array<int, 2>> spans;
+    for (const std::vector<std::uint32_t>& bin : bins) {
+        spans.clear();
+        for (const std::uint32_t i : bin) {
+            if (!p.primitives[i].flips) continue;
+            const std::array<int, 2> c = primitiveColumns(p, p.primitives[i]);
+            if (c[0] <= c[1]) spans.push_back(c);
+        }
+        std::sort(spans.begin(), spans.end());
+        const std::size_t first = out.runs.size();
+        for (const std::array<int, 2>& c : spans) {
+            if (out.runs.size() > first && c[0] <= out.runs.back()[1] + kRunGap)
+                out.runs.back()[1] = std::max(out.runs.back()[1], c[1]);
+            else
+                out.runs.push_back(c);
+        }
+        out.begin.push_back(std::uint32_t(out.runs.size()));
+    }
+}
+
+// Draws the bands of memory.bins (binPrimitives'). `flips` null: every band, every pixel; else
+// only its runs of columns (the decision frames), every other pixel left as it was but for its
+// candidates' offsets, which give it none.
+void drawBands(const Pipeline& p, pipeline::WorkingMemory& memory, RefImage& out, const FlipColumns* flips = nullptr,
+               std::vector<std::vector<std::array<int, 2>>>* binColumns = nullptr,
+               std::vector<std::vector<std::uint32_t>>* runBins = nullptr) {
     const SceneDesc& scene = p.scene;
     const int W = scene.width, H = scene.height;
     const raster::Grid grid{p.policy.subpixelBits, p.policy.fillConvention, p.policy.planesThroughSnappedVertices};
@@ -161,16 +215,59 @@ void drawBands(const Pipeline& p, pipeline::WorkingMemory& memory, RefImage& out
 
     const int workers = std::clamp(p.threads, 1, std::max(1, bands));
     memory.bandPixels.resize(std::size_t(workers));
+    if (flips) {
+        binColumns->resize(std::size_t(workers));
+        runBins->resize(std::size_t(workers));
+    }
     p.team->forEachItem(std::size_t(std::max(bands, 0)), workers, [&](std::size_t worker, std::size_t band) {
         const int b = int(band);
-        if (bandFlips && !(*bandFlips)[band]) return;
+        if (flips && flips->of(band).empty()) return;
         pipeline::BandPixels& pixels = memory.bandPixels[worker];
         const raster::Window window{W, H, b * kBand, std::min(H, (b + 1) * kBand)};
         pixels.reset(std::size_t(kBand) * std::size_t(W));
-        pipeline::rasterizeBand(p, bins[band], grid, window, pixels);
         const std::size_t first = std::size_t(b) * kBand * std::size_t(W);
         const std::size_t count = std::size_t(window.yEnd - window.yBegin) * std::size_t(W);
-        pipeline::resolveBand(p, pixels, first, count, background, out, bandCandidates[band]);
+        pipeline::BandCandidates& candidates = bandCandidates[band];
+        if (!flips) {
+            pipeline::rasterizeBand(p, bins[band], grid, window, pixels);
+            pipeline::resolveBand(p, pixels, first, 0, count, background, out, candidates);
+            pixels.markTaken();
+            return;
+        }
+        // Each run drawn with the band's primitives that meet its columns (in submission order),
+        // in a window narrowed to them: its pixels get every fragment the whole band gives them,
+        // and no pixel outside the runs gets any.
+        const std::span<const std::array<int, 2>> runs = flips->of(band);
+        std::vector<std::array<int, 2>>& columns = (*binColumns)[worker];
+        std::vector<std::uint32_t>& runBin = (*runBins)[worker];
+        columns.clear();
+        for (const std::uint32_t i : bins[band]) columns.push_back(primitiveColumns(p, p.primitives[i]));
+        for (const std::array<int, 2>& run : runs) {
+            runBin.clear();
+            for (std::size_t k = 0; k < columns.size(); ++k)
+                if (columns[k][0] <= run[1] && columns[k][1] >= run[0]) runBin.push_back(bins[band][k]);
+            raster::Window narrow = window;
+            narrow.xBegin = run[0];
+            narrow.xEnd = run[1] + 1;
+            pipeline::rasterizeBand(p, runBin, grid, narrow, pixels);
+        }
+        // Resolved row by row, run by run; a pixel between runs gets the offset where the next
+        // resolved pixel's candidates begin, so that its own list is empty.
+        std::size_t filled = 0;
+        const auto fillTo = [&](std::size_t j) {
+            std::fill(out.candidateBegin.begin() + std::ptrdiff_t(first + filled),
+                      out.candidateBegin.begin() + std::ptrdiff_t(first + j), std::uint32_t(candidates.colors.size()));
+        };
+        for (std::size_t row = 0; row * std::size_t(W) < count; ++row)
+            for (const std::array<int, 2>& run : runs) {
+                const std::size_t begin = row * std::size_t(W) + std::size_t(run[0]);
+                const std::size_t end = row * std::size_t(W) + std::size_t(run[1]) + 1;
+                fillTo(begin);
+                pipeline::resolveBand(p, pixels, first, begin, end, background, out, candidates);
+                filled = end;
+            }
+        fillTo(count);
+        pixels.markTaken();
     });
 
     // Join the bands' candidates into one CSR array.
@@ -178,7 +275,7 @@ void drawBands(const Pipeline& p, pipeline::WorkingMemory& memory, RefImage& out
     for (int b = 0; b < bands; ++b) {
         const std::size_t first = std::size_t(b) * kBand * std::size_t(W);
         const std::size_t last = std::min(pixelCount, first + std::size_t(kBand) * std::size_t(W));
-        if (bandFlips && !(*bandFlips)[std::size_t(b)]) {
+        if (flips && flips->of(std::size_t(b)).empty()) {
             // Not drawn: no candidates, and offsets that end the band before it where its last
             // pixel's span is read.
             std::fill(out.candidateBegin.begin() + std::ptrdiff_t(first), out.candidateBegin.begin() + std::ptrdiff_t(last),
@@ -196,33 +293,26 @@ void drawBands(const Pipeline& p, pipeline::WorkingMemory& memory, RefImage& out
     out.candidateBegin[pixelCount] = std::uint32_t(out.candidates.size());
 }
 
-// RefImage::ranges from the reference frame and the two decision frames. A band without a
-// primitive whose colours can differ between them (bandFlips false) is the same in all three,
-// pixel for pixel: skipped. Their geometry is the same (only vertex colours differ), so a pixel's
-// coverage and candidates correspond one to one unless a colour coincidence merged two candidates
-// in one frame and not in another: then one range spans all of the pixel's values in the three
-// frames.
+// RefImage::ranges from the reference frame and the two decision frames, at the pixels of their
+// runs of columns (`flips`): every other pixel is the same in all three. Their geometry is the
+// same (only vertex colours differ), so a pixel's coverage and candidates correspond one to one
+// unless a colour coincidence merged two candidates in one frame and not in another: then one
+// range spans all of the pixel's values in the three frames.
 void decisionRanges(const SceneDesc& scene, RefImage& out, const RefImage& low, const RefImage& high,
-                    const std::vector<char>& bandFlips) {
+                    const FlipColumns& flips) {
     const bool fixedPoint = scene.framebuffer != FramebufferFormat::float32;
-    const std::size_t n = out.coverage.size();
     auto own = [&](const RefImage& f, std::size_t i) { return fixedPoint ? f.unrounded[i] : f.color.pixels[i]; };
     auto candidates = [&](const RefImage& f, std::size_t i) {
         const std::vector<glm::vec4>& all = fixedPoint ? f.unroundedCandidates : f.candidates;
         return std::span<const glm::vec4>(all.data() + f.candidateBegin[i], f.candidateBegin[i + 1] - f.candidateBegin[i]);
     };
     const std::array<const RefImage*, 3> frames{&out, &low, &high};
-    const std::size_t bandPixels = std::size_t(kBand) * std::size_t(std::max(scene.width, 1));
-    for (std::size_t i = 0; i < n; ++i) {
-        if (!bandFlips[i / bandPixels]) {
-            i = (i / bandPixels + 1) * bandPixels - 1;  // the band's last pixel: the loop steps past it
-            continue;
-        }
+    const auto compare = [&](std::size_t i) {
         const std::span<const glm::vec4> c0 = candidates(out, i), c1 = candidates(low, i), c2 = candidates(high, i);
         const bool sameOwn = own(out, i) == own(low, i) && own(out, i) == own(high, i);
         const bool sameCandidates = std::equal(c0.begin(), c0.end(), c1.begin(), c1.end()) &&
                                     std::equal(c0.begin(), c0.end(), c2.begin(), c2.end());
-        if (sameOwn && sameCandidates) continue;
+        if (sameOwn && sameCandidates) return;
         const std::uint32_t pixel = std::uint32_t(i);
         auto box = [&](auto&& valueOf) {
             CandidateRange r{pixel, valueOf(0), valueOf(0)};
@@ -237,7 +327,7 @@ void decisionRanges(const SceneDesc& scene, RefImage& out, const RefImage& low, 
         if (corresponding) {
             box([&](int f) { return own(*frames[std::size_t(f)], i); });
             for (std::size_t k = 0; k < c0.size(); ++k) box([&](int f) { return candidates(*frames[std::size_t(f)], i)[k]; });
-            continue;
+            return;
         }
         CandidateRange r{pixel, own(out, i), own(out, i)};
         for (const RefImage* f : frames) {
@@ -249,7 +339,13 @@ void decisionRanges(const SceneDesc& scene, RefImage& out, const RefImage& low, 
             }
         }
         out.ranges.push_back(r);
-    }
+    };
+    // In pixel order, as the ranges are listed.
+    const std::size_t W = std::size_t(std::max(scene.width, 0));
+    for (int b = 0; b < bandCount(scene); ++b)
+        for (int y = b * kBand; y < std::min(scene.height, (b + 1) * kBand); ++y)
+            for (const std::array<int, 2>& run : flips.of(std::size_t(b)))
+                for (int x = run[0]; x <= run[1]; ++x) compare(std::size_t(y) * W + std::size_t(x));
 }
 
 }  // namespace
@@ -340,7 +436,7 @@ void Renderer::render(const SceneDesc& scene, const ExpandedScene& expanded, con
             // The vertex stage's map from input vertex to shaded vertex serves for these alone.
             pipeline::recolorBatch(p, batch, flipping, memory.shaded, memory.distinctVertices.distinctOf);
         }
-        drawBands(p, memory, into, &state_->bandFlips);
+        drawBands(p, memory, into, &state_->flipColumns, &state_->binColumns, &state_->runBins);
     };
     try {
         referenceFrame();
@@ -348,14 +444,10 @@ void Renderer::render(const SceneDesc& scene, const ExpandedScene& expanded, con
         // Some vertex's lighting decision can flip within GL's error: the frames at both ends of
         // the vertices' intervals bound what GL may draw (pipeline/decisions.h).
         if (p.flippableVertices.load() > 0) {
-            const std::vector<std::vector<std::uint32_t>>& bins = memory.bins;
-            state_->bandFlips.assign(bins.size(), 0);
-            for (std::size_t b = 0; b < bins.size(); ++b)
-                state_->bandFlips[b] = std::any_of(bins[b].begin(), bins[b].end(),
-                                                   [&](std::uint32_t i) { return p.primitives[i].flips; });
+            findFlipColumns(p, memory.bins, state_->flipColumns);
             decisionFrame(pipeline::DecisionFrame::low, state_->low);
             decisionFrame(pipeline::DecisionFrame::high, state_->high);
-            decisionRanges(scene, out, state_->low, state_->high, state_->bandFlips);
+            decisionRanges(scene, out, state_->low, state_->high, state_->flipColumns);
         }
     } catch (...) {
         team.rest();

@@ -722,7 +722,7 @@ void rasterizeBand(const Pipeline& pipeline, const std::vector<std::uint32_t>& b
     }
 }
 
-void resolveBand(const Pipeline& pipeline, BandPixels& pixels, std::size_t first, std::size_t count,
+void resolveBand(const Pipeline& pipeline, BandPixels& pixels, std::size_t first, std::size_t begin, std::size_t end,
                  glm::vec4 background, RefImage& out, BandCandidates& band) {
     const FramebufferFormat fb = pipeline.scene.framebuffer;
     const bool fixedPoint = fb != FramebufferFormat::float32;
@@ -732,7 +732,7 @@ void resolveBand(const Pipeline& pipeline, BandPixels& pixels, std::size_t first
     // the largest sensitivity of the candidates that give it.
     std::vector<glm::vec4> distinct, distinctStored;
     std::vector<PixelSensitivity> distinctSensitivity;
-    for (std::size_t j = 0; j < count; ++j) {
+    for (std::size_t j = begin; j < end; ++j) {
         const std::size_t i = first + j;
         // The first candidate's sensitivity, which is the pixel's unless it has others.
         PixelSensitivity& sensitivity = out.sensitivity[i];
@@ -792,7 +792,6 @@ void resolveBand(const Pipeline& pipeline, BandPixels& pixels, std::size_t first
             out.coverage[i] = px.refSet ? Coverage::interior : Coverage::background;
         }
     }
-    pixels.markTaken();
 }
 
 }  // namespace glint::pipeline

@@ -40,13 +40,13 @@ namespace glint::pipeline {
 void rasterizeBand(const Pipeline& pipeline, const std::vector<std::uint32_t>& bin, const raster::Grid& grid,
                    const raster::Window& window, BandPixels& pixels);
 
-// The band's pixels, from pixel index `first` of the image on, into out.color, out.coverage and
-// out.sensitivity (the largest of its candidates'), with the candidates of its ambiguous pixels
-// and their sensitivities appended to `band` and their offsets in it in out.candidateBegin; for a
-// fixed-point frame also the unrounded values (out.unrounded, and band.unrounded). `count` covers
-// every pixel of the window rasterizeBand drew; they are left reset (BandPixels::take), ready for
-// the next band.
-void resolveBand(const Pipeline& pipeline, BandPixels& pixels, std::size_t first, std::size_t count,
+// The band's pixels [begin, end) (indices within the band, whose first pixel is `first` of the
+// image) into out.color, out.coverage and out.sensitivity (the largest of its candidates'), with
+// the candidates of its ambiguous pixels and their sensitivities appended to `band` and their
+// offsets in it in out.candidateBegin; for a fixed-point frame also the unrounded values
+// (out.unrounded, and band.unrounded). They are left reset (BandPixels::take): once every pixel
+// rasterizeBand's windows reached is resolved, the band is ready for the next (markTaken).
+void resolveBand(const Pipeline& pipeline, BandPixels& pixels, std::size_t first, std::size_t begin, std::size_t end,
                  glm::vec4 background, RefImage& out, BandCandidates& band);
 
 // Float → unorm8 rounds to nearest (§2.1.5). Always inlined: a vec4 returned from a call comes back
