@@ -552,28 +552,39 @@ PixelSensitivity gouraudSensitivityAt(PixelSensitivity s, const RasterPrimitive&
 // fragment costs no sensitivity bound.
 // Inlined into the rasterizer's loop, once with and once without a texture (the batch's, or
 // null): a call per fragment with the fragment passed through memory was a sixth of its cost.
-template <bool Textured, class Sense>
+// A primitive's depth at its fragments, relative to z_0 so that a constant depth interpolates
+// exactly (coplanar ties stay ties), and its error bound e (also as the candidates' zNear takes
+// it, rounded to float): read from the primitive once, not at every fragment.
+struct PrimitiveDepth {
+    double z0, dz1, dz2, e, eFloat;
+    explicit PrimitiveDepth(const RasterPrimitive& prim)
+        : z0(prim.z[0]), dz1(prim.z[1] - prim.z[0]), dz2(prim.z[2] - prim.z[0]), e(prim.zErr),
+          eFloat(double(float(prim.zErr))) {}
+    [[nodiscard]] double at(const raster::Fragment& f) const { return z0 + f.lambda[1] * dz1 + f.lambda[2] * dz2; }
+};
+
+template <bool Textured, Shading S, bool DepthTest, class Sense>
 [[gnu::always_inline]] inline void processFragment(const Pipeline& pipeline, const RasterPrimitive& prim,
-                                                   const TextureDesc* texture, const raster::Fragment& f,
-                                                   const Attrs* attrs, BandPixels& band, PixelState& px,
-                                                   Sense&& sense) {
-    // Relative to z_0, so that a constant depth interpolates exactly (coplanar ties stay ties).
-    const double z = prim.z[0] + f.lambda[1] * (prim.z[1] - prim.z[0]) + f.lambda[2] * (prim.z[2] - prim.z[0]);
-    const double e = prim.zErr;
+                                                   const PrimitiveDepth& depth, const TextureDesc* texture,
+                                                   const raster::Fragment& f, const Attrs* attrs, BandPixels& band,
+                                                   PixelState& px, Sense&& sense) {
+    const double z = depth.at(f);
+    const double e = depth.e;
     struct NoTexels {};
     [[maybe_unused]] std::conditional_t<Textured, TexelChoice, NoTexels> texels;
     // Lambdas here were left out of line (a call per fragment again): always inlined by hand.
     const auto shade = [&]() __attribute__((always_inline)) {
         if constexpr (Textured) return texturedFragment(pipeline, prim, f, *texture, texels, attrs);
+        else if constexpr (S == Shading::flat) return prim.flatColor;  // shadeFragment's flat case
         else return shadeFragment(pipeline, prim, f, attrs);
     };
     const auto pushAll = [&](const glm::vec4& color) __attribute__((always_inline)) {
         const PixelSensitivity s = sense();
-        band.push(px, {color, z - double(float(e))}, s);
+        band.push(px, {color, z - depth.eFloat}, s);
         if constexpr (Textured)
-            for (const glm::vec4& other : texels.others) band.push(px, {other, z - double(float(e))}, s);
+            for (const glm::vec4& other : texels.others) band.push(px, {other, z - depth.eFloat}, s);
     };
-    if (pipeline.scene.depthTest) {
+    if constexpr (DepthTest) {
         const bool refPasses = f.covered && z < px.refDepth;
         const bool candidate = z - e < px.certainMin && z - e < 1.0;
         if (!f.certain) {
@@ -641,8 +652,13 @@ PhongFragmentFn specializedPhongFragment(unsigned mask) {
     return table[mask];
 }
 
-void rasterizeBand(const Pipeline& pipeline, const std::vector<std::uint32_t>& bin, const raster::Grid& grid,
-                   const raster::Window& window, BandPixels& pixels) {
+namespace {
+
+// rasterizeBand for shading S, with or without the depth test: both fixed for the frame, and
+// known at compile time here so that each fragment's tests of them fold away.
+template <Shading S, bool DepthTest>
+void rasterizeBandAs(const Pipeline& pipeline, const std::vector<std::uint32_t>& bin, const raster::Grid& grid,
+                     const raster::Window& window, BandPixels& pixels) {
     const std::size_t width = std::size_t(window.width);
     // A primitive is six cache lines, and a band's bin jumps through the frame's list: fetched on
     // demand, the first read of each (a frame of 524 k small triangles) was a fifth of this loop.
@@ -654,7 +670,7 @@ void rasterizeBand(const Pipeline& pipeline, const std::vector<std::uint32_t>& b
     for (std::size_t j = 0; j < std::min(kAhead, bin.size()); ++j) prefetch(j);
     // What every Phong fragment's sensitivity reads of the lights, once per band.
     const PhongLights phongLightSet =
-        pipeline.shading == Shading::phong
+        S == Shading::phong
             ? phongLights(std::span<const Light>(pipeline.expanded.lightsEye), pipeline.scene.lightModel, pipeline.policy)
             : PhongLights{};
     PhongPrimitive phongPrimitive;  // the current primitive's, made again for each
@@ -663,18 +679,23 @@ void rasterizeBand(const Pipeline& pipeline, const std::vector<std::uint32_t>& b
         if (j + kAhead < bin.size()) prefetch(j + kAhead);
         const std::uint32_t i = bin[j];
         const RasterPrimitive& prim = pipeline.primitives[i];
-        const bool sensitive = pipeline.shading != Shading::flat || prim.point;
+        const PrimitiveDepth depth(prim);
+        const bool sensitive = S != Shading::flat || prim.point;
         // Once per primitive, by assembly (primitivePlaneMagnitudes), not per band it is drawn in.
         const PlaneMagnitudes& magnitudes = prim.planes;
         const std::optional<TextureDesc>& batchTexture = pipeline.expanded.batches[std::size_t(prim.batch)].texture;
         const auto draw = [&](auto textured) {
             constexpr bool kTextured = decltype(textured)::value;
             const TextureDesc* texture = kTextured ? &*batchTexture : nullptr;
+            const auto process = [&](const raster::Fragment& f, const Attrs* attrs, PixelState& px, auto&& sense)
+                                     __attribute__((always_inline)) {
+                processFragment<kTextured, S, DepthTest>(pipeline, prim, depth, texture, f, attrs, pixels, px, sense);
+            };
             // A Phong fragment: interpolated once, for the shading and its sensitivity. Inlined into
             // both callers, so that an interior run's known classification folds its tests away.
             const auto phongAt = [&](const raster::Fragment& f, std::size_t at) __attribute__((always_inline)) {
                 const Attrs a = interpolateAttrs(pipeline, prim, f);
-                processFragment<kTextured>(pipeline, prim, texture, f, &a, pixels, pixels[at], [&] {
+                process(f, &a, pixels[at], [&] {
                     return phongSensitivity(pipeline, prim, a, magnitudes, phongLightSet, phongPrimitive);
                 });
             };
@@ -692,33 +713,39 @@ void rasterizeBand(const Pipeline& pipeline, const std::vector<std::uint32_t>& b
             };
             auto emit = [&](const raster::Fragment& f) {
                 const std::size_t at = std::size_t(f.y - window.yBegin) * width + std::size_t(f.x);
-                if (pipeline.shading == Shading::phong) {
-                    phongAt(f, at);
-                    return;
-                }
-                processFragment<kTextured>(pipeline, prim, texture, f, nullptr, pixels, pixels[at],
-                                           [&] { return gouraudSense(f); });
+                if constexpr (S == Shading::phong) phongAt(f, at);
+                else process(f, nullptr, pixels[at], [&] { return gouraudSense(f); });
             };
             // The surely covered runs: the same per fragment, with the fragment's classification
             // known here (covered and certain, no shared edge), so that its tests fold away.
             auto emitInterior = [&](const raster::InteriorSpan& span) {
                 const std::size_t row = std::size_t(span.y - window.yBegin) * width;
-                if (pipeline.shading == Shading::phong) {
+                span.forEach([&](const raster::Fragment& f) __attribute__((always_inline)) {
                     // Each fragment's own sensitivity: emit's path, with the run's fragments.
-                    for (int x = span.xBegin; x <= span.xEnd; ++x) phongAt(span.fragment(x), row + std::size_t(x));
-                    return;
-                }
-                for (int x = span.xBegin; x <= span.xEnd; ++x) {
-                    const raster::Fragment f = span.fragment(x);
-                    processFragment<kTextured>(pipeline, prim, texture, f, nullptr, pixels, pixels[row + std::size_t(x)],
-                                               [&] { return gouraudSense(f); });
-                }
+                    if constexpr (S == Shading::phong) phongAt(f, row + std::size_t(f.x));
+                    else process(f, nullptr, pixels[row + std::size_t(f.x)], [&] { return gouraudSense(f); });
+                });
             };
             if (prim.point) raster::point(prim.window[0], window, emit);
             else raster::triangleSpans(prim.window, grid, window, prim.internalEdge, emit, emitInterior);
         };
         if (batchTexture) draw(std::true_type{});
         else draw(std::false_type{});
+    }
+}
+
+}  // namespace
+
+void rasterizeBand(const Pipeline& pipeline, const std::vector<std::uint32_t>& bin, const raster::Grid& grid,
+                   const raster::Window& window, BandPixels& pixels) {
+    const auto as = [&]<Shading S>() {
+        if (pipeline.scene.depthTest) rasterizeBandAs<S, true>(pipeline, bin, grid, window, pixels);
+        else rasterizeBandAs<S, false>(pipeline, bin, grid, window, pixels);
+    };
+    switch (pipeline.shading) {
+    case Shading::flat: as.template operator()<Shading::flat>(); return;
+    case Shading::smooth: as.template operator()<Shading::smooth>(); return;
+    case Shading::phong: as.template operator()<Shading::phong>(); return;
     }
 }
 

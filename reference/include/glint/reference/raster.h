@@ -138,27 +138,50 @@ struct InteriorSpan {
     double invArea = 0;
     std::array<double, 3> sx{}, sy{}, sq{};
 
-    [[nodiscard]] std::array<double, 3> lambdaAt(int x) const {
+    template <Planes P> [[nodiscard]] std::array<double, 3> lambdaAs(int x) const {
         const double cx = x + 0.5;
-        switch (planes) {
-        case Planes::edges:
+        if constexpr (P == Planes::edges)
             return {(rowTerm[0] - ddy[0] * (cx - dx0[0])) * invArea, (rowTerm[1] - ddy[1] * (cx - dx0[1])) * invArea,
                     (rowTerm[2] - ddy[2] * (cx - dx0[2])) * invArea};
-        case Planes::snapped:
+        else if constexpr (P == Planes::snapped)
             return {sx[0] * cx + sy[0] * (y + 0.5) + sq[0], sx[1] * cx + sy[1] * (y + 0.5) + sq[1],
                     sx[2] * cx + sy[2] * (y + 0.5) + sq[2]};
-        case Planes::none: break;
-        }
-        return {1.0 / 3, 1.0 / 3, 1.0 / 3};
+        else
+            return {1.0 / 3, 1.0 / 3, 1.0 / 3};
     }
-    [[nodiscard]] Fragment fragment(int x) const {
+    template <Planes P> [[nodiscard]] Fragment fragmentAs(int x) const {
         Fragment f;
         f.x = x;
         f.y = y;
         f.covered = true;
         f.certain = true;
+        f.lambda = lambdaAs<P>(x);
+        return f;
+    }
+    [[nodiscard]] std::array<double, 3> lambdaAt(int x) const {
+        switch (planes) {
+        case Planes::edges: return lambdaAs<Planes::edges>(x);
+        case Planes::snapped: return lambdaAs<Planes::snapped>(x);
+        case Planes::none: break;
+        }
+        return lambdaAs<Planes::none>(x);
+    }
+    [[nodiscard]] Fragment fragment(int x) const {
+        Fragment f = fragmentAs<Planes::none>(x);
         f.lambda = lambdaAt(x);
         return f;
+    }
+    // visit(fragment(x)) for x = xBegin … xEnd, with the kind of planes decided once for the run
+    // (the per-fragment switch was a tenth of an interior fragment's cost).
+    template <class Visit> void forEach(Visit&& visit) const {
+        const auto run = [&]<Planes P>() {
+            for (int x = xBegin; x <= xEnd; ++x) visit(fragmentAs<P>(x));
+        };
+        switch (planes) {
+        case Planes::edges: run.template operator()<Planes::edges>(); return;
+        case Planes::snapped: run.template operator()<Planes::snapped>(); return;
+        case Planes::none: run.template operator()<Planes::none>(); return;
+        }
     }
 };
 
