@@ -89,10 +89,16 @@ public:
     // candidateSensitivity()) stays readable until then.
     [[nodiscard]] PixelState take(std::size_t i, PixelSensitivity& firstSensitivity) {
         const PixelState px = pixels_[i];
-        pixels_[i] = PixelState{};
         firstSensitivity = sensitivity_[i];
-        sensitivity_[i] = PixelSensitivity{};
+        release(i);
         return px;
+    }
+    // take() in two steps, for a caller that reads pixel i's state in place (operator[]): its first
+    // candidate's sensitivity, and then the pixel and that sensitivity back in their initial state.
+    [[nodiscard]] const PixelSensitivity& firstSensitivity(std::size_t i) const { return sensitivity_[i]; }
+    void release(std::size_t i) {
+        pixels_[i] = PixelState{};
+        sensitivity_[i] = PixelSensitivity{};
     }
     // Every pixel that fragments can have reached since reset was taken: the band is clean.
     void markTaken() { clean_ = true; }

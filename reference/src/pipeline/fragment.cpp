@@ -532,10 +532,12 @@ constexpr double kPerFragmentW = 1.25;
 // (PlaneMagnitudes::colorPerW): 1/w at the pixel is the plane of the vertices' 1/w (screen-space
 // weights), taken within their range [invWLo, invWHi], as at every pixel GL's triangle keeps (a
 // convex combination of them).
+// The fragment's barycentrics λ1 and λ2 come by value: a fragment whose address is taken is kept
+// in memory, every field of it, at every fragment of the run.
 PixelSensitivity gouraudSensitivityAt(PixelSensitivity s, const RasterPrimitive& prim, const PlaneMagnitudes& m,
-                                      double invWLo, double invWHi, const raster::Fragment& f) {
-    const double invW = prim.invW[0] + f.lambda[1] * (prim.invW[1] - prim.invW[0]) +
-                        f.lambda[2] * (prim.invW[2] - prim.invW[0]);
+                                      double invWLo, double invWHi, double lambda1, double lambda2) {
+    const double invW =
+        prim.invW[0] + lambda1 * (prim.invW[1] - prim.invW[0]) + lambda2 * (prim.invW[2] - prim.invW[0]);
     const double w = 1.0 / std::clamp(invW, invWLo, invWHi);
     s.interpolation = float(std::min(m.color, m.colorPerW * w + m.colorFixed));
     return s;
@@ -708,7 +710,8 @@ void rasterizeBandAs(const Pipeline& pipeline, const std::vector<std::uint32_t>&
             const auto [invWLo, invWHi] = std::minmax({prim.invW[0], prim.invW[1], prim.invW[2]});
             const bool perFragment = sensitive && magnitudes.colorPerW > 0 && invWHi > kPerFragmentW * invWLo;
             const auto gouraudSense = [&](const raster::Fragment& f) __attribute__((always_inline)) {
-                return perFragment ? gouraudSensitivityAt(primSensitivity, prim, magnitudes, invWLo, invWHi, f)
+                return perFragment ? gouraudSensitivityAt(primSensitivity, prim, magnitudes, invWLo, invWHi, f.lambda[1],
+                                                         f.lambda[2])
                                    : primSensitivity;
             };
             auto emit = [&](const raster::Fragment& f) {
@@ -723,7 +726,11 @@ void rasterizeBandAs(const Pipeline& pipeline, const std::vector<std::uint32_t>&
                 span.forEach([&](const raster::Fragment& f) __attribute__((always_inline)) {
                     // Each fragment's own sensitivity: emit's path, with the run's fragments.
                     if constexpr (S == Shading::phong) phongAt(f, row + std::size_t(f.x));
-                    else process(f, nullptr, pixels[row + std::size_t(f.x)], [&] { return gouraudSense(f); });
+                    // Flat: a point has no interior runs, so gouraudSense's is none.
+                    else if constexpr (S == Shading::flat)
+                        process(f, nullptr, pixels[row + std::size_t(f.x)], [] { return PixelSensitivity{}; });
+                    else
+                        process(f, nullptr, pixels[row + std::size_t(f.x)], [&] { return gouraudSense(f); });
                 });
             };
             if (prim.point) raster::point(prim.window[0], window, emit);
@@ -749,38 +756,51 @@ void rasterizeBand(const Pipeline& pipeline, const std::vector<std::uint32_t>& b
     }
 }
 
-void resolveBand(const Pipeline& pipeline, BandPixels& pixels, std::size_t first, std::size_t begin, std::size_t end,
-                 glm::vec4 background, RefImage& out, BandCandidates& band) {
-    const FramebufferFormat fb = pipeline.scene.framebuffer;
-    const bool fixedPoint = fb != FramebufferFormat::float32;
+namespace {
+
+// resolveBand for a float (FixedPoint false) or an rgba8 frame, known at compile time so that a
+// float frame's pixels skip the rounding's tests.
+template <bool FixedPoint>
+void resolveBandAs(const Pipeline& pipeline, BandPixels& pixels, std::size_t first, std::size_t begin,
+                   std::size_t end, glm::vec4 background, RefImage& out, BandCandidates& band) {
+    constexpr FramebufferFormat fb = FixedPoint ? FramebufferFormat::rgba8 : FramebufferFormat::float32;
+    constexpr bool fixedPoint = FixedPoint;
     // The background as the fixed-point conversion sees it: clamped, not rounded.
     const glm::vec4 backgroundUnrounded = glm::clamp(glm::vec4(pipeline.scene.background), 0.0f, 1.0f);
     // Distinct values before rounding (rgba8; float: the values themselves), what each stores, and
     // the largest sensitivity of the candidates that give it.
     std::vector<glm::vec4> distinct, distinctStored;
     std::vector<PixelSensitivity> distinctSensitivity;
-    for (std::size_t j = begin; j < end; ++j) {
-        const std::size_t i = first + j;
+    // The frame's arrays, by pointer: a coverage store is a byte's, which may alias anything, and
+    // the vectors' own pointers were loaded again after each.
+    glm::vec4* const color = out.color.pixels.data();
+    glm::vec4* const unroundedOut = out.unrounded.data();
+    Coverage* const coverage = out.coverage.data();
+    PixelSensitivity* const sensitivities = out.sensitivity.data();
+    std::uint32_t* const candidateBegin = out.candidateBegin.data();
+    // Pixel j of the band, read in place (released reset after it).
+    const auto resolve = [&](std::size_t j, std::size_t i) __attribute__((always_inline)) {
+        const PixelState& px = pixels[j];
         // The first candidate's sensitivity, which is the pixel's unless it has others.
-        PixelSensitivity& sensitivity = out.sensitivity[i];
-        const PixelState px = pixels.take(j, sensitivity);
+        PixelSensitivity& sensitivity = sensitivities[i];
+        sensitivity = pixels.firstSensitivity(j);
         // Read only for a fixed-point frame.
         const glm::vec4 ownUnrounded =
             !fixedPoint ? glm::vec4(0.0f) : px.refSet ? glm::clamp(px.refColor, 0.0f, 1.0f) : backgroundUnrounded;
         const glm::vec4 own = px.refSet ? quantize(px.refColor, fb) : background;
-        out.color.pixels[i] = own;
-        if (fixedPoint) out.unrounded[i] = ownUnrounded;
-        out.candidateBegin[i] = std::uint32_t(band.colors.size());
+        color[i] = own;
+        if (fixedPoint) unroundedOut[i] = ownUnrounded;
+        candidateBegin[i] = std::uint32_t(band.colors.size());
         // The common cases first: nothing may cover it, or exactly one fragment must.
         if (pixels.candidateCount(px) == 0 && !px.refSet) {
-            out.coverage[i] = Coverage::background;
+            coverage[i] = Coverage::background;
             sensitivity = PixelSensitivity{};
-            continue;
+            return;
         }
         if (pixels.candidateCount(px) == 1 && !px.mayShowBackground() && px.refSet &&
             px.first.color == px.refColor) {
-            out.coverage[i] = Coverage::interior;
-            continue;
+            coverage[i] = Coverage::interior;
+            return;
         }
         const auto key = [&](const glm::vec4& c) { return fixedPoint ? glm::clamp(c, 0.0f, 1.0f) : c; };
         distinct.assign(1, fixedPoint ? ownUnrounded : own);
@@ -811,14 +831,28 @@ void resolveBand(const Pipeline& pipeline, BandPixels& pixels, std::size_t first
         if (px.refSet && !ownFromCandidate) distinctSensitivity[0] = largest;
         sensitivity = largest;
         if (distinct.size() > 1) {
-            out.coverage[i] = Coverage::ambiguous;
+            coverage[i] = Coverage::ambiguous;
             band.colors.insert(band.colors.end(), distinctStored.begin(), distinctStored.end());
             band.sensitivity.insert(band.sensitivity.end(), distinctSensitivity.begin(), distinctSensitivity.end());
             if (fixedPoint) band.unrounded.insert(band.unrounded.end(), distinct.begin(), distinct.end());
         } else {
-            out.coverage[i] = px.refSet ? Coverage::interior : Coverage::background;
+            coverage[i] = px.refSet ? Coverage::interior : Coverage::background;
         }
+    };
+    for (std::size_t j = begin; j < end; ++j) {
+        resolve(j, first + j);
+        pixels.release(j);
     }
+}
+
+}  // namespace
+
+void resolveBand(const Pipeline& pipeline, BandPixels& pixels, std::size_t first, std::size_t begin, std::size_t end,
+                 glm::vec4 background, RefImage& out, BandCandidates& band) {
+    if (pipeline.scene.framebuffer == FramebufferFormat::float32)
+        resolveBandAs<false>(pipeline, pixels, first, begin, end, background, out, band);
+    else
+        resolveBandAs<true>(pipeline, pixels, first, begin, end, background, out, band);
 }
 
 }  // namespace glint::pipeline
