@@ -109,12 +109,13 @@ constexpr std::array<PhongFragmentFn, sizeof...(M)> phongFragmentTable(std::inte
 // The weights of the vertices' attributes at a fragment: its screen-space barycentrics, or for
 // perspective-correct interpolation λ_i/w_i normalized, barycentrics in clip space (§3.5.1, eq. 3.6).
 using Weights = std::array<double, 3>;
-[[gnu::always_inline]] inline Weights interpolationWeights(const Pipeline& pipeline, const RasterPrimitive& prim,
+[[gnu::always_inline]] inline bool perspectiveWeights(const Pipeline& pipeline) {
+    return pipeline.shading == Shading::phong || pipeline.policy.colorInterpolation == Interpolation::perspective;
+}
+[[gnu::always_inline]] inline Weights interpolationWeights(bool perspective, const RasterPrimitive& prim,
                                                            const raster::Fragment& f) {
     // In named scalars, not an array: -O2 kept the array in memory.
     double mu0 = f.lambda[0], mu1 = f.lambda[1], mu2 = f.lambda[2];
-    const bool perspective =
-        pipeline.shading == Shading::phong || pipeline.policy.colorInterpolation == Interpolation::perspective;
     if (perspective) {
         mu0 *= prim.invW[0];
         mu1 *= prim.invW[1];
@@ -128,6 +129,10 @@ using Weights = std::array<double, 3>;
         mu2 /= sum;
     }
     return {mu0, mu1, mu2};
+}
+[[gnu::always_inline]] inline Weights interpolationWeights(const Pipeline& pipeline, const RasterPrimitive& prim,
+                                                           const raster::Fragment& f) {
+    return interpolationWeights(perspectiveWeights(pipeline), prim, f);
 }
 
 // Attributes [at, at + 4) at a fragment as interpolateAttrs leaves them (0 from attrsUsed on),
@@ -565,11 +570,60 @@ struct PrimitiveDepth {
     [[nodiscard]] double at(const raster::Fragment& f) const { return z0 + f.lambda[1] * dz1 + f.lambda[2] * dz2; }
 };
 
+// A smooth-shaded triangle's colours as shadeFragment interpolates them (interpolate4), with the
+// vertices' values widened to double once per primitive instead of at every fragment: the same
+// IEEE operations on the same values, so bit for bit the same colours. Made only where
+// interpolate4 takes its vector path for the primary colour and either that or zero for the
+// secondary (ready false: shadeFragment's own path).
+struct GouraudColors {
+    using Double2 = double __attribute__((vector_size(16)));
+    using Float2 = float __attribute__((vector_size(8)));
+    bool ready = false, secondary = false;
+    bool perspective = false, clampSum = false;  // the frame's, read once
+    std::array<std::array<Double2, 4>, 3> v{};  // per vertex: the primary's two pairs, the secondary's two
+
+    GouraudColors() = default;
+    GouraudColors(const Pipeline& pipeline, const RasterPrimitive& prim) {
+        const std::size_t used = pipeline.attrsUsed;
+        const std::size_t primary = prim.back ? gouraud::backPrimary : gouraud::frontPrimary;
+        const std::size_t second = prim.back ? gouraud::backSecondary : gouraud::frontSecondary;
+        if (prim.point || prim.polygon >= 0 || primary + 4 > used || (second < used && second + 4 > used)) return;
+        secondary = second < used;
+        perspective = perspectiveWeights(pipeline);
+        clampSum = pipeline.fixedPointFramebuffer();
+        for (std::size_t i = 0; i < 3; ++i)
+            for (std::size_t j = 0; j < 4; ++j) {
+                Float2 pair;
+                std::memcpy(&pair, &prim.a[i][(j < 2 ? primary : second) + 2 * (j % 2)], sizeof pair);
+                v[i][j] = __builtin_convertvector(pair, Double2);
+            }
+        ready = true;
+    }
+    [[nodiscard]] glm::vec4 four(const Weights& mu, std::size_t first) const {
+        const Double2 m0 = {mu[0], mu[0]}, m1 = {mu[1], mu[1]}, m2 = {mu[2], mu[2]};
+        float out[4];
+        for (std::size_t j = 0; j < 2; ++j) {
+            const Double2 sum = m0 * v[0][first + j] + m1 * v[1][first + j] + m2 * v[2][first + j];
+            const Float2 r = __builtin_convertvector(sum, Float2);
+            std::memcpy(&out[2 * j], &r, sizeof r);
+        }
+        return glm::vec4(out[0], out[1], out[2], out[3]);
+    }
+    [[nodiscard]] glm::vec4 at(const RasterPrimitive& prim, const raster::Fragment& f) const {
+        const Weights mu = interpolationWeights(perspective, prim, f);
+        LitColor<float> c;
+        c.primary = four(mu, 0);
+        c.secondary = secondary ? four(mu, 2) : glm::vec4(0.0f);
+        return toVec4(colorSum(c, clampSum));
+    }
+};
+
 template <bool Textured, Shading S, bool DepthTest, class Sense>
 [[gnu::always_inline]] inline void processFragment(const Pipeline& pipeline, const RasterPrimitive& prim,
-                                                   const PrimitiveDepth& depth, const TextureDesc* texture,
-                                                   const raster::Fragment& f, const Attrs* attrs, BandPixels& band,
-                                                   PixelState& px, Sense&& sense) {
+                                                   const PrimitiveDepth& depth, const GouraudColors* gouraudColors,
+                                                   const TextureDesc* texture, const raster::Fragment& f,
+                                                   const Attrs* attrs, BandPixels& band, PixelState& px,
+                                                   Sense&& sense) {
     const double z = depth.at(f);
     const double e = depth.e;
     struct NoTexels {};
@@ -578,6 +632,8 @@ template <bool Textured, Shading S, bool DepthTest, class Sense>
     const auto shade = [&]() __attribute__((always_inline)) {
         if constexpr (Textured) return texturedFragment(pipeline, prim, f, *texture, texels, attrs);
         else if constexpr (S == Shading::flat) return prim.flatColor;  // shadeFragment's flat case
+        else if constexpr (S == Shading::smooth)
+            return gouraudColors->ready ? gouraudColors->at(prim, f) : shadeFragment(pipeline, prim, f, attrs);
         else return shadeFragment(pipeline, prim, f, attrs);
     };
     const auto pushAll = [&](const glm::vec4& color) __attribute__((always_inline)) {
@@ -682,6 +738,7 @@ void rasterizeBandAs(const Pipeline& pipeline, const std::vector<std::uint32_t>&
         const std::uint32_t i = bin[j];
         const RasterPrimitive& prim = pipeline.primitives[i];
         const PrimitiveDepth depth(prim);
+        const GouraudColors gouraudColors = S == Shading::smooth ? GouraudColors(pipeline, prim) : GouraudColors{};
         const bool sensitive = S != Shading::flat || prim.point;
         // Once per primitive, by assembly (primitivePlaneMagnitudes), not per band it is drawn in.
         const PlaneMagnitudes& magnitudes = prim.planes;
@@ -691,7 +748,8 @@ void rasterizeBandAs(const Pipeline& pipeline, const std::vector<std::uint32_t>&
             const TextureDesc* texture = kTextured ? &*batchTexture : nullptr;
             const auto process = [&](const raster::Fragment& f, const Attrs* attrs, PixelState& px, auto&& sense)
                                      __attribute__((always_inline)) {
-                processFragment<kTextured, S, DepthTest>(pipeline, prim, depth, texture, f, attrs, pixels, px, sense);
+                processFragment<kTextured, S, DepthTest>(pipeline, prim, depth, &gouraudColors, texture, f, attrs,
+                                                         pixels, px, sense);
             };
             // A Phong fragment: interpolated once, for the shading and its sensitivity. Inlined into
             // both callers, so that an interior run's known classification folds its tests away.
