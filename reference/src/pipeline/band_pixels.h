@@ -13,6 +13,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <utility>
 #include <vector>
 
 namespace glint::pipeline {
@@ -89,16 +90,22 @@ public:
     // candidateSensitivity()) stays readable until then.
     [[nodiscard]] PixelState take(std::size_t i, PixelSensitivity& firstSensitivity) {
         const PixelState px = pixels_[i];
+        pixels_[i] = PixelState{};
         firstSensitivity = sensitivity_[i];
-        release(i);
+        sensitivity_[i] = PixelSensitivity{};
         return px;
     }
-    // take() in two steps, for a caller that reads pixel i's state in place (operator[]): its first
-    // candidate's sensitivity, and then the pixel and that sensitivity back in their initial state.
-    [[nodiscard]] const PixelSensitivity& firstSensitivity(std::size_t i) const { return sensitivity_[i]; }
-    void release(std::size_t i) {
-        pixels_[i] = PixelState{};
-        sensitivity_[i] = PixelSensitivity{};
+    // take() for the pixels [begin, end), read in place: f(i, state, first candidate's sensitivity)
+    // for each, which then go back to their initial state. The arrays are held by pointer, so that
+    // what f stores (a byte may alias anything) does not make each pixel load them again.
+    template <class F> void takeEach(std::size_t begin, std::size_t end, F&& f) {
+        PixelState* const pixels = pixels_.data();
+        PixelSensitivity* const sensitivity = sensitivity_.data();
+        for (std::size_t i = begin; i < end; ++i) {
+            f(i, std::as_const(pixels[i]), std::as_const(sensitivity[i]));
+            pixels[i] = PixelState{};
+            sensitivity[i] = PixelSensitivity{};
+        }
     }
     // Every pixel that fragments can have reached since reset was taken: the band is clean.
     void markTaken() { clean_ = true; }

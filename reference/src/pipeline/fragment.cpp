@@ -836,19 +836,22 @@ void resolveBandAs(const Pipeline& pipeline, BandPixels& pixels, std::size_t fir
     Coverage* const coverage = out.coverage.data();
     PixelSensitivity* const sensitivities = out.sensitivity.data();
     std::uint32_t* const candidateBegin = out.candidateBegin.data();
-    // Pixel j of the band, read in place (released reset after it).
-    const auto resolve = [&](std::size_t j, std::size_t i) __attribute__((always_inline)) {
-        const PixelState& px = pixels[j];
+    // Where the next ambiguous pixel's candidates begin in `band` (its size, kept here).
+    auto nextCandidate = std::uint32_t(band.colors.size());
+    // Pixel j of the band, read in place.
+    pixels.takeEach(begin, end, [&](std::size_t j, const PixelState& px, const PixelSensitivity& firstSensitivity)
+                                    __attribute__((always_inline)) {
+        const std::size_t i = first + j;
         // The first candidate's sensitivity, which is the pixel's unless it has others.
         PixelSensitivity& sensitivity = sensitivities[i];
-        sensitivity = pixels.firstSensitivity(j);
+        sensitivity = firstSensitivity;
         // Read only for a fixed-point frame.
         const glm::vec4 ownUnrounded =
             !fixedPoint ? glm::vec4(0.0f) : px.refSet ? glm::clamp(px.refColor, 0.0f, 1.0f) : backgroundUnrounded;
         const glm::vec4 own = px.refSet ? quantize(px.refColor, fb) : background;
         color[i] = own;
         if (fixedPoint) unroundedOut[i] = ownUnrounded;
-        candidateBegin[i] = std::uint32_t(band.colors.size());
+        candidateBegin[i] = nextCandidate;
         // The common cases first: nothing may cover it, or exactly one fragment must.
         if (pixels.candidateCount(px) == 0 && !px.refSet) {
             coverage[i] = Coverage::background;
@@ -893,14 +896,11 @@ void resolveBandAs(const Pipeline& pipeline, BandPixels& pixels, std::size_t fir
             band.colors.insert(band.colors.end(), distinctStored.begin(), distinctStored.end());
             band.sensitivity.insert(band.sensitivity.end(), distinctSensitivity.begin(), distinctSensitivity.end());
             if (fixedPoint) band.unrounded.insert(band.unrounded.end(), distinct.begin(), distinct.end());
+            nextCandidate = std::uint32_t(band.colors.size());
         } else {
             coverage[i] = px.refSet ? Coverage::interior : Coverage::background;
         }
-    };
-    for (std::size_t j = begin; j < end; ++j) {
-        resolve(j, first + j);
-        pixels.release(j);
-    }
+    });
 }
 
 }  // namespace
