@@ -48,6 +48,17 @@ struct PixelExtra {
     std::vector<More> more;
 };
 
+// A first candidate whose sensitivity is computed only once it is known to be wanted
+// (fragment.cpp defers a Phong fragment's, which is most of its cost, and most such candidates are
+// surely hidden by a fragment drawn after them): its primitive and the fragment's barycentrics.
+// Pending while `primitive` is not kNone, and meaningful only while its pixel has a first
+// candidate; whoever reads, merges or moves that candidate's sensitivity computes it first.
+struct DeferredSensitivity {
+    static constexpr std::uint32_t kNone = ~std::uint32_t(0);
+    std::uint32_t primitive = kNone;
+    std::array<double, 3> lambda{};
+};
+
 // Trivially copyable and one cache line, so that a band's pixels reset by assignment and each
 // fragment touches one line.
 struct alignas(64) PixelState {
@@ -81,9 +92,30 @@ public:
             pixels_.resize(n);
             std::fill(pixels_.begin(), pixels_.end(), PixelState{});
             sensitivity_.assign(n, PixelSensitivity{});
+            if (!deferred_.empty() || deferring_) deferred_.assign(n, DeferredSensitivity{});
         }
         clean_ = false;
+        deferring_ = false;
         extras_.clear();
+    }
+    // Pushes `c` as the first candidate of a pixel that has none, its sensitivity deferred.
+    void pushDeferred(PixelState& px, const Candidate& c, const DeferredSensitivity& d) {
+        if (deferred_.size() != pixels_.size()) deferred_.assign(pixels_.size(), DeferredSensitivity{});
+        deferring_ = true;
+        px.first = c;
+        px.hasFirst = true;
+        deferred_[index(px)] = d;
+    }
+    // Since reset, some candidate's sensitivity was deferred (settle() before the pixels are read).
+    [[nodiscard]] bool deferring() const { return deferring_; }
+    // Pixel px's deferred first sensitivity, if it is pending: compute(d) gives it. Call before
+    // anything that reads, merges or moves the first candidate's sensitivity.
+    template <class Compute> void settle(PixelState& px, Compute&& compute) {
+        if (!deferring_) return;
+        DeferredSensitivity& d = deferred_[index(px)];
+        if (d.primitive == DeferredSensitivity::kNone) return;
+        if (px.hasFirst) sensitivity_[index(px)] = compute(std::as_const(d));
+        d.primitive = DeferredSensitivity::kNone;
     }
     // Pixel i's state and its first candidate's sensitivity for the last time before the next
     // reset, leaving both in their initial state; its extra (candidate(), candidateCount(),
@@ -196,7 +228,9 @@ private:
 
     std::vector<PixelState> pixels_;
     std::vector<PixelExtra> extras_;
-    bool clean_ = false;  // every pixel in its initial state (all taken since the last reset)
+    std::vector<DeferredSensitivity> deferred_;  // per pixel, once a frame defers any
+    bool clean_ = false;      // every pixel in its initial state (all taken since the last reset)
+    bool deferring_ = false;  // pushDeferred was called since the last reset
 };
 
 // One band's ambiguous pixels' candidates as resolveBand leaves them, joined into RefImage's CSR

@@ -522,6 +522,34 @@ PixelSensitivity phongSensitivity(const Pipeline& pipeline, const RasterPrimitiv
     return out;
 }
 
+// A deferred Phong sensitivity (band_pixels.h: DeferredSensitivity) made when it is wanted: the
+// fragment's attributes interpolated again from its barycentrics, bit for bit as at the fragment
+// (interpolateAttrs reads nothing else of it but its pixel), then phongSensitivity. The primitive's
+// parts (PhongPrimitive) are kept for the next of the same primitive.
+class DeferredPhong {
+public:
+    DeferredPhong(const Pipeline& pipeline, const PhongLights& lights) : pipeline_(pipeline), lights_(lights) {}
+    PixelSensitivity operator()(const DeferredSensitivity& d, int x, int y) {
+        const RasterPrimitive& prim = pipeline_.primitives[d.primitive];
+        if (d.primitive != cached_) {
+            primitive_.ready = false;
+            cached_ = d.primitive;
+        }
+        raster::Fragment f;
+        f.x = x;
+        f.y = y;
+        f.lambda = d.lambda;
+        const Attrs a = interpolateAttrs(pipeline_, prim, f);
+        return phongSensitivity(pipeline_, prim, a, prim.planes, lights_, primitive_);
+    }
+
+private:
+    const Pipeline& pipeline_;
+    const PhongLights& lights_;
+    std::uint32_t cached_ = DeferredSensitivity::kNone;
+    PhongPrimitive primitive_;
+};
+
 // Gouraud: the colour planes' magnitude, and the lighting's sensitivities at the primitive's
 // vertices (the largest of them: the fragment's colour is a convex combination of theirs).
 PixelSensitivity gouraudSensitivity(const RasterPrimitive& prim, const PlaneMagnitudes& m) {
@@ -618,9 +646,13 @@ struct GouraudColors {
     }
 };
 
+// Phong (`deferred` not null): a fragment that becomes its pixel's first candidate defers its
+// sensitivity (most are surely hidden by a fragment drawn later, and the bound is most of a Phong
+// fragment's cost); one pushed beside a first candidate has that one's made first (DeferredPhong).
 template <bool Textured, Shading S, bool DepthTest, class Sense>
 [[gnu::always_inline]] inline void processFragment(const Pipeline& pipeline, const RasterPrimitive& prim,
-                                                   const PrimitiveDepth& depth, const GouraudColors* gouraudColors,
+                                                   std::uint32_t primIndex, const PrimitiveDepth& depth,
+                                                   const GouraudColors* gouraudColors, DeferredPhong* deferred,
                                                    const TextureDesc* texture, const raster::Fragment& f,
                                                    const Attrs* attrs, BandPixels& band, PixelState& px,
                                                    Sense&& sense) {
@@ -637,8 +669,16 @@ template <bool Textured, Shading S, bool DepthTest, class Sense>
         else return shadeFragment(pipeline, prim, f, attrs);
     };
     const auto pushAll = [&](const glm::vec4& color) __attribute__((always_inline)) {
+        const Candidate c{color, z - depth.eFloat};
+        if constexpr (S == Shading::phong) {
+            if (!Textured && !px.hasFirst) {
+                band.pushDeferred(px, c, {primIndex, f.lambda});
+                return;
+            }
+            band.settle(px, [&](const DeferredSensitivity& d) { return (*deferred)(d, f.x, f.y); });
+        }
         const PixelSensitivity s = sense();
-        band.push(px, {color, z - depth.eFloat}, s);
+        band.push(px, c, s);
         if constexpr (Textured)
             for (const glm::vec4& other : texels.others) band.push(px, {other, z - depth.eFloat}, s);
     };
@@ -732,6 +772,8 @@ void rasterizeBandAs(const Pipeline& pipeline, const std::vector<std::uint32_t>&
             ? phongLights(std::span<const Light>(pipeline.expanded.lightsEye), pipeline.scene.lightModel, pipeline.policy)
             : PhongLights{};
     PhongPrimitive phongPrimitive;  // the current primitive's, made again for each
+    DeferredPhong deferredPhong(pipeline, phongLightSet);
+    DeferredPhong* const deferred = S == Shading::phong ? &deferredPhong : nullptr;
     for (std::size_t j = 0; j < bin.size(); ++j) {
         phongPrimitive.ready = false;
         if (j + kAhead < bin.size()) prefetch(j + kAhead);
@@ -748,8 +790,8 @@ void rasterizeBandAs(const Pipeline& pipeline, const std::vector<std::uint32_t>&
             const TextureDesc* texture = kTextured ? &*batchTexture : nullptr;
             const auto process = [&](const raster::Fragment& f, const Attrs* attrs, PixelState& px, auto&& sense)
                                      __attribute__((always_inline)) {
-                processFragment<kTextured, S, DepthTest>(pipeline, prim, depth, &gouraudColors, texture, f, attrs,
-                                                         pixels, px, sense);
+                processFragment<kTextured, S, DepthTest>(pipeline, prim, i, depth, &gouraudColors, deferred, texture,
+                                                         f, attrs, pixels, px, sense);
             };
             // A Phong fragment: interpolated once, for the shading and its sensitivity. Inlined into
             // both callers, so that an interior run's known classification folds its tests away.
@@ -836,6 +878,17 @@ void resolveBandAs(const Pipeline& pipeline, BandPixels& pixels, std::size_t fir
     Coverage* const coverage = out.coverage.data();
     PixelSensitivity* const sensitivities = out.sensitivity.data();
     std::uint32_t* const candidateBegin = out.candidateBegin.data();
+    // The deferred Phong sensitivities of the first candidates still there (rasterizeBand's).
+    if (pixels.deferring()) {
+        const PhongLights lights = phongLights(std::span<const Light>(pipeline.expanded.lightsEye),
+                                               pipeline.scene.lightModel, pipeline.policy);
+        DeferredPhong make(pipeline, lights);
+        const std::size_t W = std::size_t(pipeline.scene.width);
+        for (std::size_t j = begin; j < end; ++j)
+            pixels.settle(pixels[j], [&](const DeferredSensitivity& d) {
+                return make(d, int((first + j) % W), int((first + j) / W));
+            });
+    }
     // Where the next ambiguous pixel's candidates begin in `band` (its size, kept here).
     auto nextCandidate = std::uint32_t(band.colors.size());
     // Pixel j of the band, read in place.
