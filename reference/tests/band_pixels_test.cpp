@@ -64,3 +64,47 @@ TEST_CASE("reference.band_pixels.distinct_colours_stay_separate_candidates", "[u
     CHECK(first.interpolation == 0);
     CHECK(band.candidateCount(band[0]) == 0);
 }
+
+TEST_CASE("reference.band_pixels.a_deferred_sensitivity_is_made_only_if_its_candidate_stays", "[unit]") {
+    // fragment.cpp defers a Phong first candidate's bound (pushDeferred) and makes it at settle():
+    // once at most, never for a candidate erased before, and with the pixel's first candidate
+    // afterwards as if it had been pushed with it. Negative control: a settle() with nothing
+    // pending (not deferred, or already made) computes nothing.
+    using glint::pipeline::DeferredSensitivity;
+    BandPixels band;
+    band.reset(3);
+    int made = 0;
+    const auto make = [&](const DeferredSensitivity& d) {
+        ++made;
+        return interpolation(float(d.primitive));
+    };
+    const glm::vec4 white(1.0f), red(1.0f, 0.0f, 0.0f, 1.0f);
+    // Pixel 0: deferred, then surely hidden: never made.
+    band.pushDeferred(band[0], {white, 0.9}, {4, {0.2, 0.3, 0.5}});
+    band.eraseIf(band[0], [](const Candidate& c) { return c.zNear > 0.5; });
+    band.push(band[0], {red, 0.4}, interpolation(2));
+    band.settle(band[0], make);
+    CHECK(made == 0);
+    // Pixel 1: deferred and kept: made once, whatever settles it again.
+    band.pushDeferred(band[1], {white, 0.3}, {7, {1, 0, 0}});
+    REQUIRE(band.deferring());
+    band.settle(band[1], make);
+    band.settle(band[1], make);
+    CHECK(made == 1);
+    // A second candidate of the same colour merges with the made one: the larger stays.
+    band.push(band[1], {white, 0.2}, interpolation(5));
+    band.push(band[1], {red, 0.25}, interpolation(1));
+    REQUIRE(band.candidateCount(band[1]) == 2);
+    CHECK(band.candidate(band[1], 0).zNear == 0.2);
+    // Pixel 2: nothing deferred.
+    band.push(band[2], {red, 0.5}, interpolation(3));
+    band.settle(band[2], make);
+    CHECK(made == 1);
+    PixelSensitivity s0, s1, s2;
+    (void)band.take(0, s0);
+    (void)band.take(1, s1);
+    (void)band.take(2, s2);
+    CHECK(s0.interpolation == 2);
+    CHECK(s1.interpolation == 7);
+    CHECK(s2.interpolation == 3);
+}

@@ -171,6 +171,8 @@ public:
             px.first = c;
             px.hasFirst = true;
             sensitivity_[index(px)] = s;
+            // A deferred one left by an erased first candidate is not this one's.
+            if (deferring_) deferred_[index(px)].primitive = DeferredSensitivity::kNone;
             return;
         }
         pushAnother(px, c, s);
