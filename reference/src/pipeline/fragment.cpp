@@ -602,16 +602,19 @@ struct PrimitiveDepth {
 // vertices' values widened to double once per primitive instead of at every fragment: the same
 // IEEE operations on the same values, so bit for bit the same colours. Made only where
 // interpolate4 takes its vector path for the primary colour and either that or zero for the
-// secondary (ready false: shadeFragment's own path).
+// secondary (ready false: shadeFragment's own path), at the primitive's first fragment (a frame of
+// 524 k small triangles has many with none).
 struct GouraudColors {
     using Double2 = double __attribute__((vector_size(16)));
     using Float2 = float __attribute__((vector_size(8)));
+    bool made = false;  // prepare() was called for the current primitive
     bool ready = false, secondary = false;
     bool perspective = false, clampSum = false;  // the frame's, read once
     std::array<std::array<Double2, 4>, 3> v{};  // per vertex: the primary's two pairs, the secondary's two
 
-    GouraudColors() = default;
-    GouraudColors(const Pipeline& pipeline, const RasterPrimitive& prim) {
+    void prepare(const Pipeline& pipeline, const RasterPrimitive& prim) {
+        made = true;
+        ready = false;
         const std::size_t used = pipeline.attrsUsed;
         const std::size_t primary = prim.back ? gouraud::backPrimary : gouraud::frontPrimary;
         const std::size_t second = prim.back ? gouraud::backSecondary : gouraud::frontSecondary;
@@ -652,7 +655,7 @@ struct GouraudColors {
 template <bool Textured, Shading S, bool DepthTest, class Sense>
 [[gnu::always_inline]] inline void processFragment(const Pipeline& pipeline, const RasterPrimitive& prim,
                                                    std::uint32_t primIndex, const PrimitiveDepth& depth,
-                                                   const GouraudColors* gouraudColors, DeferredPhong* deferred,
+                                                   GouraudColors* gouraudColors, DeferredPhong* deferred,
                                                    const TextureDesc* texture, const raster::Fragment& f,
                                                    const Attrs* attrs, BandPixels& band, PixelState& px,
                                                    Sense&& sense) {
@@ -664,9 +667,12 @@ template <bool Textured, Shading S, bool DepthTest, class Sense>
     const auto shade = [&]() __attribute__((always_inline)) {
         if constexpr (Textured) return texturedFragment(pipeline, prim, f, *texture, texels, attrs);
         else if constexpr (S == Shading::flat) return prim.flatColor;  // shadeFragment's flat case
-        else if constexpr (S == Shading::smooth)
+        else if constexpr (S == Shading::smooth) {
+            if (!gouraudColors->made) gouraudColors->prepare(pipeline, prim);
             return gouraudColors->ready ? gouraudColors->at(prim, f) : shadeFragment(pipeline, prim, f, attrs);
-        else return shadeFragment(pipeline, prim, f, attrs);
+        } else {
+            return shadeFragment(pipeline, prim, f, attrs);
+        }
     };
     const auto pushAll = [&](const glm::vec4& color) __attribute__((always_inline)) {
         const Candidate c{color, z - depth.eFloat};
@@ -772,6 +778,7 @@ void rasterizeBandAs(const Pipeline& pipeline, const std::vector<std::uint32_t>&
             ? phongLights(std::span<const Light>(pipeline.expanded.lightsEye), pipeline.scene.lightModel, pipeline.policy)
             : PhongLights{};
     PhongPrimitive phongPrimitive;  // the current primitive's, made again for each
+    GouraudColors gouraudColors;    // the same
     DeferredPhong deferredPhong(pipeline, phongLightSet);
     DeferredPhong* const deferred = S == Shading::phong ? &deferredPhong : nullptr;
     for (std::size_t j = 0; j < bin.size(); ++j) {
@@ -780,7 +787,7 @@ void rasterizeBandAs(const Pipeline& pipeline, const std::vector<std::uint32_t>&
         const std::uint32_t i = bin[j];
         const RasterPrimitive& prim = pipeline.primitives[i];
         const PrimitiveDepth depth(prim);
-        const GouraudColors gouraudColors = S == Shading::smooth ? GouraudColors(pipeline, prim) : GouraudColors{};
+        gouraudColors.made = false;
         const bool sensitive = S != Shading::flat || prim.point;
         // Once per primitive, by assembly (primitivePlaneMagnitudes), not per band it is drawn in.
         const PlaneMagnitudes& magnitudes = prim.planes;

@@ -207,6 +207,13 @@ void triangleInBand(const std::array<WindowVertex, 3>& v, const Grid& grid, cons
     return true;
 }
 
+// Whether every vertex lies within the band |x|, |y| ≤ 2^21 (NaN and ±∞ do not): then it is its
+// own banded copy (bandVertices), and nothing need be copied.
+[[nodiscard]] inline bool withinBand(const std::array<WindowVertex, 3>& v) {
+    const auto inBand = [](const WindowVertex& w) { return std::abs(w.x) <= 0x1p21 && std::abs(w.y) <= 0x1p21; };
+    return inBand(v[0]) && inBand(v[1]) && inBand(v[2]);
+}
+
 // The columns [xMin, xMax] (within [0, width − 1]) and rows [yMin, yMax] (within [−1, height])
 // outside which triangle() visits no pixel of a window `width` wide: the bounds triangleInBand
 // takes, from the same vertices (pulled back to the band) and by the same expressions, before it
@@ -221,9 +228,8 @@ struct PixelBox {
 [[nodiscard]] inline PixelBox trianglePixels(const std::array<WindowVertex, 3>& vertices, int width, int height) {
     // Vertices within the band (nearly all; NaN and ±∞ are not) are their own banded copies: only
     // the others are copied and pulled back (bandVertices), which was a third of this function.
-    const auto inBand = [](const WindowVertex& w) { return std::abs(w.x) <= 0x1p21 && std::abs(w.y) <= 0x1p21; };
     std::array<WindowVertex, 3> banded{};
-    const bool copy = !(inBand(vertices[0]) && inBand(vertices[1]) && inBand(vertices[2]));
+    const bool copy = !withinBand(vertices);
     if (copy && !bandVertices(vertices, banded)) return {};
     const std::array<WindowVertex, 3>& v = copy ? banded : vertices;
     // std::min({a, b, c}) and std::max({…}) as min_element and max_element take them (the first
@@ -293,6 +299,11 @@ void triangle(const std::array<WindowVertex, 3>& v, const Grid& grid, const Wind
 template <class Emit, class EmitInterior>
 void triangleSpans(const std::array<WindowVertex, 3>& v, const Grid& grid, const Window& window,
                    const std::array<bool, 3>& internal, Emit&& emit, EmitInterior&& emitInterior) {
+    // Nearly every triangle is within the band already: only the others are copied and pulled back.
+    if (withinBand(v)) {
+        triangleInBand(v, grid, window, internal, emit, emitInterior, true, Traversal::spans);
+        return;
+    }
     std::array<WindowVertex, 3> banded{};
     if (!bandVertices(v, banded)) return;
     triangleInBand(banded, grid, window, internal, emit, emitInterior, true, Traversal::spans);
@@ -304,6 +315,22 @@ template <class Emit, class EmitInterior>
 void triangleInBand(const std::array<WindowVertex, 3>& v, const Grid& grid, const Window& window,
                     const std::array<bool, 3>& internal, Emit&& emit, EmitInterior&& emitInterior,
                     bool interiorSpans, Traversal traversal) {
+    const double maxErr = std::max({v[0].err, v[1].err, v[2].err});
+    const double minX = std::min({v[0].x, v[1].x, v[2].x}) - maxErr;
+    const double maxX = std::max({v[0].x, v[1].x, v[2].x}) + maxErr;
+    const double minY = std::min({v[0].y, v[1].y, v[2].y}) - maxErr;
+    const double maxY = std::max({v[0].y, v[1].y, v[2].y}) + maxErr;
+    // Centres (i + 0.5) inside [min, max]. The bounds already include maxErr, which covers where
+    // GL's snapped vertices and the reference's own snapped ones may lie, so no further margin.
+    // First of all: a triangle binned to a band it misses, or narrowed out of the window's
+    // columns, costs no more than this. floorBound and ceilBound are pixelBound of the floor and
+    // the ceiling without the rounding sequences.
+    const int x0 = floorBound(minX - 0.5, window.xBegin, window.xEnd);
+    const int x1 = ceilBound(maxX - 0.5, window.xBegin - 1, window.xEnd - 1);
+    const int y0 = floorBound(minY - 0.5, window.yBegin, window.yEnd);
+    const int y1 = ceilBound(maxY - 0.5, window.yBegin - 1, window.yEnd - 1);
+    if (x0 > x1 || y0 > y1) return;
+
     const int b = grid.subpixelBits;
     // 2^b, exactly (b ≤ 16: render checks): ldexp was a libm call per triangle and band.
     const double scale = double(std::int64_t(1) << b);
@@ -314,24 +341,10 @@ void triangleInBand(const std::array<WindowVertex, 3>& v, const Grid& grid, cons
     }
     const std::int64_t areaFixed = (X[1] - X[0]) * (Y[2] - Y[0]) - (Y[1] - Y[0]) * (X[2] - X[0]);
     const double areaDouble = (v[1].x - v[0].x) * (v[2].y - v[0].y) - (v[1].y - v[0].y) * (v[2].x - v[0].x);
-    const double maxErr = std::max({v[0].err, v[1].err, v[2].err});
     int orient = areaFixed > 0 ? 1 : areaFixed < 0 ? -1 : (areaDouble > 0 ? 1 : areaDouble < 0 ? -1 : 0);
     if (orient == 0 && maxErr == 0) return;  // exactly degenerate: GL draws nothing either
     if (orient == 0) orient = 1;
     const bool degenerateFixed = areaFixed == 0;
-
-    const double minX = std::min({v[0].x, v[1].x, v[2].x}) - maxErr;
-    const double maxX = std::max({v[0].x, v[1].x, v[2].x}) + maxErr;
-    const double minY = std::min({v[0].y, v[1].y, v[2].y}) - maxErr;
-    const double maxY = std::max({v[0].y, v[1].y, v[2].y}) + maxErr;
-    // Centres (i + 0.5) inside [min, max]. The bounds already include maxErr, which covers where
-    // GL's snapped vertices and the reference's own snapped ones may lie, so no further margin.
-    // Before the edges' setup: a triangle binned to a band it misses costs no more than this.
-    const int x0 = pixelBound(std::floor(minX - 0.5), window.xBegin, window.xEnd);
-    const int x1 = pixelBound(std::ceil(maxX - 0.5), window.xBegin - 1, window.xEnd - 1);
-    const int y0 = pixelBound(std::floor(minY - 0.5), window.yBegin, window.yEnd);
-    const int y1 = pixelBound(std::ceil(maxY - 0.5), window.yBegin - 1, window.yEnd - 1);
-    if (x0 > x1 || y0 > y1) return;
 
     // Edge k runs from vertex k+1 to vertex k+2 (opposite vertex k), multiplied by `orient` so
     // that the interior is where every edge function is positive.
