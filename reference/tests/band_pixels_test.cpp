@@ -65,33 +65,38 @@ TEST_CASE("reference.band_pixels.distinct_colours_stay_separate_candidates", "[u
     CHECK(band.candidateCount(band[0]) == 0);
 }
 
-TEST_CASE("reference.band_pixels.a_deferred_sensitivity_is_made_only_if_its_candidate_stays", "[unit]") {
-    // fragment.cpp defers a Phong first candidate's bound (pushDeferred) and makes it at settle():
-    // once at most, never for a candidate erased before, and with the pixel's first candidate
-    // afterwards as if it had been pushed with it. Negative control: a settle() with nothing
-    // pending (not deferred, or already made) computes nothing.
-    using glint::pipeline::DeferredSensitivity;
+TEST_CASE("reference.band_pixels.a_deferred_fragment_is_made_only_for_what_still_wants_it", "[unit]") {
+    // fragment.cpp defers a Phong first candidate's bound (pushDeferred), and with it the colour of
+    // a fragment that is also the pixel's own (pushDeferredOwn); settle() makes what is pending:
+    // once at most, never for a candidate erased before or an own colour written over, and as if
+    // the fragment had been pushed with it. Negative control: with nothing pending (not deferred,
+    // or already made), settle() makes nothing.
+    using glint::pipeline::DeferredFragment;
     BandPixels band;
-    band.reset(3);
+    band.reset(4);
     int made = 0;
-    const auto make = [&](const DeferredSensitivity& d) {
+    struct Made {
+        glm::vec4 color;
+        PixelSensitivity sensitivity;
+    };
+    const auto make = [&](const DeferredFragment& d) {
         ++made;
-        return interpolation(float(d.primitive));
+        return Made{glm::vec4(float(d.primitive) / 16), interpolation(float(d.primitive))};
     };
     const glm::vec4 white(1.0f), red(1.0f, 0.0f, 0.0f, 1.0f);
-    // Pixel 0: deferred, then surely hidden: never made.
-    band.pushDeferred(band[0], {white, 0.9}, {4, {0.2, 0.3, 0.5}});
+    // Pixel 0: its bound deferred, then surely hidden: never made.
+    band.pushDeferred(band[0], {white, 0.9}, {.primitive = 4, .lambda = {0.2, 0.3, 0.5}});
     band.eraseIf(band[0], [](const Candidate& c) { return c.zNear > 0.5; });
     band.push(band[0], {red, 0.4}, interpolation(2));
     band.settle(band[0], make);
     CHECK(made == 0);
-    // Pixel 1: deferred and kept: made once, whatever settles it again.
-    band.pushDeferred(band[1], {white, 0.3}, {7, {1, 0, 0}});
+    // Pixel 1: its bound deferred and kept: made once, however often it is settled.
+    band.pushDeferred(band[1], {white, 0.3}, {.primitive = 7, .lambda = {1, 0, 0}});
     REQUIRE(band.deferring());
     band.settle(band[1], make);
     band.settle(band[1], make);
     CHECK(made == 1);
-    // A second candidate of the same colour merges with the made one: the larger stays.
+    // A second candidate of the same colour merges with the made one: the nearer depth stays.
     band.push(band[1], {white, 0.2}, interpolation(5));
     band.push(band[1], {red, 0.25}, interpolation(1));
     REQUIRE(band.candidateCount(band[1]) == 2);
@@ -100,11 +105,47 @@ TEST_CASE("reference.band_pixels.a_deferred_sensitivity_is_made_only_if_its_cand
     band.push(band[2], {red, 0.5}, interpolation(3));
     band.settle(band[2], make);
     CHECK(made == 1);
-    PixelSensitivity s0, s1, s2;
+    // Pixel 3: its own colour and first candidate deferred; the own colour written over by a
+    // nearer fragment, the candidate kept: only the candidate's parts are made into it.
+    PixelState& px = band[3];
+    px.refSet = true;
+    band.pushDeferredOwn(px, 0.6, {.primitive = 8, .lambda = {0, 1, 0}});
+    px.refColor = red;
+    band.ownColorWritten(px);
+    band.settle(px, make);
+    CHECK(made == 2);
+    CHECK(px.refColor == red);
+    CHECK(band.candidate(px, 0).color == glm::vec4(0.5f));
+    CHECK(band.candidate(px, 0).zNear == 0.6);
+    PixelSensitivity s0, s1, s2, s3;
     (void)band.take(0, s0);
     (void)band.take(1, s1);
     (void)band.take(2, s2);
+    (void)band.take(3, s3);
     CHECK(s0.interpolation == 2);
     CHECK(s1.interpolation == 7);
     CHECK(s2.interpolation == 3);
+    CHECK(s3.interpolation == 8);
+}
+
+TEST_CASE("reference.band_pixels.a_deferred_own_colour_is_made_when_its_candidate_is_hidden", "[unit]") {
+    // The reverse: the deferred fragment's candidate erased, its own colour still the pixel's:
+    // settle() makes the colour alone.
+    using glint::pipeline::DeferredFragment;
+    BandPixels band;
+    band.reset(1);
+    PixelState& px = band[0];
+    px.refSet = true;
+    band.pushDeferredOwn(px, 0.6, {.primitive = 12, .lambda = {0, 0, 1}});
+    band.eraseIf(px, [](const Candidate&) { return true; });
+    int made = 0, sensitivities = 0;
+    band.settle(px, [&](const DeferredFragment& d) {
+        ++made;
+        sensitivities += d.firstSensitivity ? 1 : 0;
+        return std::pair{glm::vec4(float(d.primitive) / 16), PixelSensitivity{}};
+    });
+    CHECK(made == 1);
+    CHECK(sensitivities == 0);
+    CHECK(px.refColor == glm::vec4(0.75f));
+    CHECK(band.candidateCount(px) == 0);
 }

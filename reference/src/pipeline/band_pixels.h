@@ -48,15 +48,17 @@ struct PixelExtra {
     std::vector<More> more;
 };
 
-// A first candidate whose sensitivity is computed only once it is known to be wanted
-// (fragment.cpp defers a Phong fragment's, which is most of its cost, and most such candidates are
-// surely hidden by a fragment drawn after them): its primitive and the fragment's barycentrics.
-// Pending while `primitive` is not kNone, and meaningful only while its pixel has a first
-// candidate; whoever reads, merges or moves that candidate's sensitivity computes it first.
-struct DeferredSensitivity {
-    static constexpr std::uint32_t kNone = ~std::uint32_t(0);
-    std::uint32_t primitive = kNone;
+// A fragment whose colour or sensitivity is made only once it is known to be wanted (fragment.cpp
+// defers a Phong fragment's, most of its cost, and most such fragments are surely hidden by one
+// drawn after them): its primitive and barycentrics, and what waits for it. `firstColor` and
+// `firstSensitivity`: its pixel's first candidate's (meaningful only while the pixel has one);
+// `refColor`: the pixel's own colour (PixelState::refColor). Whoever reads, merges, moves or
+// overwrites one of them makes it first (settle), or drops it (a new first candidate or own colour).
+struct DeferredFragment {
+    std::uint32_t primitive = 0;
+    bool firstColor = false, firstSensitivity = false, refColor = false;
     std::array<double, 3> lambda{};
+    [[nodiscard]] bool pending() const { return firstColor || firstSensitivity || refColor; }
 };
 
 // Trivially copyable and one cache line, so that a band's pixels reset by assignment and each
@@ -92,30 +94,49 @@ public:
             pixels_.resize(n);
             std::fill(pixels_.begin(), pixels_.end(), PixelState{});
             sensitivity_.assign(n, PixelSensitivity{});
-            if (!deferred_.empty() || deferring_) deferred_.assign(n, DeferredSensitivity{});
+            if (!deferred_.empty() || deferring_) deferred_.assign(n, DeferredFragment{});
         }
         clean_ = false;
         deferring_ = false;
         extras_.clear();
     }
-    // Pushes `c` as the first candidate of a pixel that has none, its sensitivity deferred.
-    void pushDeferred(PixelState& px, const Candidate& c, const DeferredSensitivity& d) {
-        if (deferred_.size() != pixels_.size()) deferred_.assign(pixels_.size(), DeferredSensitivity{});
-        deferring_ = true;
+    // Pushes `c` as the first candidate of a pixel that has none and nothing deferred (settle()
+    // first), its sensitivity deferred to d.
+    void pushDeferred(PixelState& px, const Candidate& c, DeferredFragment d) {
+        d.firstColor = d.refColor = false;
+        d.firstSensitivity = true;
+        defer(px, d);
         px.first = c;
         px.hasFirst = true;
-        deferred_[index(px)] = d;
     }
-    // Since reset, some candidate's sensitivity was deferred (settle() before the pixels are read).
+    // The fragment d becomes both the pixel's own colour (its caller sets refDepth and refSet) and
+    // its first candidate, which it has none of, at depth zNear: its colour and sensitivity deferred.
+    void pushDeferredOwn(PixelState& px, double zNear, DeferredFragment d) {
+        d.firstColor = d.firstSensitivity = d.refColor = true;
+        defer(px, d);
+        px.first = {glm::vec4(0.0f), zNear};
+        px.hasFirst = true;
+    }
+    // Since reset, something was deferred (settle() every pixel before it is read).
     [[nodiscard]] bool deferring() const { return deferring_; }
-    // Pixel px's deferred first sensitivity, if it is pending: compute(d) gives it. Call before
-    // anything that reads, merges or moves the first candidate's sensitivity.
-    template <class Compute> void settle(PixelState& px, Compute&& compute) {
+    // Pixel px's deferred parts, if any, made: make(d) gives {colour, sensitivity}, the latter only
+    // where d.firstSensitivity. Call before anything reads, merges or moves its first candidate.
+    template <class Make> void settle(PixelState& px, Make&& make) {
         if (!deferring_) return;
-        DeferredSensitivity& d = deferred_[index(px)];
-        if (d.primitive == DeferredSensitivity::kNone) return;
-        if (px.hasFirst) sensitivity_[index(px)] = compute(std::as_const(d));
-        d.primitive = DeferredSensitivity::kNone;
+        DeferredFragment& d = deferred_[index(px)];
+        if (!d.pending()) return;
+        if (!px.hasFirst) d.firstColor = d.firstSensitivity = false;
+        if (d.pending()) {
+            const auto [color, sensitivity] = make(std::as_const(d));
+            if (d.refColor) px.refColor = color;
+            if (d.firstColor) px.first.color = color;
+            if (d.firstSensitivity) sensitivity_[index(px)] = sensitivity;
+        }
+        d.firstColor = d.firstSensitivity = d.refColor = false;
+    }
+    // The pixel's own colour was just written: a deferred one is not it any more.
+    void ownColorWritten(PixelState& px) {
+        if (deferring_) deferred_[index(px)].refColor = false;
     }
     // Pixel i's state and its first candidate's sensitivity for the last time before the next
     // reset, leaving both in their initial state; its extra (candidate(), candidateCount(),
@@ -172,7 +193,7 @@ public:
             px.hasFirst = true;
             sensitivity_[index(px)] = s;
             // A deferred one left by an erased first candidate is not this one's.
-            if (deferring_) deferred_[index(px)].primitive = DeferredSensitivity::kNone;
+            if (deferring_) deferred_[index(px)].firstColor = deferred_[index(px)].firstSensitivity = false;
             return;
         }
         pushAnother(px, c, s);
@@ -230,7 +251,13 @@ private:
 
     std::vector<PixelState> pixels_;
     std::vector<PixelExtra> extras_;
-    std::vector<DeferredSensitivity> deferred_;  // per pixel, once a frame defers any
+    // Pixel px's record, now d (deferred_ made at the first).
+    DeferredFragment& defer(PixelState& px, const DeferredFragment& d) {
+        if (deferred_.size() != pixels_.size()) deferred_.assign(pixels_.size(), DeferredFragment{});
+        deferring_ = true;
+        return deferred_[index(px)] = d;
+    }
+    std::vector<DeferredFragment> deferred_;  // per pixel, once a frame defers any
     bool clean_ = false;      // every pixel in its initial state (all taken since the last reset)
     bool deferring_ = false;  // pushDeferred was called since the last reset
 };

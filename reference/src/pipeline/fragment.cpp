@@ -522,14 +522,19 @@ PixelSensitivity phongSensitivity(const Pipeline& pipeline, const RasterPrimitiv
     return out;
 }
 
-// A deferred Phong sensitivity (band_pixels.h: DeferredSensitivity) made when it is wanted: the
-// fragment's attributes interpolated again from its barycentrics, bit for bit as at the fragment
-// (interpolateAttrs reads nothing else of it but its pixel), then phongSensitivity. The primitive's
-// parts (PhongPrimitive) are kept for the next of the same primitive.
+// A deferred Phong fragment (band_pixels.h: DeferredFragment) made when it is wanted: its
+// attributes interpolated again from its barycentrics, bit for bit as at the fragment
+// (interpolateAttrs reads nothing else of it but its pixel), then what waits for it of its colour
+// (shadeFragment) and its sensitivity (phongSensitivity). The primitive's parts (PhongPrimitive)
+// are kept for the next of the same primitive.
 class DeferredPhong {
 public:
+    struct Made {
+        glm::vec4 color{0.0f};
+        PixelSensitivity sensitivity;
+    };
     DeferredPhong(const Pipeline& pipeline, const PhongLights& lights) : pipeline_(pipeline), lights_(lights) {}
-    PixelSensitivity operator()(const DeferredSensitivity& d, int x, int y) {
+    Made operator()(const DeferredFragment& d, int x, int y) {
         const RasterPrimitive& prim = pipeline_.primitives[d.primitive];
         if (d.primitive != cached_) {
             primitive_.ready = false;
@@ -540,13 +545,16 @@ public:
         f.y = y;
         f.lambda = d.lambda;
         const Attrs a = interpolateAttrs(pipeline_, prim, f);
-        return phongSensitivity(pipeline_, prim, a, prim.planes, lights_, primitive_);
+        Made out;
+        if (d.refColor || d.firstColor) out.color = shadeFragment(pipeline_, prim, f, &a);
+        if (d.firstSensitivity) out.sensitivity = phongSensitivity(pipeline_, prim, a, prim.planes, lights_, primitive_);
+        return out;
     }
 
 private:
     const Pipeline& pipeline_;
     const PhongLights& lights_;
-    std::uint32_t cached_ = DeferredSensitivity::kNone;
+    std::uint32_t cached_ = ~std::uint32_t(0);
     PhongPrimitive primitive_;
 };
 
@@ -650,14 +658,17 @@ struct GouraudColors {
 };
 
 // Phong (`deferred` not null): a fragment that becomes its pixel's first candidate defers its
-// sensitivity (most are surely hidden by a fragment drawn later, and the bound is most of a Phong
-// fragment's cost); one pushed beside a first candidate has that one's made first (DeferredPhong).
-template <bool Textured, Shading S, bool DepthTest, class Sense>
+// sensitivity, and one that also becomes its own colour defers its colour too (most are surely
+// hidden by a fragment drawn later, and the two are nearly all of a Phong fragment's cost); what
+// needs a deferred part has it made first (DeferredPhong).
+// `attrsOf()`: the fragment's interpolated attributes where shading needs them (Phong: made at the
+// first call, so that a deferred or surely hidden fragment makes none), else null.
+template <bool Textured, Shading S, bool DepthTest, class AttrsOf, class Sense>
 [[gnu::always_inline]] inline void processFragment(const Pipeline& pipeline, const RasterPrimitive& prim,
                                                    std::uint32_t primIndex, const PrimitiveDepth& depth,
                                                    GouraudColors* gouraudColors, DeferredPhong* deferred,
                                                    const TextureDesc* texture, const raster::Fragment& f,
-                                                   const Attrs* attrs, BandPixels& band, PixelState& px,
+                                                   AttrsOf&& attrsOf, BandPixels& band, PixelState& px,
                                                    Sense&& sense) {
     const double z = depth.at(f);
     const double e = depth.e;
@@ -665,23 +676,24 @@ template <bool Textured, Shading S, bool DepthTest, class Sense>
     [[maybe_unused]] std::conditional_t<Textured, TexelChoice, NoTexels> texels;
     // Lambdas here were left out of line (a call per fragment again): always inlined by hand.
     const auto shade = [&]() __attribute__((always_inline)) {
-        if constexpr (Textured) return texturedFragment(pipeline, prim, f, *texture, texels, attrs);
+        if constexpr (Textured) return texturedFragment(pipeline, prim, f, *texture, texels, attrsOf());
         else if constexpr (S == Shading::flat) return prim.flatColor;  // shadeFragment's flat case
         else if constexpr (S == Shading::smooth) {
             if (!gouraudColors->made) gouraudColors->prepare(pipeline, prim);
-            return gouraudColors->ready ? gouraudColors->at(prim, f) : shadeFragment(pipeline, prim, f, attrs);
+            return gouraudColors->ready ? gouraudColors->at(prim, f) : shadeFragment(pipeline, prim, f, attrsOf());
         } else {
-            return shadeFragment(pipeline, prim, f, attrs);
+            return shadeFragment(pipeline, prim, f, attrsOf());
         }
     };
+    const auto make = [&](const DeferredFragment& d) { return (*deferred)(d, f.x, f.y); };
     const auto pushAll = [&](const glm::vec4& color) __attribute__((always_inline)) {
         const Candidate c{color, z - depth.eFloat};
         if constexpr (S == Shading::phong) {
+            band.settle(px, make);
             if (!Textured && !px.hasFirst) {
-                band.pushDeferred(px, c, {primIndex, f.lambda});
+                band.pushDeferred(px, c, {.primitive = primIndex, .lambda = f.lambda});
                 return;
             }
-            band.settle(px, [&](const DeferredSensitivity& d) { return (*deferred)(d, f.x, f.y); });
         }
         const PixelSensitivity s = sense();
         band.push(px, c, s);
@@ -714,18 +726,38 @@ template <bool Textured, Shading S, bool DepthTest, class Sense>
             px.certainMin = pairBound;
         }
         if (!refPasses && !candidate) return;
+        // A certain candidate hides what lies surely behind it (it reads no colour).
+        const auto hideBehind = [&]() __attribute__((always_inline)) {
+            if (!f.certain) return;
+            band.eraseIf(px, [&](const Candidate& c) { return c.zNear > z + e; });
+            px.certainMin = std::min(px.certainMin, z + e);
+            if (z + e < 1.0) px.backgroundPossible = false;
+        };
+        if constexpr (S == Shading::phong && !Textured) {
+            if (refPasses && candidate) {
+                hideBehind();
+                px.refDepth = z;
+                px.refSet = true;
+                if (!px.hasFirst) {  // its own colour and the only candidate: both deferred
+                    band.pushDeferredOwn(px, z - depth.eFloat, {.primitive = primIndex, .lambda = f.lambda});
+                    return;
+                }
+                const glm::vec4 color = shade();
+                px.refColor = color;
+                band.ownColorWritten(px);
+                pushAll(color);
+                return;
+            }
+        }
         const glm::vec4 color = shade();
         if (refPasses) {
             px.refDepth = z;
             px.refColor = color;
             px.refSet = true;
+            if constexpr (S == Shading::phong) band.ownColorWritten(px);
         }
         if (!candidate) return;
-        if (f.certain) {
-            band.eraseIf(px, [&](const Candidate& c) { return c.zNear > z + e; });
-            px.certainMin = std::min(px.certainMin, z + e);
-            if (z + e < 1.0) px.backgroundPossible = false;
-        }
+        hideBehind();
         pushAll(color);
         return;
     }
@@ -795,17 +827,25 @@ void rasterizeBandAs(const Pipeline& pipeline, const std::vector<std::uint32_t>&
         const auto draw = [&](auto textured) {
             constexpr bool kTextured = decltype(textured)::value;
             const TextureDesc* texture = kTextured ? &*batchTexture : nullptr;
-            const auto process = [&](const raster::Fragment& f, const Attrs* attrs, PixelState& px, auto&& sense)
+            const auto process = [&](const raster::Fragment& f, auto&& attrsOf, PixelState& px, auto&& sense)
                                      __attribute__((always_inline)) {
                 processFragment<kTextured, S, DepthTest>(pipeline, prim, i, depth, &gouraudColors, deferred, texture,
-                                                         f, attrs, pixels, px, sense);
+                                                         f, attrsOf, pixels, px, sense);
             };
-            // A Phong fragment: interpolated once, for the shading and its sensitivity. Inlined into
-            // both callers, so that an interior run's known classification folds its tests away.
+            const auto noAttrs = []() -> const Attrs* { return nullptr; };
+            // A Phong fragment: interpolated at most once, for the shading and its sensitivity, and
+            // only if one of them is made here. Inlined into both callers, so that an interior run's
+            // known classification folds its tests away.
             const auto phongAt = [&](const raster::Fragment& f, std::size_t at) __attribute__((always_inline)) {
-                const Attrs a = interpolateAttrs(pipeline, prim, f);
-                process(f, &a, pixels[at], [&] {
-                    return phongSensitivity(pipeline, prim, a, magnitudes, phongLightSet, phongPrimitive);
+                Attrs a;
+                bool interpolated = false;
+                const auto attrsOf = [&]() -> const Attrs* {
+                    if (!interpolated) a = interpolateAttrs(pipeline, prim, f);
+                    interpolated = true;
+                    return &a;
+                };
+                process(f, attrsOf, pixels[at], [&] {
+                    return phongSensitivity(pipeline, prim, *attrsOf(), magnitudes, phongLightSet, phongPrimitive);
                 });
             };
             // A Gouraud fragment's sensitivity is its primitive's (gouraudSensitivity reads no
@@ -824,7 +864,7 @@ void rasterizeBandAs(const Pipeline& pipeline, const std::vector<std::uint32_t>&
             auto emit = [&](const raster::Fragment& f) {
                 const std::size_t at = std::size_t(f.y - window.yBegin) * width + std::size_t(f.x);
                 if constexpr (S == Shading::phong) phongAt(f, at);
-                else process(f, nullptr, pixels[at], [&] { return gouraudSense(f); });
+                else process(f, noAttrs, pixels[at], [&] { return gouraudSense(f); });
             };
             // The surely covered runs: the same per fragment, with the fragment's classification
             // known here (covered and certain, no shared edge), so that its tests fold away.
@@ -835,9 +875,9 @@ void rasterizeBandAs(const Pipeline& pipeline, const std::vector<std::uint32_t>&
                     if constexpr (S == Shading::phong) phongAt(f, row + std::size_t(f.x));
                     // Flat: a point has no interior runs, so gouraudSense's is none.
                     else if constexpr (S == Shading::flat)
-                        process(f, nullptr, pixels[row + std::size_t(f.x)], [] { return PixelSensitivity{}; });
+                        process(f, noAttrs, pixels[row + std::size_t(f.x)], [] { return PixelSensitivity{}; });
                     else
-                        process(f, nullptr, pixels[row + std::size_t(f.x)], [&] { return gouraudSense(f); });
+                        process(f, noAttrs, pixels[row + std::size_t(f.x)], [&] { return gouraudSense(f); });
                 });
             };
             if (prim.point) raster::point(prim.window[0], window, emit);
@@ -885,14 +925,14 @@ void resolveBandAs(const Pipeline& pipeline, BandPixels& pixels, std::size_t fir
     Coverage* const coverage = out.coverage.data();
     PixelSensitivity* const sensitivities = out.sensitivity.data();
     std::uint32_t* const candidateBegin = out.candidateBegin.data();
-    // The deferred Phong sensitivities of the first candidates still there (rasterizeBand's).
+    // What rasterizeBand deferred of the Phong fragments still there.
     if (pixels.deferring()) {
         const PhongLights lights = phongLights(std::span<const Light>(pipeline.expanded.lightsEye),
                                                pipeline.scene.lightModel, pipeline.policy);
         DeferredPhong make(pipeline, lights);
         const std::size_t W = std::size_t(pipeline.scene.width);
         for (std::size_t j = begin; j < end; ++j)
-            pixels.settle(pixels[j], [&](const DeferredSensitivity& d) {
+            pixels.settle(pixels[j], [&](const DeferredFragment& d) {
                 return make(d, int((first + j) % W), int((first + j) / W));
             });
     }
