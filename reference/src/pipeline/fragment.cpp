@@ -13,6 +13,7 @@
 #include "glint/reference/lighting.h"
 
 #include <array>
+#include <cstdint>
 #include <cstring>
 #include <limits>
 #include <optional>
@@ -267,7 +268,7 @@ struct PlaneExtent {
 
 // y is taken both ways up (|y| and |H − y|): OSMesa's rows are flipped against an FBO's, and
 // which way the driver's own window y runs is not the reference's concern.
-PlaneExtent planeExtent(const RasterPrimitive& prim, int height) {
+[[gnu::always_inline]] inline PlaneExtent planeExtent(const RasterPrimitive& prim, int height) {
     PlaneExtent e;
     for (const raster::WindowVertex& w : prim.window) {
         e.x = std::max(e.x, std::abs(w.x) + w.err + 1);
@@ -282,7 +283,7 @@ PlaneExtent planeExtent(const RasterPrimitive& prim, int height) {
     return e;
 }
 
-double planeMagnitude(const std::array<double, 3>& f, const PlaneExtent& extent) {
+[[gnu::always_inline]] inline double planeMagnitude(const std::array<double, 3>& f, const PlaneExtent& extent) {
     const double x1 = extent.x1, y1 = extent.y1, x2 = extent.x2, y2 = extent.y2, det = extent.det;
     const double f1 = f[1] - f[0], f2 = f[2] - f[0];
     const double fMax = std::max({std::abs(f[0]), std::abs(f[1]), std::abs(f[2])});
@@ -366,57 +367,153 @@ PlaneBound largerOf(const PlaneBound& a, const PlaneBound& b) {
     return {std::max(a.perW, b.perW), std::max(a.fixed, b.fixed), std::max(a.atMax, b.atMax)};
 }
 
-// Each plane rounding bound (planeError; under perspective with the 1/w plane's and the
-// division's) of attributes [begin, begin + out.size()) of `prim`, into `out`: atMax = max(0,
-// bound), 0 past the attributes in use. What they share (the extent, w_max, the 1/w plane's
-// bound) once.
-void attributeBounds(const Pipeline& pipeline, const RasterPrimitive& prim, std::size_t begin,
-                     std::span<PlaneBound> out) {
+// What every plane rounding bound of a primitive shares, computed once per primitive: the extent,
+// w_max and, under perspective, the 1/w plane's bound.
+struct PlaneSetup {
+    PlaneExtent extent;
+    bool perspective = false;
+    double wMax = 0, invWMagnitude = 0;
+    double division = 0;  // softpipe's 1/w_i and the division (above), in units of 3u
+    // llvmpipe's bound (the plane's magnitude) of a primitive with a plane: attributeBounds2 serves.
+    bool vectorized = false;
+};
+
+[[gnu::always_inline]] inline PlaneSetup planeSetup(const Pipeline& pipeline, const RasterPrimitive& prim) {
     const int height = pipeline.scene.height;
-    const PlaneExtent extent = planeExtent(prim, height);
     const Policy& policy = pipeline.policy;
-    const bool perspective =
-        pipeline.shading == Shading::phong || policy.colorInterpolation == Interpolation::perspective;
-    const double wMax = 1.0 / std::min({prim.invW[0], prim.invW[1], prim.invW[2]});
-    const double invWMagnitude = perspective ? planeError(policy, prim, prim.invW, extent, height, false) : 0;
-    // softpipe's 1/w_i and the division (above), in units of 3u.
-    const double division = policy.planeArithmetic == PlaneArithmetic::softpipeQuad ? 1.0 : 0.0;
-    // Past the attributes in use: 0, without a loop that skips each.
-    const std::size_t used = std::min(out.size(), pipeline.attrsUsed > begin ? pipeline.attrsUsed - begin : 0);
-    std::fill(out.begin() + std::ptrdiff_t(used), out.end(), PlaneBound{});
-    for (std::size_t j = 0; j < used; ++j) {
-        const std::size_t k = begin + j;
-        std::array<double, 3> f{}, fOverW{};
-        double fMax = 0;
+    PlaneSetup s;
+    s.extent = planeExtent(prim, height);
+    s.perspective = pipeline.shading == Shading::phong || policy.colorInterpolation == Interpolation::perspective;
+    s.wMax = 1.0 / std::min({prim.invW[0], prim.invW[1], prim.invW[2]});
+    const bool fused = policy.planeArithmetic == PlaneArithmetic::fusedAtPixel;
+    // planeError, whose llvmpipe bound is planeMagnitude's, without its call.
+    if (s.perspective)
+        s.invWMagnitude = fused ? planeMagnitude(prim.invW, s.extent) : planeError(policy, prim, prim.invW, s.extent, height, false);
+    s.division = policy.planeArithmetic == PlaneArithmetic::softpipeQuad ? 1.0 : 0.0;
+    s.vectorized = fused && s.extent.det != 0;
+    return s;
+}
+
+// Attribute k's plane rounding bound (planeError; under perspective with the 1/w plane's and the
+// division's): atMax = max(0, bound).
+PlaneBound attributeBound(const Pipeline& pipeline, const RasterPrimitive& prim, const PlaneSetup& s, std::size_t k) {
+    const int height = pipeline.scene.height;
+    std::array<double, 3> f{}, fOverW{};
+    double fMax = 0;
+    for (std::size_t i = 0; i < 3; ++i) {
+        f[i] = double(prim.a[i][k]);
+        fOverW[i] = f[i] * prim.invW[i];
+        fMax = std::max(fMax, std::abs(f[i]));
+    }
+    PlaneBound b;
+    if (s.perspective) {
+        b.perW = std::max(0.0, planeError(pipeline.policy, prim, fOverW, s.extent, height, true) + fMax * s.invWMagnitude);
+        b.fixed = s.division * fMax;
+        b.atMax = std::max(0.0, s.wMax * b.perW + b.fixed);
+    } else {
+        b.fixed = b.atMax = std::max(0.0, planeError(pipeline.policy, prim, f, s.extent, height, false));
+    }
+    return b;
+}
+
+// The same for two attributes at a time, in SSE2-sized vectors, where PlaneSetup::vectorized:
+// each lane is attributeBound's own chain of IEEE operations (std::max(a, b) is a < b ? b : a,
+// std::abs clears the sign bit; no fused multiply-add on x86-64's baseline), so each bound is bit
+// for bit attributeBound's. A primitive's four colours (the common case) were a thousand
+// instructions one attribute at a time.
+using Double2 = double __attribute__((vector_size(16)));
+using Float2 = float __attribute__((vector_size(8)));
+using Bits2 = std::int64_t __attribute__((vector_size(16)));
+
+[[gnu::always_inline]] inline Double2 splat(double v) { return Double2{v, v}; }
+[[gnu::always_inline]] inline Double2 abs2(Double2 v) {
+    constexpr std::int64_t magnitude = std::numeric_limits<std::int64_t>::max();
+    return (Double2)((Bits2)v & Bits2{magnitude, magnitude});
+}
+[[gnu::always_inline]] inline Double2 max2(Double2 a, Double2 b) { return a < b ? b : a; }
+
+// planeMagnitude of two planes of a primitive with a plane (extent.det ≠ 0).
+[[gnu::always_inline]] inline Double2 planeMagnitude2(Double2 f0, Double2 f1, Double2 f2, const PlaneExtent& e) {
+    const Double2 f1d = f1 - f0, f2d = f2 - f0;
+    const Double2 fMax = max2(max2(abs2(f0), abs2(f1)), abs2(f2));
+    const Double2 det = splat(std::abs(e.det));
+    const Double2 gx = abs2(f1d * splat(e.y2) - f2d * splat(e.y1)) / det;
+    const Double2 gy = abs2(splat(e.x1) * f2d - splat(e.x2) * f1d) / det;
+    return fMax + splat(2) * (gx * splat(e.x) + gy * splat(e.y));
+}
+
+struct PlaneBound2 {
+    Double2 perW, fixed, atMax;
+};
+
+// attributeBound of attributes k and k + 1 (`pair`), or of k in both lanes.
+[[gnu::always_inline]] inline PlaneBound2 attributeBounds2(const RasterPrimitive& prim, const PlaneSetup& s, std::size_t k, bool pair) {
+    std::array<Double2, 3> f;
+    if (pair) {
         for (std::size_t i = 0; i < 3; ++i) {
-            f[i] = double(prim.a[i][k]);
-            fOverW[i] = f[i] * prim.invW[i];
-            fMax = std::max(fMax, std::abs(f[i]));
+            Float2 v;
+            std::memcpy(&v, &prim.a[i][k], sizeof v);
+            f[i] = __builtin_convertvector(v, Double2);
         }
-        PlaneBound& b = out[j];
-        if (perspective) {
-            b.perW = std::max(0.0, planeError(policy, prim, fOverW, extent, height, true) + fMax * invWMagnitude);
-            b.fixed = division * fMax;
-            b.atMax = std::max(0.0, wMax * b.perW + b.fixed);
-        } else {
-            b.fixed = b.atMax = std::max(0.0, planeError(policy, prim, f, extent, height, false));
-        }
+    } else {
+        for (std::size_t i = 0; i < 3; ++i) f[i] = splat(double(prim.a[i][k]));
+    }
+    const Double2 zero = splat(0);
+    Double2 fMax = zero;
+    for (std::size_t i = 0; i < 3; ++i) fMax = max2(fMax, abs2(f[i]));
+    PlaneBound2 b;
+    if (s.perspective) {
+        const Double2 p = planeMagnitude2(f[0] * splat(prim.invW[0]), f[1] * splat(prim.invW[1]),
+                                          f[2] * splat(prim.invW[2]), s.extent);
+        b.perW = max2(zero, p + fMax * splat(s.invWMagnitude));
+        b.fixed = splat(s.division) * fMax;
+        b.atMax = max2(zero, splat(s.wMax) * b.perW + b.fixed);
+    } else {
+        b.perW = zero;
+        b.fixed = b.atMax = max2(zero, planeMagnitude2(f[0], f[1], f[2], s.extent));
+    }
+    return b;
+}
+
+// Each attribute's bound (attributeBound) of attributes [begin, end) of `prim` in use, handed to
+// sink(j, bound) for attribute begin + j; those past the attributes in use are not handed on (0).
+template <class Sink>
+void attributeBounds(const Pipeline& pipeline, const RasterPrimitive& prim, const PlaneSetup& s, std::size_t begin,
+                     std::size_t end, Sink&& sink) {
+    const std::size_t used = std::clamp(pipeline.attrsUsed, begin, end) - begin;
+    if (!s.vectorized) {
+        for (std::size_t j = 0; j < used; ++j) sink(j, attributeBound(pipeline, prim, s, begin + j));
+        return;
+    }
+    for (std::size_t j = 0; j < used; j += 2) {
+        const bool pair = j + 1 < used;
+        const PlaneBound2 b = attributeBounds2(prim, s, begin + j, pair);
+        sink(j, PlaneBound{b.perW[0], b.fixed[0], b.atMax[0]});
+        if (pair) sink(j + 1, PlaneBound{b.perW[1], b.fixed[1], b.atMax[1]});
     }
 }
 
 // A bound that is not finite allows anything.
 double finiteBound(double m) { return std::isfinite(m) ? m : std::numeric_limits<double>::max(); }
 
-// A bound on every plane rounding bound (attributeBounds) over attributes [begin, end) of
-// `prim` (largerOf over them).
-PlaneBound attributeMagnitude(const Pipeline& pipeline, const RasterPrimitive& prim, std::size_t begin,
-                              std::size_t end) {
-    // Those past the attributes in use are 0, which the maximum (from 0) ignores.
-    std::array<PlaneBound, kAttrs> bounds{};
-    const std::span<PlaneBound> used(bounds.data(), std::clamp(pipeline.attrsUsed, begin, end) - begin);
-    attributeBounds(pipeline, prim, begin, used);
+// A bound on every plane rounding bound (attributeBound) over attributes [begin, end) of `prim`
+// (largerOf over them, from 0: those past the attributes in use are 0).
+PlaneBound attributeMagnitude(const Pipeline& pipeline, const RasterPrimitive& prim, const PlaneSetup& s,
+                              std::size_t begin, std::size_t end) {
     PlaneBound m;
-    for (const PlaneBound& b : used) m = largerOf(m, b);
+    if (s.vectorized) {
+        // largerOf in each lane, then over the lanes. Each part of a bound is ≥ +0, or NaN (a
+        // fixed part 0·∞), which std::max(m, NaN) ignores in either: the order changes nothing.
+        const std::size_t used = std::clamp(pipeline.attrsUsed, begin, end) - begin;
+        PlaneBound2 lanes{splat(0), splat(0), splat(0)};
+        for (std::size_t j = 0; j < used; j += 2) {
+            const PlaneBound2 b = attributeBounds2(prim, s, begin + j, j + 1 < used);
+            lanes = {max2(lanes.perW, b.perW), max2(lanes.fixed, b.fixed), max2(lanes.atMax, b.atMax)};
+        }
+        m = largerOf({lanes.perW[0], lanes.fixed[0], lanes.atMax[0]}, {lanes.perW[1], lanes.fixed[1], lanes.atMax[1]});
+    } else {
+        attributeBounds(pipeline, prim, s, begin, end, [&](std::size_t, const PlaneBound& b) { m = largerOf(m, b); });
+    }
     return {finiteBound(m.perW), finiteBound(m.fixed), finiteBound(m.atMax)};
 }
 
@@ -430,6 +527,7 @@ void setColor(PlaneMagnitudes& m, const PlaneBound& b) {
 PlaneMagnitudes planeMagnitudes(const Pipeline& pipeline, const RasterPrimitive& prim) {
     PlaneMagnitudes m;
     if (prim.point || pipeline.shading == Shading::flat) return m;  // nothing is interpolated
+    const PlaneSetup s = planeSetup(pipeline, prim);
     if (pipeline.shading == Shading::smooth) {
         // GL_REPLACE takes the texel for the primary colour (§3.8.13, table 3.22): only the
         // secondary colour, added after texturing (§3.9), reaches the pixel from the planes; the
@@ -437,24 +535,23 @@ PlaneMagnitudes planeMagnitudes(const Pipeline& pipeline, const RasterPrimitive&
         const std::optional<TextureDesc>& texture = pipeline.expanded.batches[std::size_t(prim.batch)].texture;
         if (texture && texture->env == TextureEnv::replace) {
             const PlaneBound front =
-                attributeMagnitude(pipeline, prim, gouraud::frontSecondary, gouraud::frontSecondary + 4);
-            const PlaneBound back = attributeMagnitude(pipeline, prim, gouraud::backSecondary, gouraud::backSecondary + 4);
+                attributeMagnitude(pipeline, prim, s, gouraud::frontSecondary, gouraud::frontSecondary + 4);
+            const PlaneBound back =
+                attributeMagnitude(pipeline, prim, s, gouraud::backSecondary, gouraud::backSecondary + 4);
             setColor(m, largerOf(front, back));
             return m;
         }
-        setColor(m, attributeMagnitude(pipeline, prim, 0, texcoord::s));
+        setColor(m, attributeMagnitude(pipeline, prim, s, 0, texcoord::s));
         return m;
     }
-    // Per component (a box each), in one pass over the shared setup.
-    std::array<PlaneBound, 3> normal{}, position{};
-    attributeBounds(pipeline, prim, phong::normal, normal);
-    attributeBounds(pipeline, prim, phong::position, position);
-    for (int k = 0; k < 3; ++k) {
-        m.normal[k] = finiteBound(normal[std::size_t(k)].atMax);
-        m.position[k] = finiteBound(position[std::size_t(k)].atMax);
-    }
+    // Per component (a box each), position and normal in one pass (they are attributes 0 … 5).
+    static_assert(phong::position + 3 == phong::normal);
+    attributeBounds(pipeline, prim, s, phong::position, phong::normal + 3, [&](std::size_t j, const PlaneBound& b) {
+        double& box = j < 3 ? m.position[int(j)] : m.normal[int(j - 3)];
+        box = finiteBound(b.atMax);
+    });
     if (!pipeline.batches[std::size_t(prim.batch)].prepared)
-        m.color = attributeMagnitude(pipeline, prim, phong::color, phong::color + 4).atMax;
+        m.color = attributeMagnitude(pipeline, prim, s, phong::color, phong::color + 4).atMax;
     return m;
 }
 
