@@ -50,7 +50,10 @@ int markInternalEdges(std::vector<RasterPrimitive>& primitives, std::size_t firs
             }
         }
     });
-    // The insertions, in order: a slot's id is the first edge that found it.
+    // The insertions, in order: a slot is fresh at its first edge, so `fresh` lists the slots in
+    // the order of their first edges.
+    edges.fresh.resize(count);
+    std::size_t slots = 0;
     for (std::size_t e = 0; e < count; ++e) {
         const std::uint8_t direction = edges.directionOf[e];
         if (direction == 0) continue;
@@ -59,51 +62,27 @@ int markInternalEdges(std::vector<RasterPrimitive>& primitives, std::size_t firs
         EdgeTable::Slot& slot = *found.slot;
         if (found.fresh) {
             slot.key = key;
-            slot.id = int(e);
+            edges.fresh[slots++] = &slot;
         }
         slot.directions |= direction;
         edges.slotOf[e].slot = &slot;
     }
-    // An edge is internal when its slot was drawn the other way too; each chunk counts the shared
-    // edges whose first edge it holds, which numbers them in order across the chunks.
-    auto internal = [&](std::size_t e) { return (edges.slotOf[e].slot->directions & (3 - edges.directionOf[e])) != 0; };
-    edges.firstEdges.assign(chunks + 1, 0);
-    team.run(triangles, int(chunks), kMinChunk, [&](std::size_t c, std::size_t begin, std::size_t stop) {
-        std::uint32_t firsts = 0;
-        for (std::size_t t = begin; t < stop; ++t) {
-            if (edges.directionOf[3 * t] == 0) continue;
-            RasterPrimitive& prim = primitives[first + t];
-            for (std::size_t k = 0; k < 3; ++k) {
-                const std::size_t e = 3 * t + k;
-                prim.internalEdge[k] = internal(e);
-                firsts += prim.internalEdge[k] && edges.slotOf[e].slot->id == int(e);
-            }
-        }
-        edges.firstEdges[c + 1] = firsts;
-    });
-    for (std::size_t c = 0; c < chunks; ++c) edges.firstEdges[c + 1] += edges.firstEdges[c];
-    // The first edges' ids, then the others' from their first (in this chunk or one before).
-    team.run(triangles, int(chunks), kMinChunk, [&](std::size_t c, std::size_t begin, std::size_t stop) {
-        int id = nextId + int(edges.firstEdges[c]);
-        for (std::size_t t = begin; t < stop; ++t) {
-            if (edges.directionOf[3 * t] == 0) continue;
-            RasterPrimitive& prim = primitives[first + t];
-            for (std::size_t k = 0; k < 3; ++k)
-                if (prim.internalEdge[k] && edges.slotOf[3 * t + k].slot->id == int(3 * t + k)) prim.edgeId[k] = id++;
-        }
-    });
+    // An edge is internal when its slot was drawn both ways (its own way and the other): the
+    // shared edges numbered in the order of their first edges, each edge's id then its slot's.
+    int id = nextId;
+    for (std::size_t i = 0; i < slots; ++i) edges.fresh[i]->id = edges.fresh[i]->directions == 3 ? id++ : -1;
     team.run(triangles, int(chunks), kMinChunk, [&](std::size_t, std::size_t begin, std::size_t stop) {
         for (std::size_t t = begin; t < stop; ++t) {
             if (edges.directionOf[3 * t] == 0) continue;
             RasterPrimitive& prim = primitives[first + t];
             for (std::size_t k = 0; k < 3; ++k) {
-                if (!prim.internalEdge[k]) continue;
-                const std::size_t f = std::size_t(edges.slotOf[3 * t + k].slot->id);
-                if (f != 3 * t + k) prim.edgeId[k] = primitives[first + f / 3].edgeId[f % 3];
+                const int edgeId = edges.slotOf[3 * t + k].slot->id;
+                prim.internalEdge[k] = edgeId >= 0;
+                prim.edgeId[k] = edgeId;
             }
         }
     });
-    return nextId + int(edges.firstEdges[chunks]);
+    return id;
 }
 
 }  // namespace glint::pipeline

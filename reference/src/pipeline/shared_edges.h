@@ -28,7 +28,7 @@ namespace glint::pipeline {
 struct EdgeTable {
     struct Slot {
         std::uint64_t key = 0;  // smaller id · 2^33 + larger id · 2 + (orientation > 0)
-        int id = -1;            // the first of the batch's edges (3·i + k) that is this one
+        int id = -1;            // once numbered: the shared edge's id, or −1 where it is drawn one way only
         std::uint8_t directions = 0;  // 1: drawn from the smaller id to the larger; 2: back
         std::uint16_t generation = 0;
     };
@@ -43,7 +43,7 @@ struct EdgeTable {
     };
     std::vector<KeyOrSlot> slotOf;
     std::vector<std::uint8_t> directionOf;  // 1 or 2 as Slot::directions; 0: the triangle has no edges
-    std::vector<std::uint32_t> firstEdges;  // per chunk of triangles: its edges that number a shared edge
+    std::vector<Slot*> fresh;  // the slots in use, in the order of their first edges (3·i + k)
 };
 
 // Marks the internal edges (RasterPrimitive::internalEdge, edgeId) of primitives[first, end), one
@@ -55,8 +55,9 @@ struct EdgeTable {
 //
 // Returns the next unused edge id: ids are unique across the whole scene, so that a pixel never
 // pairs fragments of two batches. Shared edges are numbered in the order of their first edge
-// (3·i + k). Only the table's insertions run on this thread; the keys before them and the marks
-// after them run on up to `threads` of `team`, with the same result for any count.
+// (3·i + k). Only the table's insertions and the numbering of its slots run on this thread; the
+// keys before them and the marks after them run on up to `threads` of `team`, with the same
+// result for any count.
 [[nodiscard]] int markInternalEdges(std::vector<RasterPrimitive>& primitives, std::size_t first, std::size_t end,
                                     int nextId, EdgeTable& edges, runtime::Team& team, int threads);
 
