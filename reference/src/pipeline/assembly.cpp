@@ -214,7 +214,7 @@ struct BatchAssembly {
         const ClipVertex& v = shadedVertex.vertex;
         // A point is discarded when its vertex is outside the clip volume (§2.12).
         if (!(v.clip.w > 0) || v.clip.z < -v.clip.w || v.clip.z > v.clip.w) return;
-        RasterPrimitive& prim = next();
+        RasterPrimitive& prim = *std::construct_at(&next());
         prim.point = true;
         prim.batch = batchIndex;
         prim.source = std::uint32_t(index);
@@ -233,8 +233,64 @@ struct BatchAssembly {
         prim.yMax = row + 1;
     }
 
-    // Primitives [begin, end), in order, each into the value-initialized RasterPrimitive that
-    // next() returns.
+    // A triangle no plane clips (nearly all): from the vertex stage's vertices straight into its
+    // RasterPrimitive, each field written once. (Value-initializing the primitive, half a
+    // kilobyte, and then copying each vertex in through a ClippedVertex were a fifth of
+    // assembly's own instructions.) The face, culling and fields as run's general path makes them.
+    template <class Sink>
+    void unclipped(const AssembledPrimitive& p, std::size_t index, bool twoSide, bool anyFlips, Sink&& next) const {
+        const SceneDesc& s = pipeline.scene;
+        const std::array<const ShadedVertex*, 3> v = {&vertex(p.vertices[0]), &vertex(p.vertices[1]),
+                                                      &vertex(p.vertices[2])};
+        if (!(v[0]->vertex.clip.w > 0 && v[1]->vertex.clip.w > 0 && v[2]->vertex.clip.w > 0)) return;
+        double area = 0;
+        for (std::size_t i = 0; i < 3; ++i) {
+            const raster::WindowVertex& a = v[i]->window;
+            const raster::WindowVertex& b = v[i == 2 ? 0 : i + 1]->window;
+            area += a.x * b.y - b.x * a.y;
+        }
+        const bool front = s.frontFace == FrontFace::ccw ? area >= 0 : area <= 0;
+        if (culled(front, s.cullFace)) return;
+        const bool useBack = twoSide && !front;
+
+        // Every field of the primitive, whatever next() left in it: a field added to
+        // RasterPrimitive must be written here too.
+        static_assert(sizeof(RasterPrimitive) == 504, "RasterPrimitive changed: write its new field here");
+        RasterPrimitive& prim = next();
+        prim.window = {v[0]->window, v[1]->window, v[2]->window};
+        prim.z = {v[0]->z, v[1]->z, v[2]->z};
+        prim.invW = {v[0]->invW, v[1]->invW, v[2]->invW};
+        prim.back = useBack;
+        prim.flatColor = useBack ? vertex(p.provoking).flatBack : vertex(p.provoking).flatFront;
+        prim.polygon = -1;
+        prim.batch = batchIndex;
+        prim.point = false;
+        // The largest over the vertices, from 0 as the general path's.
+        VertexSensitivity sensitivity{};
+        double zErr = 0;
+        for (std::size_t c = 0; c < 3; ++c) {
+            const ClipVertex& cv = v[c]->vertex;
+            prim.a[c] = cv.a;
+            prim.vertexId[c] = cv.id;
+            sensitivity.rounding = std::max(sensitivity.rounding, cv.sensitivity.rounding);
+            sensitivity.pow = std::max(sensitivity.pow, cv.sensitivity.pow);
+            zErr = std::max(zErr, cv.zErr);
+        }
+        prim.sensitivity = sensitivity;
+        prim.zErr = zErr;
+        prim.internalEdge = {};  // markInternalEdges' to set
+        prim.edgeId = {-1, -1, -1};
+        prim.flips = anyFlips && (v[0]->flips || v[1]->flips || v[2]->flips);
+        prim.source = std::uint32_t(index);
+        const raster::RowBounds rows = raster::triangleRows(prim.window, s.width, s.height);
+        prim.yMin = rows.yMin;
+        prim.yMax = rows.yMax;
+        prim.planes = pipeline.shading != Shading::flat ? primitivePlaneMagnitudes(pipeline, prim) : PlaneMagnitudes{};
+    }
+
+    // Primitives [begin, end), in order, each into the RasterPrimitive that next() returns, which
+    // may hold anything (a former frame's primitive): each is value-initialized first or has every
+    // field written (unclipped).
     template <class Sink> void run(std::size_t begin, std::size_t end, Sink&& next) const {
         const SceneDesc& s = pipeline.scene;
         const Viewport viewport{s.width, s.height};
@@ -243,11 +299,14 @@ struct BatchAssembly {
         const bool anyFlips = pipeline.flippableVertices.load(std::memory_order_relaxed) > 0;
         std::vector<ClipVertex> poly, scratch;  // reused: one polygon at a time
         std::vector<ClippedVertex> kept;     // the clipper's, or a whole polygon's
-        std::array<ClippedVertex, 3> triangle{};  // an unclipped triangle's
         for (std::size_t index = begin; index < end; ++index) {
             const AssembledPrimitive& p = primitives[index];
             if (batch.primitive == Primitive::points) {
                 point(p, index, next);
+                continue;
+            }
+            if (!clipper && !p.wholePolygon) {
+                unclipped(p, index, twoSide, anyFlips, next);
                 continue;
             }
             std::span<const ClippedVertex> clipped;
@@ -258,15 +317,7 @@ struct BatchAssembly {
                     for (std::size_t i : p.vertices) f(vertex(i));
                 }
             };
-            if (!clipper && !p.wholePolygon) {
-                // A triangle no plane clips (nearly all): its vertices as the vertex stage left them,
-                // without a vector's push_backs (7 % of assembly's instructions).
-                for (std::size_t c = 0; c < 3; ++c) {
-                    const ShadedVertex& v = vertex(p.vertices[c]);
-                    triangle[c] = {&v.vertex, v.window, v.z, v.invW, v.vertex.id};
-                }
-                clipped = triangle;
-            } else if (!clipper) {
+            if (!clipper) {
                 kept.clear();
                 each([&](const ShadedVertex& v) { kept.push_back({&v.vertex, v.window, v.z, v.invW, v.vertex.id}); });
                 clipped = kept;
@@ -317,7 +368,7 @@ struct BatchAssembly {
             // The clipped polygon is convex: a fan from its first vertex covers it exactly once.
             for (std::size_t k = 1; k + 1 < clipped.size(); ++k) {
                 const std::array<std::size_t, 3> fan = {0, k, k + 1};
-                RasterPrimitive& prim = next();
+                RasterPrimitive& prim = *std::construct_at(&next());
                 prim.batch = batchIndex;
                 prim.source = std::uint32_t(index);
                 prim.back = useBack;
@@ -424,7 +475,7 @@ std::size_t assembleBatch(Pipeline& pipeline, const DrawBatch& batch, int batchI
         pipeline.team->run(primitives.size(), int(chunks), 1024, [&](std::size_t c, std::size_t begin, std::size_t stop) {
             RasterPrimitive* const first = out.data() + used + begin;
             RasterPrimitive* at = first;
-            assembly.run(begin, stop, [&]() -> RasterPrimitive& { return *std::construct_at(at++); });
+            assembly.run(begin, stop, [&]() -> RasterPrimitive& { return *at++; });
             begins[c] = begin;
             counts[c] = std::size_t(at - first);
         });
