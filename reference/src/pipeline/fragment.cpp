@@ -367,6 +367,28 @@ PlaneBound largerOf(const PlaneBound& a, const PlaneBound& b) {
     return {std::max(a.perW, b.perW), std::max(a.fixed, b.fixed), std::max(a.atMax, b.atMax)};
 }
 
+// Two attributes' planes at a time, in SSE2-sized vectors, where PlaneSetup::vectorized: each
+// lane is attributeBound's own chain of IEEE operations (std::max(a, b) is a < b ? b : a,
+// std::abs clears the sign bit; no fused multiply-add on x86-64's baseline), so each bound is bit
+// for bit attributeBound's. A primitive's four colours (the common case) were a thousand
+// instructions one attribute at a time.
+using Double2 = double __attribute__((vector_size(16)));
+using Bits2 = std::int64_t __attribute__((vector_size(16)));
+
+[[gnu::always_inline]] inline Double2 splat(double v) { return Double2{v, v}; }
+[[gnu::always_inline]] inline Double2 abs2(Double2 v) {
+    constexpr std::int64_t magnitude = std::numeric_limits<std::int64_t>::max();
+    return (Double2)((Bits2)v & Bits2{magnitude, magnitude});
+}
+[[gnu::always_inline]] inline Double2 max2(Double2 a, Double2 b) { return a < b ? b : a; }
+
+// PlaneSetup's values in both lanes, made once per primitive rather than once per pair.
+struct PlaneLanes {
+    std::array<Double2, 3> invW;
+    Double2 x1, y1, x2, y2, absDet, x, y;  // PlaneExtent's
+    Double2 invWMagnitude, division, wMax;
+};
+
 // What every plane rounding bound of a primitive shares, computed once per primitive: the extent,
 // w_max and, under perspective, the 1/w plane's bound.
 struct PlaneSetup {
@@ -376,6 +398,7 @@ struct PlaneSetup {
     double division = 0;  // softpipe's 1/w_i and the division (above), in units of 3u
     // llvmpipe's bound (the plane's magnitude) of a primitive with a plane: attributeBounds2 serves.
     bool vectorized = false;
+    PlaneLanes lanes;  // where vectorized
 };
 
 [[gnu::always_inline]] inline PlaneSetup planeSetup(const Pipeline& pipeline, const RasterPrimitive& prim) {
@@ -391,6 +414,12 @@ struct PlaneSetup {
         s.invWMagnitude = fused ? planeMagnitude(prim.invW, s.extent) : planeError(policy, prim, prim.invW, s.extent, height, false);
     s.division = policy.planeArithmetic == PlaneArithmetic::softpipeQuad ? 1.0 : 0.0;
     s.vectorized = fused && s.extent.det != 0;
+    if (s.vectorized) {
+        const PlaneExtent& e = s.extent;
+        s.lanes = {{splat(prim.invW[0]), splat(prim.invW[1]), splat(prim.invW[2])},
+                   splat(e.x1), splat(e.y1), splat(e.x2), splat(e.y2), splat(std::abs(e.det)), splat(e.x), splat(e.y),
+                   splat(s.invWMagnitude), splat(s.division), splat(s.wMax)};
+    }
     return s;
 }
 
@@ -416,30 +445,13 @@ PlaneBound attributeBound(const Pipeline& pipeline, const RasterPrimitive& prim,
     return b;
 }
 
-// The same for two attributes at a time, in SSE2-sized vectors, where PlaneSetup::vectorized:
-// each lane is attributeBound's own chain of IEEE operations (std::max(a, b) is a < b ? b : a,
-// std::abs clears the sign bit; no fused multiply-add on x86-64's baseline), so each bound is bit
-// for bit attributeBound's. A primitive's four colours (the common case) were a thousand
-// instructions one attribute at a time.
-using Double2 = double __attribute__((vector_size(16)));
-using Float2 = float __attribute__((vector_size(8)));
-using Bits2 = std::int64_t __attribute__((vector_size(16)));
-
-[[gnu::always_inline]] inline Double2 splat(double v) { return Double2{v, v}; }
-[[gnu::always_inline]] inline Double2 abs2(Double2 v) {
-    constexpr std::int64_t magnitude = std::numeric_limits<std::int64_t>::max();
-    return (Double2)((Bits2)v & Bits2{magnitude, magnitude});
-}
-[[gnu::always_inline]] inline Double2 max2(Double2 a, Double2 b) { return a < b ? b : a; }
-
 // planeMagnitude of two planes of a primitive with a plane (extent.det ≠ 0).
-[[gnu::always_inline]] inline Double2 planeMagnitude2(Double2 f0, Double2 f1, Double2 f2, const PlaneExtent& e) {
+[[gnu::always_inline]] inline Double2 planeMagnitude2(Double2 f0, Double2 f1, Double2 f2, const PlaneLanes& e) {
     const Double2 f1d = f1 - f0, f2d = f2 - f0;
     const Double2 fMax = max2(max2(abs2(f0), abs2(f1)), abs2(f2));
-    const Double2 det = splat(std::abs(e.det));
-    const Double2 gx = abs2(f1d * splat(e.y2) - f2d * splat(e.y1)) / det;
-    const Double2 gy = abs2(splat(e.x1) * f2d - splat(e.x2) * f1d) / det;
-    return fMax + splat(2) * (gx * splat(e.x) + gy * splat(e.y));
+    const Double2 gx = abs2(f1d * e.y2 - f2d * e.y1) / e.absDet;
+    const Double2 gy = abs2(e.x1 * f2d - e.x2 * f1d) / e.absDet;
+    return fMax + splat(2) * (gx * e.x + gy * e.y);
 }
 
 struct PlaneBound2 {
@@ -449,28 +461,20 @@ struct PlaneBound2 {
 // attributeBound of attributes k and k + 1 (`pair`), or of k in both lanes.
 [[gnu::always_inline]] inline PlaneBound2 attributeBounds2(const RasterPrimitive& prim, const PlaneSetup& s, std::size_t k, bool pair) {
     std::array<Double2, 3> f;
-    if (pair) {
-        for (std::size_t i = 0; i < 3; ++i) {
-            Float2 v;
-            std::memcpy(&v, &prim.a[i][k], sizeof v);
-            f[i] = __builtin_convertvector(v, Double2);
-        }
-    } else {
-        for (std::size_t i = 0; i < 3; ++i) f[i] = splat(double(prim.a[i][k]));
-    }
+    for (std::size_t i = 0; i < 3; ++i) f[i] = Double2{double(prim.a[i][k]), double(prim.a[i][pair ? k + 1 : k])};
     const Double2 zero = splat(0);
     Double2 fMax = zero;
     for (std::size_t i = 0; i < 3; ++i) fMax = max2(fMax, abs2(f[i]));
     PlaneBound2 b;
+    const PlaneLanes& l = s.lanes;
     if (s.perspective) {
-        const Double2 p = planeMagnitude2(f[0] * splat(prim.invW[0]), f[1] * splat(prim.invW[1]),
-                                          f[2] * splat(prim.invW[2]), s.extent);
-        b.perW = max2(zero, p + fMax * splat(s.invWMagnitude));
-        b.fixed = splat(s.division) * fMax;
-        b.atMax = max2(zero, splat(s.wMax) * b.perW + b.fixed);
+        const Double2 p = planeMagnitude2(f[0] * l.invW[0], f[1] * l.invW[1], f[2] * l.invW[2], l);
+        b.perW = max2(zero, p + fMax * l.invWMagnitude);
+        b.fixed = l.division * fMax;
+        b.atMax = max2(zero, l.wMax * b.perW + b.fixed);
     } else {
         b.perW = zero;
-        b.fixed = b.atMax = max2(zero, planeMagnitude2(f[0], f[1], f[2], s.extent));
+        b.fixed = b.atMax = max2(zero, planeMagnitude2(f[0], f[1], f[2], l));
     }
     return b;
 }
@@ -485,11 +489,15 @@ void attributeBounds(const Pipeline& pipeline, const RasterPrimitive& prim, cons
         for (std::size_t j = 0; j < used; ++j) sink(j, attributeBound(pipeline, prim, s, begin + j));
         return;
     }
-    for (std::size_t j = 0; j < used; j += 2) {
-        const bool pair = j + 1 < used;
-        const PlaneBound2 b = attributeBounds2(prim, s, begin + j, pair);
+    std::size_t j = 0;
+    for (; j + 1 < used; j += 2) {
+        const PlaneBound2 b = attributeBounds2(prim, s, begin + j, true);
         sink(j, PlaneBound{b.perW[0], b.fixed[0], b.atMax[0]});
-        if (pair) sink(j + 1, PlaneBound{b.perW[1], b.fixed[1], b.atMax[1]});
+        sink(j + 1, PlaneBound{b.perW[1], b.fixed[1], b.atMax[1]});
+    }
+    if (j < used) {
+        const PlaneBound2 b = attributeBounds2(prim, s, begin + j, false);
+        sink(j, PlaneBound{b.perW[0], b.fixed[0], b.atMax[0]});
     }
 }
 
@@ -506,10 +514,12 @@ PlaneBound attributeMagnitude(const Pipeline& pipeline, const RasterPrimitive& p
         // fixed part 0·∞), which std::max(m, NaN) ignores in either: the order changes nothing.
         const std::size_t used = std::clamp(pipeline.attrsUsed, begin, end) - begin;
         PlaneBound2 lanes{splat(0), splat(0), splat(0)};
-        for (std::size_t j = 0; j < used; j += 2) {
-            const PlaneBound2 b = attributeBounds2(prim, s, begin + j, j + 1 < used);
+        const auto add = [&](const PlaneBound2& b) {
             lanes = {max2(lanes.perW, b.perW), max2(lanes.fixed, b.fixed), max2(lanes.atMax, b.atMax)};
-        }
+        };
+        std::size_t j = 0;
+        for (; j + 1 < used; j += 2) add(attributeBounds2(prim, s, begin + j, true));
+        if (j < used) add(attributeBounds2(prim, s, begin + j, false));  // in both lanes
         m = largerOf({lanes.perW[0], lanes.fixed[0], lanes.atMax[0]}, {lanes.perW[1], lanes.fixed[1], lanes.atMax[1]});
     } else {
         attributeBounds(pipeline, prim, s, begin, end, [&](std::size_t, const PlaneBound& b) { m = largerOf(m, b); });
