@@ -24,10 +24,32 @@
 
 namespace glint::pipeline {
 
+namespace {
+
+// How many primitives assemble() makes of n vertices (a batch has up to a million: reserved, not
+// grown by reallocation).
+std::size_t primitiveCount(Primitive mode, std::size_t n, const Policy& policy) {
+    switch (mode) {
+        case Primitive::points: return n;
+        case Primitive::triangles: return n / 3;
+        case Primitive::triangleStrip:
+        case Primitive::triangleFan: return n >= 3 ? n - 2 : 0;
+        case Primitive::quads: return n / 4 * 2;
+        case Primitive::quadStrip: return n >= 4 ? ((n - 4) / 2 + 1) * 2 : 0;
+        case Primitive::polygon:
+            if (n < 3) return 0;
+            return policy.polygonMode == PolygonMode::scanlineTrapezoid ? 1 : n - 2;
+    }
+    return 0;
+}
+
+}  // namespace
+
 // GL 2.1 table 2.12 and ARB_provoking_vertex, vertices counted from 0.
 std::vector<AssembledPrimitive> assemble(Primitive mode, std::size_t n, const SceneDesc& scene, const Policy& policy,
                                          bool clipping) {
     std::vector<AssembledPrimitive> out;
+    out.reserve(primitiveCount(mode, n, policy));
     const bool last = scene.provokingVertex == ProvokingVertex::last;
     const bool quadsLast = last || !policy.quadsFollowProvokingVertex;
     const QuadSplit split = clipping ? policy.quadSplitWhenClipping : policy.quadSplit;
