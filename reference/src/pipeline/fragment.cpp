@@ -506,7 +506,7 @@ double finiteBound(double m) { return std::isfinite(m) ? m : std::numeric_limits
 
 // A bound on every plane rounding bound (attributeBound) over attributes [begin, end) of `prim`
 // (largerOf over them, from 0: those past the attributes in use are 0).
-PlaneBound attributeMagnitude(const Pipeline& pipeline, const RasterPrimitive& prim, const PlaneSetup& s,
+[[gnu::always_inline]] inline PlaneBound attributeMagnitude(const Pipeline& pipeline, const RasterPrimitive& prim, const PlaneSetup& s,
                               std::size_t begin, std::size_t end) {
     PlaneBound m;
     if (s.vectorized) {
