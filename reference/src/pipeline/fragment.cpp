@@ -266,19 +266,43 @@ struct PlaneExtent {
     double x1 = 0, y1 = 0, x2 = 0, y2 = 0, det = 0;
 };
 
+// Two values at a time in SSE2-sized vectors (x and y of the extent; two attributes' planes where
+// PlaneSetup::vectorized): each lane is the scalar code's own chain of IEEE operations (std::max(a,
+// b) is a < b ? b : a, std::abs clears the sign bit; no fused multiply-add on x86-64's baseline),
+// so each value is bit for bit the scalar one. A primitive's four colours (the common case) were a
+// thousand instructions one attribute at a time.
+using Double2 = double __attribute__((vector_size(16)));
+using Bits2 = std::int64_t __attribute__((vector_size(16)));
+
+[[gnu::always_inline]] inline Double2 splat(double v) { return Double2{v, v}; }
+[[gnu::always_inline]] inline Double2 abs2(Double2 v) {
+    constexpr std::int64_t magnitude = std::numeric_limits<std::int64_t>::max();
+    return (Double2)((Bits2)v & Bits2{magnitude, magnitude});
+}
+[[gnu::always_inline]] inline Double2 max2(Double2 a, Double2 b) { return a < b ? b : a; }
+
 // y is taken both ways up (|y| and |H − y|): OSMesa's rows are flipped against an FBO's, and
 // which way the driver's own window y runs is not the reference's concern.
 [[gnu::always_inline]] inline PlaneExtent planeExtent(const RasterPrimitive& prim, int height) {
-    PlaneExtent e;
-    for (const raster::WindowVertex& w : prim.window) {
-        e.x = std::max(e.x, std::abs(w.x) + w.err + 1);
-        e.y = std::max(e.y, std::max(std::abs(w.y), std::abs(double(height) - w.y)) + w.err + 1);
-    }
+    // In x and y lanes: X's std::max(e.x, std::abs(w.x) + w.err + 1), Y's with std::max(std::abs(w.y),
+    // std::abs(H − w.y)) for the absolute value.
     const std::array<raster::WindowVertex, 3>& w = prim.window;
-    e.x1 = w[1].x - w[0].x;
-    e.y1 = w[1].y - w[0].y;
-    e.x2 = w[2].x - w[0].x;
-    e.y2 = w[2].y - w[0].y;
+    std::array<Double2, 3> at;
+    for (std::size_t i = 0; i < 3; ++i) at[i] = Double2{w[i].x, w[i].y};
+    Double2 extent = splat(0);
+    for (std::size_t i = 0; i < 3; ++i) {
+        const Double2 magnitude = abs2(at[i]);
+        const Double2 flipped = max2(magnitude, abs2(splat(double(height)) - at[i]));
+        extent = max2(extent, Double2{magnitude[0], flipped[1]} + splat(w[i].err) + splat(1));
+    }
+    const Double2 d1 = at[1] - at[0], d2 = at[2] - at[0];
+    PlaneExtent e;
+    e.x = extent[0];
+    e.y = extent[1];
+    e.x1 = d1[0];
+    e.y1 = d1[1];
+    e.x2 = d2[0];
+    e.y2 = d2[1];
     e.det = e.x1 * e.y2 - e.x2 * e.y1;
     return e;
 }
@@ -367,21 +391,6 @@ PlaneBound largerOf(const PlaneBound& a, const PlaneBound& b) {
     return {std::max(a.perW, b.perW), std::max(a.fixed, b.fixed), std::max(a.atMax, b.atMax)};
 }
 
-// Two attributes' planes at a time, in SSE2-sized vectors, where PlaneSetup::vectorized: each
-// lane is attributeBound's own chain of IEEE operations (std::max(a, b) is a < b ? b : a,
-// std::abs clears the sign bit; no fused multiply-add on x86-64's baseline), so each bound is bit
-// for bit attributeBound's. A primitive's four colours (the common case) were a thousand
-// instructions one attribute at a time.
-using Double2 = double __attribute__((vector_size(16)));
-using Bits2 = std::int64_t __attribute__((vector_size(16)));
-
-[[gnu::always_inline]] inline Double2 splat(double v) { return Double2{v, v}; }
-[[gnu::always_inline]] inline Double2 abs2(Double2 v) {
-    constexpr std::int64_t magnitude = std::numeric_limits<std::int64_t>::max();
-    return (Double2)((Bits2)v & Bits2{magnitude, magnitude});
-}
-[[gnu::always_inline]] inline Double2 max2(Double2 a, Double2 b) { return a < b ? b : a; }
-
 // PlaneSetup's values in both lanes, made once per primitive rather than once per pair.
 struct PlaneLanes {
     std::array<Double2, 3> invW;
@@ -398,7 +407,6 @@ struct PlaneSetup {
     double division = 0;  // softpipe's 1/w_i and the division (above), in units of 3u
     // llvmpipe's bound (the plane's magnitude) of a primitive with a plane: attributeBounds2 serves.
     bool vectorized = false;
-    PlaneLanes lanes;  // where vectorized
 };
 
 [[gnu::always_inline]] inline PlaneSetup planeSetup(const Pipeline& pipeline, const RasterPrimitive& prim) {
@@ -414,13 +422,14 @@ struct PlaneSetup {
         s.invWMagnitude = fused ? planeMagnitude(prim.invW, s.extent) : planeError(policy, prim, prim.invW, s.extent, height, false);
     s.division = policy.planeArithmetic == PlaneArithmetic::softpipeQuad ? 1.0 : 0.0;
     s.vectorized = fused && s.extent.det != 0;
-    if (s.vectorized) {
-        const PlaneExtent& e = s.extent;
-        s.lanes = {{splat(prim.invW[0]), splat(prim.invW[1]), splat(prim.invW[2])},
-                   splat(e.x1), splat(e.y1), splat(e.x2), splat(e.y2), splat(std::abs(e.det)), splat(e.x), splat(e.y),
-                   splat(s.invWMagnitude), splat(s.division), splat(s.wMax)};
-    }
     return s;
+}
+
+[[gnu::always_inline]] inline PlaneLanes planeLanes(const RasterPrimitive& prim, const PlaneSetup& s) {
+    const PlaneExtent& e = s.extent;
+    return {{splat(prim.invW[0]), splat(prim.invW[1]), splat(prim.invW[2])},
+            splat(e.x1), splat(e.y1), splat(e.x2), splat(e.y2), splat(std::abs(e.det)), splat(e.x), splat(e.y),
+            splat(s.invWMagnitude), splat(s.division), splat(s.wMax)};
 }
 
 // Attribute k's plane rounding bound (planeError; under perspective with the 1/w plane's and the
@@ -459,14 +468,18 @@ struct PlaneBound2 {
 };
 
 // attributeBound of attributes k and k + 1 (`pair`), or of k in both lanes.
-[[gnu::always_inline]] inline PlaneBound2 attributeBounds2(const RasterPrimitive& prim, const PlaneSetup& s, std::size_t k, bool pair) {
+[[gnu::always_inline]] inline PlaneBound2 attributeBounds2(const RasterPrimitive& prim, const PlaneSetup& s,
+                                                          const PlaneLanes& l, std::size_t k, bool pair) {
     std::array<Double2, 3> f;
-    for (std::size_t i = 0; i < 3; ++i) f[i] = Double2{double(prim.a[i][k]), double(prim.a[i][pair ? k + 1 : k])};
+    if (pair) {
+        for (std::size_t i = 0; i < 3; ++i) f[i] = Double2{double(prim.a[i][k]), double(prim.a[i][k + 1])};
+    } else {
+        for (std::size_t i = 0; i < 3; ++i) f[i] = splat(double(prim.a[i][k]));
+    }
     const Double2 zero = splat(0);
     Double2 fMax = zero;
     for (std::size_t i = 0; i < 3; ++i) fMax = max2(fMax, abs2(f[i]));
     PlaneBound2 b;
-    const PlaneLanes& l = s.lanes;
     if (s.perspective) {
         const Double2 p = planeMagnitude2(f[0] * l.invW[0], f[1] * l.invW[1], f[2] * l.invW[2], l);
         b.perW = max2(zero, p + fMax * l.invWMagnitude);
@@ -489,14 +502,15 @@ void attributeBounds(const Pipeline& pipeline, const RasterPrimitive& prim, cons
         for (std::size_t j = 0; j < used; ++j) sink(j, attributeBound(pipeline, prim, s, begin + j));
         return;
     }
+    const PlaneLanes l = planeLanes(prim, s);
     std::size_t j = 0;
     for (; j + 1 < used; j += 2) {
-        const PlaneBound2 b = attributeBounds2(prim, s, begin + j, true);
+        const PlaneBound2 b = attributeBounds2(prim, s, l, begin + j, true);
         sink(j, PlaneBound{b.perW[0], b.fixed[0], b.atMax[0]});
         sink(j + 1, PlaneBound{b.perW[1], b.fixed[1], b.atMax[1]});
     }
     if (j < used) {
-        const PlaneBound2 b = attributeBounds2(prim, s, begin + j, false);
+        const PlaneBound2 b = attributeBounds2(prim, s, l, begin + j, false);
         sink(j, PlaneBound{b.perW[0], b.fixed[0], b.atMax[0]});
     }
 }
@@ -517,9 +531,10 @@ double finiteBound(double m) { return std::isfinite(m) ? m : std::numeric_limits
         const auto add = [&](const PlaneBound2& b) {
             lanes = {max2(lanes.perW, b.perW), max2(lanes.fixed, b.fixed), max2(lanes.atMax, b.atMax)};
         };
+        const PlaneLanes l = planeLanes(prim, s);
         std::size_t j = 0;
-        for (; j + 1 < used; j += 2) add(attributeBounds2(prim, s, begin + j, true));
-        if (j < used) add(attributeBounds2(prim, s, begin + j, false));  // in both lanes
+        for (; j + 1 < used; j += 2) add(attributeBounds2(prim, s, l, begin + j, true));
+        if (j < used) add(attributeBounds2(prim, s, l, begin + j, false));  // in both lanes
         m = largerOf({lanes.perW[0], lanes.fixed[0], lanes.atMax[0]}, {lanes.perW[1], lanes.fixed[1], lanes.atMax[1]});
     } else {
         attributeBounds(pipeline, prim, s, begin, end, [&](std::size_t, const PlaneBound& b) { m = largerOf(m, b); });
