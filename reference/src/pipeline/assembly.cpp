@@ -320,7 +320,7 @@ struct BatchAssembly {
         // Whether any vertex so far flips (the batch's are all shaded): only then is it asked per primitive.
         const bool anyFlips = pipeline.flippableVertices.load(std::memory_order_relaxed) > 0;
         std::vector<ClipVertex> poly, scratch;  // reused: one polygon at a time
-        std::vector<ClippedVertex> kept;     // the clipper's, or a whole polygon's
+        std::vector<ClippedVertex> kept;        // the clipper's, or a whole polygon's
         for (std::size_t index = begin; index < end; ++index) {
             const AssembledPrimitive& p = primitives[index];
             if (batch.primitive == Primitive::points) {

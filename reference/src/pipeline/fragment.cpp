@@ -419,7 +419,8 @@ struct PlaneSetup {
     const bool fused = policy.planeArithmetic == PlaneArithmetic::fusedAtPixel;
     // planeError, whose llvmpipe bound is planeMagnitude's, without its call.
     if (s.perspective)
-        s.invWMagnitude = fused ? planeMagnitude(prim.invW, s.extent) : planeError(policy, prim, prim.invW, s.extent, height, false);
+        s.invWMagnitude =
+            fused ? planeMagnitude(prim.invW, s.extent) : planeError(policy, prim, prim.invW, s.extent, height, false);
     s.division = policy.planeArithmetic == PlaneArithmetic::softpipeQuad ? 1.0 : 0.0;
     s.vectorized = fused && s.extent.det != 0;
     return s;
@@ -427,9 +428,19 @@ struct PlaneSetup {
 
 [[gnu::always_inline]] inline PlaneLanes planeLanes(const RasterPrimitive& prim, const PlaneSetup& s) {
     const PlaneExtent& e = s.extent;
-    return {{splat(prim.invW[0]), splat(prim.invW[1]), splat(prim.invW[2])},
-            splat(e.x1), splat(e.y1), splat(e.x2), splat(e.y2), splat(std::abs(e.det)), splat(e.x), splat(e.y),
-            splat(s.invWMagnitude), splat(s.division), splat(s.wMax)};
+    PlaneLanes l;
+    l.invW = {splat(prim.invW[0]), splat(prim.invW[1]), splat(prim.invW[2])};
+    l.x1 = splat(e.x1);
+    l.y1 = splat(e.y1);
+    l.x2 = splat(e.x2);
+    l.y2 = splat(e.y2);
+    l.absDet = splat(std::abs(e.det));
+    l.x = splat(e.x);
+    l.y = splat(e.y);
+    l.invWMagnitude = splat(s.invWMagnitude);
+    l.division = splat(s.division);
+    l.wMax = splat(s.wMax);
+    return l;
 }
 
 // Attribute k's plane rounding bound (planeError; under perspective with the 1/w plane's and the
@@ -445,7 +456,8 @@ PlaneBound attributeBound(const Pipeline& pipeline, const RasterPrimitive& prim,
     }
     PlaneBound b;
     if (s.perspective) {
-        b.perW = std::max(0.0, planeError(pipeline.policy, prim, fOverW, s.extent, height, true) + fMax * s.invWMagnitude);
+        b.perW =
+            std::max(0.0, planeError(pipeline.policy, prim, fOverW, s.extent, height, true) + fMax * s.invWMagnitude);
         b.fixed = s.division * fMax;
         b.atMax = std::max(0.0, s.wMax * b.perW + b.fixed);
     } else {
@@ -469,7 +481,7 @@ struct PlaneBound2 {
 
 // attributeBound of attributes k and k + 1 (`pair`), or of k in both lanes.
 [[gnu::always_inline]] inline PlaneBound2 attributeBounds2(const RasterPrimitive& prim, const PlaneSetup& s,
-                                                          const PlaneLanes& l, std::size_t k, bool pair) {
+                                                           const PlaneLanes& l, std::size_t k, bool pair) {
     std::array<Double2, 3> f;
     if (pair) {
         for (std::size_t i = 0; i < 3; ++i) f[i] = Double2{double(prim.a[i][k]), double(prim.a[i][k + 1])};
@@ -520,8 +532,8 @@ double finiteBound(double m) { return std::isfinite(m) ? m : std::numeric_limits
 
 // A bound on every plane rounding bound (attributeBound) over attributes [begin, end) of `prim`
 // (largerOf over them, from 0: those past the attributes in use are 0).
-[[gnu::always_inline]] inline PlaneBound attributeMagnitude(const Pipeline& pipeline, const RasterPrimitive& prim, const PlaneSetup& s,
-                              std::size_t begin, std::size_t end) {
+[[gnu::always_inline]] inline PlaneBound attributeMagnitude(const Pipeline& pipeline, const RasterPrimitive& prim,
+                                                            const PlaneSetup& s, std::size_t begin, std::size_t end) {
     PlaneBound m;
     if (s.vectorized) {
         // largerOf in each lane, then over the lanes. Each part of a bound is ≥ +0, or NaN (a

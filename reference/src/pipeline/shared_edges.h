@@ -43,7 +43,7 @@ struct EdgeTable {
     };
     std::vector<KeyOrSlot> slotOf;
     std::vector<std::uint8_t> directionOf;  // 1 or 2 as Slot::directions; 0: the triangle has no edges
-    std::vector<Slot*> fresh;  // the slots in use, in the order of their first edges (3·i + k)
+    std::vector<Slot*> fresh;               // the slots in use, in the order of their first edges (3·i + k)
 };
 
 // Marks the internal edges (RasterPrimitive::internalEdge, edgeId) of primitives[first, end), one
