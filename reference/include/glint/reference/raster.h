@@ -300,13 +300,12 @@ template <class Emit, class EmitInterior>
 void triangleSpans(const std::array<WindowVertex, 3>& v, const Grid& grid, const Window& window,
                    const std::array<bool, 3>& internal, Emit&& emit, EmitInterior&& emitInterior) {
     // Nearly every triangle is within the band already: only the others are copied and pulled back.
-    if (withinBand(v)) {
-        triangleInBand(v, grid, window, internal, emit, emitInterior, true, Traversal::spans);
-        return;
-    }
+    // One call, so that it is inlined into the caller with its callbacks (two made it a call, and
+    // the callbacks' closures then went through memory).
     std::array<WindowVertex, 3> banded{};
-    if (!bandVertices(v, banded)) return;
-    triangleInBand(banded, grid, window, internal, emit, emitInterior, true, Traversal::spans);
+    const bool within = withinBand(v);
+    if (!within && !bandVertices(v, banded)) return;
+    triangleInBand(within ? v : banded, grid, window, internal, emit, emitInterior, true, Traversal::spans);
 }
 
 // triangle() for vertices within the band |x|, |y| ≤ 2^21, where the int64 snapping and edge
