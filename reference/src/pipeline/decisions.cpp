@@ -36,81 +36,123 @@ struct Contribution {
     Vec3<double> specular{0.0};  // att·spot·f·(n ⊙ ĥ)^s·s_cm·s_cl
 };
 
+// One light's decisions at the vertex and their bounds (the header comment), before any colour.
+struct LightDecisions {
+    bool degenerate = false;  // the vertex may lie on the positional light: VP has no value; nothing else set
+    Vec3<double> vp{0.0};
+    double nl = 0;                // n·VP
+    Vec3<double> ks{0.0};         // s_cm·s_cl
+    bool specular = false;        // ks ≠ 0
+    bool spotted = false;         // the spot factor applies
+    double c = 0, cosCutoff = 0;  // the clamped spot cosine and cos(cutoff), where spotted
+    bool spotIn = true, gateOn = false;      // the decisions as exact arithmetic takes them
+    bool spotFlips = false, gateFlips = false;
+};
+
+LightDecisions lightDecisions(const Light& l, const Policy& policy, const Material& material, const DecisionInputs& in) {
+    constexpr double eps = kFloatEps;
+    LightDecisions out;
+    const Vec3<double> p = vec3Of<double>(glm::dvec3(l.positionEye)) / (l.isPositional() ? l.positionEye.w : 1.0);
+    Vec3<double> vp, dvp;
+    if (l.isPositional()) {
+        const Vec3<double> d = p - in.eye;
+        const Vec3<double> dd = in.eyeError + 16 * eps * abs3(p) + eps * abs3(d);
+        const double len = glm::length(d), lenErr = glm::length(dd);
+        if (len <= lenErr) {
+            out.degenerate = true;
+            return out;
+        }
+        vp = d / len;
+        dvp = dd / len + abs3(vp) * (lenErr / len + 16 * eps);
+    } else {
+        vp = safeNormalize(p);
+        dvp = 16 * eps * abs3(p) / glm::length(p) + 16 * eps * abs3(vp);
+    }
+    out.vp = vp;
+    out.nl = glm::dot(in.normal, vp);
+    out.ks = rgb(material.specular) * rgb(l.specular);
+    out.specular = (out.ks.x != 0 || out.ks.y != 0 || out.ks.z != 0);
+    const double gateBound =
+        sum3(abs3(in.normal) * dvp) + sum3(abs3(vp)) * in.normalError + 3 * eps * sum3(abs3(in.normal * vp));
+    // A zero bound: GL evaluates the decision exactly, and the policy's comparison decides it.
+    out.gateFlips = out.specular && gateBound > 0 && std::abs(out.nl) <= gateBound;
+
+    out.spotted = !l.spotCutoff.isOmni() && (l.isPositional() || policy.spotOnDirectional);
+    if (out.spotted) {
+        const Vec3<double> sd = safeNormalize(vec3Of<double>(l.spotDirectionEye));
+        // The flip is judged on the unclamped cosine: where it is below 0 by more than its
+        // bound, GL's clamped value is 0 exactly (spot/cutoff_90's upper half, lit at 0^0 by
+        // the spec's inclusive boundary and dark by Mesa's strict one: a deviation, no tie).
+        const double raw = glm::dot(-vp, sd);
+        out.c = std::max(raw, 0.0);
+        out.cosCutoff = cosDegrees<double>(l.spotCutoff.degrees());
+        if (policy.clampSpotCosToZero) out.cosCutoff = std::max(out.cosCutoff, 0.0);
+        const double cBound = sum3(abs3(sd) * dvp) + 32 * eps * sum3(abs3(vp) * abs3(sd)) +
+                              3 * eps * sum3(abs3(vp * sd)) + (l.spotCutoff.degrees() == 90.0 ? 0.0 : 4 * eps);
+        out.spotFlips = cBound > 0 && std::abs(raw - out.cosCutoff) <= cBound;
+    }
+    out.spotIn = !out.spotted ||
+                 (policy.spotBoundary == SpotBoundary::inclusive ? out.c >= out.cosCutoff : out.cosCutoff < out.c);
+    out.gateOn = out.nl > 0;
+    return out;
+}
+
 }  // namespace
+
+bool decisionsCanFlip(std::span<const Light> lights, const Policy& policy, const Material& material,
+                      const DecisionInputs& in) {
+    for (const Light& l : lights) {
+        const LightDecisions d = lightDecisions(l, policy, material, in);
+        if (d.degenerate || d.spotFlips || d.gateFlips) return true;
+    }
+    return false;
+}
 
 bool decisionInterval(std::span<const Light> lights, const LightModel& model, const Policy& policy,
                       const Material& material, const DecisionInputs& in, LitInterval& out) {
-    constexpr double eps = kFloatEps;
+    // The decisions first: the colour interval is formed only where one can flip (a vertex in ten
+    // thousand on a lit sphere), and the lights' decisions are taken again there.
+    bool flips = false, degenerate = false;
+    for (const Light& l : lights) {
+        const LightDecisions d = lightDecisions(l, policy, material, in);
+        degenerate = degenerate || d.degenerate;
+        flips = flips || d.spotFlips || d.gateFlips;
+    }
+    if (degenerate) {
+        // VP undefined: every term of that light, and with NaN every channel, may be anything.
+        out.low = {Vec4<double>(0.0), Vec4<double>(0.0)};
+        const bool separate = model.colorControl == ColorControl::separateSpecular;
+        out.high = {Vec4<double>(1.0), separate ? Vec4<double>(1.0) : Vec4<double>(0.0)};
+        return true;
+    }
+    if (!flips) return false;
+
     const Vec3<double> base = rgb(material.emission) + rgb(material.ambient) * rgb(model.ambient);
     const Vec3<double> vpe = vpEye<double>(in.eye, model.localViewer);
     const double s = material.shininess.value();
     Vec3<double> litLow = base, litHigh = base, specLow(0.0), specHigh(0.0);
-    bool flips = false, degenerate = false;
     for (const Light& l : lights) {
-        const Vec3<double> p = vec3Of<double>(glm::dvec3(l.positionEye)) / (l.isPositional() ? l.positionEye.w : 1.0);
-        Vec3<double> vp, dvp;
-        if (l.isPositional()) {
-            const Vec3<double> d = p - in.eye;
-            const Vec3<double> dd = in.eyeError + 16 * eps * abs3(p) + eps * abs3(d);
-            const double len = glm::length(d), lenErr = glm::length(dd);
-            if (len <= lenErr) {
-                degenerate = true;
-                continue;
-            }
-            vp = d / len;
-            dvp = dd / len + abs3(vp) * (lenErr / len + 16 * eps);
-        } else {
-            vp = safeNormalize(p);
-            dvp = 16 * eps * abs3(p) / glm::length(p) + 16 * eps * abs3(vp);
-        }
-        const double nl = glm::dot(in.normal, vp);
-        const Vec3<double> ks = rgb(material.specular) * rgb(l.specular);
-        const bool specular = (ks.x != 0 || ks.y != 0 || ks.z != 0);
-        const double gateBound = sum3(abs3(in.normal) * dvp) + sum3(abs3(vp)) * in.normalError +
-                                 3 * eps * sum3(abs3(in.normal * vp));
-        // A zero bound: GL evaluates the decision exactly, and the policy's comparison decides it.
-        const bool gateFlips = specular && gateBound > 0 && std::abs(nl) <= gateBound;
-
-        const bool spotted = !l.spotCutoff.isOmni() && (l.isPositional() || policy.spotOnDirectional);
-        double c = 0, cosCutoff = 0;
-        bool spotFlips = false;
-        if (spotted) {
-            const Vec3<double> sd = safeNormalize(vec3Of<double>(l.spotDirectionEye));
-            // The flip is judged on the unclamped cosine: where it is below 0 by more than its
-            // bound, GL's clamped value is 0 exactly (spot/cutoff_90's upper half, lit at 0^0 by
-            // the spec's inclusive boundary and dark by Mesa's strict one: a deviation, no tie).
-            const double raw = glm::dot(-vp, sd);
-            c = std::max(raw, 0.0);
-            cosCutoff = cosDegrees<double>(l.spotCutoff.degrees());
-            if (policy.clampSpotCosToZero) cosCutoff = std::max(cosCutoff, 0.0);
-            const double cBound = sum3(abs3(sd) * dvp) + 32 * eps * sum3(abs3(vp) * abs3(sd)) +
-                                  3 * eps * sum3(abs3(vp * sd)) + (l.spotCutoff.degrees() == 90.0 ? 0.0 : 4 * eps);
-            spotFlips = cBound > 0 && std::abs(raw - cosCutoff) <= cBound;
-        }
-        // The decisions as exact arithmetic takes them (GL's, where they cannot flip).
-        const bool spotIn = !spotted || (policy.spotBoundary == SpotBoundary::inclusive ? c >= cosCutoff : cosCutoff < c);
-        const bool gateOn = nl > 0;
+        const LightDecisions d = lightDecisions(l, policy, material, in);
         auto contribution = [&](bool inside, bool gate) {
             Contribution r;
-            const double spot = !spotted ? 1.0 : inside ? lightingPow(c, l.spotExponent.value(), policy) : 0.0;
+            const double spot = !d.spotted ? 1.0 : inside ? lightingPow(d.c, l.spotExponent.value(), policy) : 0.0;
             const double scale = attenuation<double>(l, in.eye) * spot;
             if (scale == 0) return r;
             r.lit = scale * (rgb(material.ambient) * rgb(l.ambient) +
-                             std::max(nl, 0.0) * rgb(material.diffuse) * rgb(l.diffuse));
-            if (gate && specular) {
+                             std::max(d.nl, 0.0) * rgb(material.diffuse) * rgb(l.diffuse));
+            if (gate && d.specular) {
                 const double x = policy.specularModel == SpecularModel::blinnHalfway
-                                     ? clampedDot(in.normal, halfVector<double>(vp, vpe))
-                                     : clampedDot(reflectionVector(in.normal, vp), vpe);
-                r.specular = scale * lightingPow(x, s, policy) * ks;
+                                     ? clampedDot(in.normal, halfVector<double>(d.vp, vpe))
+                                     : clampedDot(reflectionVector(in.normal, d.vp), vpe);
+                r.specular = scale * lightingPow(x, s, policy) * d.ks;
             }
             return r;
         };
-        Contribution lo = contribution(spotIn, gateOn), hi = lo;
-        if (spotFlips || gateFlips) {
-            flips = true;
+        Contribution lo = contribution(d.spotIn, d.gateOn), hi = lo;
+        if (d.spotFlips || d.gateFlips) {
             for (int a = 0; a < 2; ++a)
                 for (int b = 0; b < 2; ++b) {
-                    const bool inside = spotFlips ? a == 1 : spotIn, gate = gateFlips ? b == 1 : gateOn;
+                    const bool inside = d.spotFlips ? a == 1 : d.spotIn, gate = d.gateFlips ? b == 1 : d.gateOn;
                     const Contribution k = contribution(inside, gate);
                     lo.lit = glm::min(lo.lit, k.lit);
                     hi.lit = glm::max(hi.lit, k.lit);
@@ -123,14 +165,6 @@ bool decisionInterval(std::span<const Light> lights, const LightModel& model, co
         specLow += lo.specular;
         specHigh += hi.specular;
     }
-    if (degenerate) {
-        // VP undefined: every term of that light, and with NaN every channel, may be anything.
-        out.low = {Vec4<double>(0.0), Vec4<double>(0.0)};
-        const bool separate = model.colorControl == ColorControl::separateSpecular;
-        out.high = {Vec4<double>(1.0), separate ? Vec4<double>(1.0) : Vec4<double>(0.0)};
-        return true;
-    }
-    if (!flips) return false;
     const double alpha = material.diffuse.a;
     const LitColor<double> low = litColor(litLow, specLow, alpha, model.colorControl);
     const LitColor<double> high = litColor(litHigh, specHigh, alpha, model.colorControl);

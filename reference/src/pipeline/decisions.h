@@ -42,6 +42,11 @@ struct LitInterval {
 // Whether some decision of `material`'s lighting at the vertex can flip within GL's error, and if
 // so the interval of its lit colour over every combination of the flippable decisions (a vertex
 // on a positional light: every channel in [0, 1]). `flips` false leaves `out` unset.
+// Whether decisionInterval() returns true for these inputs, without forming the interval: the
+// vertex stage's test at every vertex (a vertex in ten thousand flips on a lit sphere).
+[[nodiscard]] bool decisionsCanFlip(std::span<const Light> lights, const Policy& policy, const Material& material,
+                                    const DecisionInputs& in);
+
 [[nodiscard]] bool decisionInterval(std::span<const Light> lights, const LightModel& model, const Policy& policy,
                                     const Material& material, const DecisionInputs& in, LitInterval& out);
 

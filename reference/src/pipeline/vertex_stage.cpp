@@ -188,11 +188,14 @@ ShadedVertex shadeVertex(const Pipeline& pipeline, const DrawBatch& batch, const
         return out;  // flat colours are unused under Phong shading
     }
     LitColor<float> front, back;
+    // The faces' materials after colour material (read only with lighting on; the back's only
+    // with two-sided lighting).
+    Material fm, bm;
     if (s.lighting) {
-        const Material fm = applyColorMaterial(materials.front, s.colorMaterial, Face::front, input.color);
+        fm = applyColorMaterial(materials.front, s.colorMaterial, Face::front, input.color);
         front = pipeline.light(vEye, n, fm, materials.prepared ? &materials.preparedFront : nullptr);
         if (s.lightModel.twoSide) {
-            const Material bm = applyColorMaterial(materials.back, s.colorMaterial, Face::back, input.color);
+            bm = applyColorMaterial(materials.back, s.colorMaterial, Face::back, input.color);
             const std::array<bool, 3>& fromFront = setup.backFromFront;
             if (fromFront[0] || fromFront[1] || fromFront[2]) back = lightBackMesa(pipeline, vEye, -n, bm, fm, fromFront);
             else back = pipeline.light(vEye, -n, bm, materials.prepared ? &materials.preparedBack : nullptr);
@@ -208,8 +211,7 @@ ShadedVertex shadeVertex(const Pipeline& pipeline, const DrawBatch& batch, const
             out.vertex.sensitivity.pow = std::max(out.vertex.sensitivity.pow, float(k.pow));
         };
         sense(fm, nD);
-        if (s.lightModel.twoSide)
-            sense(applyColorMaterial(materials.back, s.colorMaterial, Face::back, input.color), -nD);
+        if (s.lightModel.twoSide) sense(bm, -nD);
     } else {
         front.primary = clampColor(color);
         back = front;
@@ -219,26 +221,23 @@ ShadedVertex shadeVertex(const Pipeline& pipeline, const DrawBatch& batch, const
         // interval's end in the low and high frames (decisions.h).
         const DecisionInputs in = decisionInputs(setup, input, eye);
         const std::span<const Light> lights(pipeline.expanded.lightsEye);
-        // A face whose decisions cannot flip keeps its own colour at both ends.
-        auto intervalOf = [&](const Material& m, const DecisionInputs& at, const LitColor<float>& own, LitInterval& interval) {
-            if (decisionInterval(lights, s.lightModel, pipeline.policy, m, at, interval)) return true;
-            const LitColor<double> c{Vec4<double>(own.primary), Vec4<double>(own.secondary)};
-            interval = {c, c};
-            return false;
-        };
-        LitInterval fi, bi;
-        bool flips =
-            intervalOf(applyColorMaterial(materials.front, s.colorMaterial, Face::front, input.color), in, front, fi);
+        DecisionInputs backIn;
         if (s.lightModel.twoSide) {
-            DecisionInputs backIn = in;
+            backIn = in;
             backIn.normal = -in.normal;
-            flips = intervalOf(applyColorMaterial(materials.back, s.colorMaterial, Face::back, input.color), backIn, back,
-                             bi) ||
-                    flips;
-        } else {
-            bi = fi;
         }
-        if (flips) {
+        const bool frontFlips = decisionsCanFlip(lights, pipeline.policy, fm, in);
+        const bool backFlips = s.lightModel.twoSide && decisionsCanFlip(lights, pipeline.policy, bm, backIn);
+        if (frontFlips || backFlips) {
+            // A face whose decisions cannot flip keeps its own colour at both ends.
+            auto intervalOf = [&](bool faceFlips, const Material& m, const DecisionInputs& at, const LitColor<float>& own) {
+                LitInterval interval;
+                if (faceFlips && decisionInterval(lights, s.lightModel, pipeline.policy, m, at, interval)) return interval;
+                const LitColor<double> c{Vec4<double>(own.primary), Vec4<double>(own.secondary)};
+                return LitInterval{c, c};
+            };
+            const LitInterval fi = intervalOf(frontFlips, fm, in, front);
+            const LitInterval bi = s.lightModel.twoSide ? intervalOf(backFlips, bm, backIn, back) : fi;
             pipeline.flippableVertices.fetch_add(1, std::memory_order_relaxed);
             out.flips = true;
             // The interval's end, widened to hold the reference's own (float) colour.
