@@ -75,14 +75,20 @@ inline LightingSensitivity lightingSensitivity(std::span<const Light> lights, co
             x = policy.specularModel == SpecularModel::blinnHalfway ? clampedDot(n, halfVector<double>(vp, vpe))
                                                                    : clampedDot(reflectionVector(n, vp), vpe);
         }
-        const double specular = ks > 0 ? ks * std::pow(std::max(x, 1.0), s) : 0.0;
+        // x^s once for both terms, and no pow where std::pow's value is known exactly: 1^s = 1 for
+        // every s, so max(x, 1)^s takes one only where x > 1 (or NaN), and then it is x^s; x is +0
+        // (a clamped dot: the light behind the point) for half a sphere, and +0^s = +0 for s > 0.
+        const double xMax = std::max(x, 1.0);
+        const bool powTerm = ks > 0 && s > 0;
+        const double xs = xMax != 1.0 || (powTerm && x != 0) ? std::pow(x, s) : 0.0;
+        const double specular = ks > 0 ? ks * (xMax != 1.0 ? xs : 1.0) : 0.0;
         const double light = scale * (maxChannelProduct(m.ambient, l.ambient) +
                                       maxChannelProduct(m.diffuse, l.diffuse) * std::max(nLength, 1.0) + specular);
         int factors = 1;
         if (l.isPositional() && !l.attenuation.isDefault()) ++factors;
         if (!l.spotCutoff.isOmni()) ++factors;
         out.rounding += factors * light;
-        if (ks > 0 && s > 0) out.pow += scale * ks * std::max(s, 1.0) * std::pow(x, s);
+        if (powTerm) out.pow += scale * ks * std::max(s, 1.0) * xs;
     }
     if (!std::isfinite(out.rounding)) out.rounding = std::numeric_limits<double>::max();
     if (!std::isfinite(out.pow)) out.pow = std::numeric_limits<double>::max();
