@@ -39,13 +39,14 @@ struct VertexErrors {
     double clip = 0;  // γ·Σ_j |m_ij v_j|, the largest over the four clip coordinates
 };
 
-// A matrix's rows as plain arrays, for the error bounds' sums of |m_ij v_j|: glm's m[c][r] and
+// A matrix's rows of |m_ij| as plain arrays, for the error bounds' sums of |m_ij v_j| (as
+// |m_ij|·|v_j|, which rounds to the same value: rounding is symmetric in sign): glm's m[c][r] and
 // v[c] are a switch on the index each, which -O2 kept inside those loops (a sixth of the vertex's
 // own instructions). The sums add the same terms in the same order.
-template <int C, int R> std::array<std::array<double, C>, R> rowsOf(const glm::mat<C, R, double, glm::defaultp>& m) {
+template <int C, int R> std::array<std::array<double, C>, R> absRowsOf(const glm::mat<C, R, double, glm::defaultp>& m) {
     std::array<std::array<double, C>, R> rows{};
     for (int r = 0; r < R; ++r)
-        for (int c = 0; c < C; ++c) rows[std::size_t(r)][std::size_t(c)] = m[c][r];
+        for (int c = 0; c < C; ++c) rows[std::size_t(r)][std::size_t(c)] = std::abs(m[c][r]);
     return rows;
 }
 
@@ -53,14 +54,14 @@ template <int C, int R> std::array<std::array<double, C>, R> rowsOf(const glm::m
 class VertexErrorModel {
 public:
     VertexErrorModel(const glm::dmat4& projection, const glm::dmat4& modelview, int width, int height, int subpixelBits)
-        : mvp_(projection * modelview), mvpRows_(rowsOf(mvp_)), pf_(projection), mvf_(modelview), pmvf_(pf_ * mvf_), width_(width),
+        : mvp_(projection * modelview), mvpRows_(absRowsOf(mvp_)), pf_(projection), mvf_(modelview), pmvf_(pf_ * mvf_), width_(width),
           height_(height), scale_(std::ldexp(1.0, subpixelBits)), snapError_(raster::snapError(subpixelBits)) {}
 
     [[nodiscard]] VertexErrors operator()(const glm::dvec3& p, const glm::dvec4& clip) const {
-        const std::array<double, 4> v{p.x, p.y, p.z, 1.0};
+        const std::array<double, 4> v{std::abs(p.x), std::abs(p.y), std::abs(p.z), 1.0};
         std::array<double, 4> sum{};
         for (std::size_t r = 0; r < 4; ++r)
-            for (std::size_t c = 0; c < 4; ++c) sum[r] += std::abs(mvpRows_[r][c] * v[c]);
+            for (std::size_t c = 0; c < 4; ++c) sum[r] += mvpRows_[r][c] * v[c];
         const double gamma = 16 * kFloatEps;
         const double w = std::abs(clip.w);
         const glm::dvec3 ndc = glm::dvec3(clip) / clip.w;
@@ -85,17 +86,18 @@ public:
         auto winOf = [&](const glm::vec4& c) {
             return glm::dvec2((c.x / c.w + 1.0f) * float(width_) / 2.0f, (c.y / c.w + 1.0f) * float(height_) / 2.0f);
         };
-        const bool onGrid =
-            std::floor(winD.x * scale_) == winD.x * scale_ && std::floor(winD.y * scale_) == winD.y * scale_;
+        auto onGrid = [&] {
+            return std::floor(winD.x * scale_) == winD.x * scale_ && std::floor(winD.y * scale_) == winD.y * scale_;
+        };
         const bool exact =
-            glm::dvec3(vf) == p && onGrid && winOf(pf_ * (mvf_ * vf)) == winD && winOf(pmvf_ * vf) == winD;
+            glm::dvec3(vf) == p && onGrid() && winOf(pf_ * (mvf_ * vf)) == winD && winOf(pmvf_ * vf) == winD;
         e.position = exact ? 0.0 : snapError_ + std::hypot(errX, errY);
         return e;
     }
 
 private:
     glm::dmat4 mvp_;
-    std::array<std::array<double, 4>, 4> mvpRows_;
+    std::array<std::array<double, 4>, 4> mvpRows_;  // absRowsOf(mvp_)
     glm::mat4 pf_, mvf_, pmvf_;  // float P, MV and P·MV, as GL may compose them
     int width_, height_;
     double scale_, snapError_;
@@ -114,8 +116,8 @@ struct BatchVertexSetup {
     glm::dmat4 modelview;
     Mat3<double> normalMatrixD;
     double rescaleD;
-    std::array<std::array<double, 4>, 4> modelviewRows;  // rowsOf(modelview)
-    std::array<std::array<double, 3>, 3> normalRowsD;    // rowsOf(normalMatrixD)
+    std::array<std::array<double, 4>, 4> modelviewRows;  // absRowsOf(modelview)
+    std::array<std::array<double, 3>, 3> normalRowsD;    // absRowsOf(normalMatrixD)
     // Policy::backLightProducts = mesa22_3: the back terms Mesa forms from the front (back_products.h).
     std::array<bool, 3> backFromFront{};
 };
@@ -127,24 +129,26 @@ struct BatchVertexSetup {
 // taken to within 16ε·‖n_eye‖ plus the product's own γ·Σ_j |N_ij n_j|. A normal turned by 2^-24 rad
 // is then within its bound, and a vertex whose n·VP is 0 exactly (hard/grazing_light_plane) may be
 // lit or not.
-DecisionInputs decisionInputs(const BatchVertexSetup& setup, const Vertex& input, const glm::dvec4& eye) {
+// `eyeDivided`: the eye position divided by its w.
+DecisionInputs decisionInputs(const BatchVertexSetup& setup, const Vertex& input, const glm::dvec4& eye,
+                              const Vec3<double>& eyeDivided) {
     constexpr double gamma = 16 * kFloatEps;
     DecisionInputs in;
-    in.eye = Vec3<double>(eye) / eye.w;
-    const std::array<double, 4> v{input.position.x, input.position.y, input.position.z, 1.0};
+    in.eye = eyeDivided;
+    const std::array<double, 4> v{std::abs(input.position.x), std::abs(input.position.y), std::abs(input.position.z), 1.0};
     std::array<double, 3> eyeError{};
     for (std::size_t r = 0; r < 3; ++r) {
         double sum = 0;
-        for (std::size_t c = 0; c < 4; ++c) sum += std::abs(setup.modelviewRows[r][c] * v[c]);
+        for (std::size_t c = 0; c < 4; ++c) sum += setup.modelviewRows[r][c] * v[c];
         eyeError[r] = gamma * sum / std::abs(eye.w);
     }
     in.eyeError = Vec3<double>(eyeError[0], eyeError[1], eyeError[2]);
     Vec3<double> n = setup.normalMatrixD * Vec3<double>(input.normal);
-    const std::array<double, 3> normal{input.normal.x, input.normal.y, input.normal.z};
+    const std::array<double, 3> normal{std::abs(input.normal.x), std::abs(input.normal.y), std::abs(input.normal.z)};
     double product = 0;
     for (std::size_t r = 0; r < 3; ++r) {
         double sum = 0;
-        for (std::size_t c = 0; c < 3; ++c) sum += std::abs(setup.normalRowsD[r][c] * normal[c]);
+        for (std::size_t c = 0; c < 3; ++c) sum += setup.normalRowsD[r][c] * normal[c];
         product = std::max(product, gamma * sum);
     }
     double scale = 1;
@@ -162,17 +166,27 @@ DecisionInputs decisionInputs(const BatchVertexSetup& setup, const Vertex& input
     return in;
 }
 
-ShadedVertex shadeVertex(const Pipeline& pipeline, const DrawBatch& batch, const BatchMaterials& materials,
-                         const BatchVertexSetup& setup, const Vertex& input) {
+// The face's material after colour material: `m` itself where colour material is off, else the
+// result in `storage`.
+const Material& faceMaterial(const Material& m, const ColorMaterial& cm, Face face, const Color& color, Material& storage) {
+    if (!cm.enabled) return m;
+    storage = applyColorMaterial(m, cm, face, color);
+    return storage;
+}
+
+// Into `out`, which it overwrites whole (in place: a ShadedVertex is 200 bytes).
+void shadeVertex(const Pipeline& pipeline, const DrawBatch& batch, const BatchMaterials& materials,
+                 const BatchVertexSetup& setup, const Vertex& input, ShadedVertex& out) {
     const SceneDesc& s = pipeline.scene;
-    ShadedVertex out;
+    out = ShadedVertex{};
     const glm::dvec4 eye = batch.modelview * glm::dvec4(input.position, 1.0);
     out.vertex.clip = pipeline.expanded.projection * eye;
     const VertexErrors e = setup.errors(input.position, out.vertex.clip);
     out.vertex.err = e.position;
     out.vertex.zErr = e.depth;
     out.vertex.clipErr = e.clip;
-    const Vec3<float> vEye(float(eye.x / eye.w), float(eye.y / eye.w), float(eye.z / eye.w));
+    const Vec3<double> eyeDivided = Vec3<double>(eye) / eye.w;
+    const Vec3<float> vEye(eyeDivided);
     const Vec3<float> n = normalEye<float>(setup.normalMatrix, setup.rescale, vec3Of<float>(input.normal), setup.normals);
     const Vec4<float> color = vec4Of<float>(input.color);
     Attrs& a = out.vertex.a;
@@ -185,17 +199,20 @@ ShadedVertex shadeVertex(const Pipeline& pipeline, const DrawBatch& batch, const
             a[phong::normal + std::size_t(i)] = n[i];
         }
         store(a, phong::color, color);
-        return out;  // flat colours are unused under Phong shading
+        return;  // flat colours are unused under Phong shading
     }
     LitColor<float> front, back;
-    // The faces' materials after colour material (read only with lighting on; the back's only
+    // The faces' materials after colour material, where they are read (lighting on; the back
     // with two-sided lighting).
-    Material fm, bm;
+    Material fmStorage, bmStorage;
+    const Material& fm =
+        s.lighting ? faceMaterial(materials.front, s.colorMaterial, Face::front, input.color, fmStorage) : materials.front;
+    const Material& bm = s.lighting && s.lightModel.twoSide
+                             ? faceMaterial(materials.back, s.colorMaterial, Face::back, input.color, bmStorage)
+                             : materials.back;
     if (s.lighting) {
-        fm = applyColorMaterial(materials.front, s.colorMaterial, Face::front, input.color);
         front = pipeline.light(vEye, n, fm, materials.prepared ? &materials.preparedFront : nullptr);
         if (s.lightModel.twoSide) {
-            bm = applyColorMaterial(materials.back, s.colorMaterial, Face::back, input.color);
             const std::array<bool, 3>& fromFront = setup.backFromFront;
             if (fromFront[0] || fromFront[1] || fromFront[2]) back = lightBackMesa(pipeline, vEye, -n, bm, fm, fromFront);
             else back = pipeline.light(vEye, -n, bm, materials.prepared ? &materials.preparedBack : nullptr);
@@ -219,7 +236,7 @@ ShadedVertex shadeVertex(const Pipeline& pipeline, const DrawBatch& batch, const
     if (setup.decisions) {
         // A vertex whose decisions can flip: counted in the reference frame, lit with its
         // interval's end in the low and high frames (decisions.h).
-        const DecisionInputs in = decisionInputs(setup, input, eye);
+        const DecisionInputs in = decisionInputs(setup, input, eye, eyeDivided);
         const std::span<const Light> lights(pipeline.expanded.lightsEye);
         DecisionInputs backIn;
         if (s.lightModel.twoSide) {
@@ -260,7 +277,6 @@ ShadedVertex shadeVertex(const Pipeline& pipeline, const DrawBatch& batch, const
     store(a, gouraud::backSecondary, back.secondary);
     out.flatFront = toVec4(colorSum(front, setup.clampSum));
     out.flatBack = toVec4(colorSum(back, setup.clampSum));
-    return out;
 }
 
 // The dedup's hash of a vertex's twelve words and its material state: the words in pairs, each
@@ -435,24 +451,24 @@ struct BatchShading {
                 s.framebuffer == FramebufferFormat::rgba8,
                 VertexErrorModel(pipeline.expanded.projection, batch.modelview, s.width, s.height, pipeline.policy.subpixelBits),
                 s.lighting && pipeline.shading != Shading::phong, batch.modelview, normalMatrix<double>(batch.modelview),
-                rescaleFactor<double>(batch.modelview), rowsOf(batch.modelview), rowsOf(normalMatrix<double>(batch.modelview)),
+                rescaleFactor<double>(batch.modelview), absRowsOf(batch.modelview), absRowsOf(normalMatrix<double>(batch.modelview)),
                 backFromFront};
     }
 
-    // Input vertex i of the batch, with its window position, depth and 1/w (its id left unset).
-    [[nodiscard]] ShadedVertex operator()(const Pipeline& pipeline, const DrawBatch& batch, const BatchMaterials& materials,
-                                          std::size_t i) const {
+    // Input vertex i of the batch into `shaded`, with its window position, depth and 1/w (its id
+    // left unset).
+    void operator()(const Pipeline& pipeline, const DrawBatch& batch, const BatchMaterials& materials, std::size_t i,
+                    ShadedVertex& shaded) const {
         const SceneDesc& s = pipeline.scene;
         // A material change between vertices: this vertex's state (materialOf).
         const BatchMaterials& m = batch.materialOf.empty() ? materials : materials.states[batch.materialOf[i]];
-        ShadedVertex shaded = shadeVertex(pipeline, batch, m, setup, batch.vertices[i]);
+        shadeVertex(pipeline, batch, m, setup, batch.vertices[i], shaded);
         shaded.window = viewport.window(shaded.vertex);
         // Only a vertex GL has a finite window position for; the clipper takes the others.
         if (floatWindows && shaded.vertex.clip.w > 0)
             shaded.window = swiftshaderWindow(mvpf, batch.vertices[i].position, s.width, s.height, shaded.window.err);
         shaded.z = viewport.depth(shaded.vertex);
         shaded.invW = 1 / shaded.vertex.clip.w;
-        return shaded;
     }
 };
 
@@ -478,7 +494,7 @@ void shadeVertices(const Pipeline& pipeline, const DrawBatch& batch, const Batch
     // Each vertex on its own: the result does not depend on how they are shared out.
     pipeline.team->run(vertices.distinct.size(), pipeline.threads, 1024, [&](std::size_t, std::size_t begin, std::size_t end) {
         for (std::size_t k = begin; k < end; ++k) {
-            out[k] = shade(pipeline, batch, materials, vertices.distinct[k]);
+            shade(pipeline, batch, materials, vertices.distinct[k], out[k]);
             out[k].vertex.id = vertices.positionId[k];
         }
     });
@@ -489,7 +505,7 @@ void shadeInputs(const Pipeline& pipeline, const DrawBatch& batch, const BatchMa
     const BatchShading shade(pipeline, batch, backFromFront);
     out.resize(inputs.size());
     pipeline.team->run(inputs.size(), pipeline.threads, 1024, [&](std::size_t, std::size_t begin, std::size_t end) {
-        for (std::size_t k = begin; k < end; ++k) out[k] = shade(pipeline, batch, materials, inputs[k]);
+        for (std::size_t k = begin; k < end; ++k) shade(pipeline, batch, materials, inputs[k], out[k]);
     });
 }
 
