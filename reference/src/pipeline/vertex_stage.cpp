@@ -286,7 +286,7 @@ void shadeVertex(const Pipeline& pipeline, const DrawBatch& batch, const BatchMa
 // would not do: a sign flip adds 2^63 whatever the constant, so a vertex mirrored in two words
 // (x and n_x) would collide with its mirror. Which slots the vertices take changes nothing else
 // (probe_table.h).
-std::uint64_t vertexHash(const Vertex& v, std::uint32_t material) {
+[[gnu::always_inline]] inline std::uint64_t vertexHash(const Vertex& v, std::uint32_t material) {
     static_assert(sizeof(Vertex) == 12 * sizeof(double), "Vertex is twelve doubles, no padding");
     __extension__ using Wide = unsigned __int128;
     static constexpr std::array<std::uint64_t, 12> kSalt = {
@@ -309,6 +309,31 @@ std::uint64_t vertexHash(const Vertex& v, std::uint32_t material) {
     return fold(h ^ 0x8ebc6af09c88c6e3u, 0x589965cc75374cc3u);
 }
 
+// Groups items [begin, end) by value into `table` (reset): rank[i] is the number of i's value
+// among them, values numbered in the order of their first items, which `firsts` lists. `equal`
+// is taken by value, and the arrays as pointers, so that the loop keeps them in registers (through
+// the lambdas' captured references it reloaded them at every item: a third of the grouping).
+template <class Equal>
+void groupRange(runtime::ProbeTable<runtime::GroupSlot>& table, const std::uint64_t* hashes, std::size_t begin,
+                std::size_t end, const Equal equal, std::uint32_t* rank, std::vector<std::uint32_t>& firsts) {
+    firsts.clear();
+    table.reset(2 * (end - begin));
+    for (std::size_t i = begin; i < end; ++i) {
+        const std::uint64_t hash = hashes[i];
+        const std::uint16_t tag = std::uint16_t(hash >> 48);
+        const auto found = table.find(
+            hash, [&](const runtime::GroupSlot& slot) { return slot.tag == tag && equal(i, std::size_t(slot.index)); });
+        if (found.fresh) {
+            found.slot->index = std::int32_t(i);
+            found.slot->tag = tag;
+            rank[i] = std::uint32_t(firsts.size());
+            firsts.push_back(std::uint32_t(i));
+        } else {
+            rank[i] = rank[std::size_t(found.slot->index)];
+        }
+    }
+}
+
 // Groups items 0 … n − 1 by value, given their hashes and `equal`, on up to `threads` threads
 // (vertices.chunks is working space): rank[i] is the number of i's value, values numbered in the
 // order of their first items, and firsts lists each value's first item in that order, as
@@ -317,36 +342,17 @@ std::uint64_t vertexHash(const Vertex& v, std::uint32_t material) {
 // chunk, and the chunks and their firsts are in item order), and the chunks renumber their items.
 template <class Equal>
 void groupInOrder(runtime::Team& team, int threads, std::size_t n, const std::vector<std::uint64_t>& hashes,
-                  DistinctVertices& work, Equal equal, std::vector<std::uint32_t>& rank,
+                  DistinctVertices& work, const Equal& equal, std::vector<std::uint32_t>& rank,
                   std::vector<std::uint32_t>& firsts) {
     rank.resize(n);
     constexpr std::size_t kMinChunk = 8192;
     const std::size_t chunks = std::clamp<std::size_t>(n / kMinChunk, 1, std::size_t(std::clamp(threads, 1, team.size())));
     if (work.chunks.size() < chunks) work.chunks.resize(chunks);
-    auto findIn = [&](runtime::ProbeTable<runtime::GroupSlot>& table, std::size_t i, auto&& sameAs) {
-        const std::uint16_t tag = std::uint16_t(hashes[i] >> 48);
-        const auto found = table.find(hashes[i], [&](const runtime::GroupSlot& slot) {
-            return slot.tag == tag && sameAs(std::size_t(slot.index));
-        });
-        if (found.fresh) found.slot->tag = tag;
-        return found;
-    };
     team.run(n, int(chunks), kMinChunk, [&](std::size_t c, std::size_t begin, std::size_t end) {
         DistinctVertices::Chunk& chunk = work.chunks[c];
         chunk.begin = begin;
         chunk.end = end;
-        chunk.firsts.clear();
-        chunk.table.reset(2 * (end - begin));
-        for (std::size_t i = begin; i < end; ++i) {
-            const auto found = findIn(chunk.table, i, [&](std::size_t j) { return equal(i, j); });
-            if (found.fresh) {
-                found.slot->index = std::int32_t(i);
-                rank[i] = std::uint32_t(chunk.firsts.size());
-                chunk.firsts.push_back(std::uint32_t(i));
-            } else {
-                rank[i] = rank[std::size_t(found.slot->index)];
-            }
-        }
+        groupRange(chunk.table, hashes.data(), begin, end, equal, rank.data(), chunk.firsts);
     });
     if (chunks == 1) {
         firsts.swap(work.chunks[0].firsts);
@@ -361,9 +367,13 @@ void groupInOrder(runtime::Team& team, int threads, std::size_t n, const std::ve
         chunk.globalRank.resize(chunk.firsts.size());
         for (std::size_t k = 0; k < chunk.firsts.size(); ++k) {
             const std::size_t i = chunk.firsts[k];
+            const std::uint16_t tag = std::uint16_t(hashes[i] >> 48);
             // The slot holds the value's number; its first item is firsts[number].
-            const auto found = findIn(work.table, i, [&](std::size_t number) { return equal(i, firsts[number]); });
+            const auto found = work.table.find(hashes[i], [&](const runtime::GroupSlot& slot) {
+                return slot.tag == tag && equal(i, firsts[std::size_t(slot.index)]);
+            });
             if (found.fresh) {
+                found.slot->tag = tag;
                 found.slot->index = std::int32_t(firsts.size());
                 firsts.push_back(std::uint32_t(i));
             }
@@ -376,37 +386,61 @@ void groupInOrder(runtime::Team& team, int threads, std::size_t n, const std::ve
     });
 }
 
+// Two input vertices are the same when their material states are (`materials`: each vertex's,
+// DrawBatch::materialOf, or null for one material throughout) and their twelve words are, bit for
+// bit.
+struct SameVertex {
+    const Vertex* vertices;
+    const std::uint32_t* materials;
+    bool operator()(std::size_t i, std::size_t j) const {
+        if (materials && materials[i] != materials[j]) return false;
+        return std::memcmp(&vertices[i], &vertices[j], sizeof(Vertex)) == 0;
+    }
+};
+
+// A distinct vertex's position with −0 as +0 (`distinct`: its input vertex).
+struct PositionOf {
+    const Vertex* vertices;
+    const std::uint32_t* distinct;
+    std::array<double, 3> operator()(std::size_t d) const {
+        const glm::dvec3& p = vertices[distinct[d]].position;
+        return {p.x + 0.0, p.y + 0.0, p.z + 0.0};  // + 0.0: −0 becomes +0
+    }
+};
+
+struct SamePosition {
+    PositionOf position;
+    bool operator()(std::size_t d, std::size_t e) const { return position(d) == position(e); }
+};
+
 // `materialOf`: each vertex's material state (DrawBatch::materialOf), or empty: vertices lit with
 // different materials are distinct even where their attributes agree.
 void findDistinctVertices(const std::vector<Vertex>& vertices, const std::vector<std::uint32_t>& materialOf,
                           runtime::Team& team, int threads, DistinctVertices& found) {
     const std::size_t n = vertices.size();
     const std::uint32_t* const materials = materialOf.empty() ? nullptr : materialOf.data();
-    const auto material = [&](std::size_t i) { return materials ? materials[i] : std::uint32_t(0); };
     found.hashes.resize(n);
     team.run(n, threads, 4096, [&](std::size_t, std::size_t begin, std::size_t end) {
-        for (std::size_t i = begin; i < end; ++i) found.hashes[i] = vertexHash(vertices[i], material(i));
+        const Vertex* const v = vertices.data();
+        std::uint64_t* const hashes = found.hashes.data();
+        if (materials)
+            for (std::size_t i = begin; i < end; ++i) hashes[i] = vertexHash(v[i], materials[i]);
+        else
+            for (std::size_t i = begin; i < end; ++i) hashes[i] = vertexHash(v[i], 0);
     });
-    groupInOrder(
-        team, threads, n, found.hashes, found,
-        [&](std::size_t i, std::size_t j) {
-            return material(i) == material(j) && std::memcmp(&vertices[i], &vertices[j], sizeof(Vertex)) == 0;
-        },
-        found.distinctOf, found.distinct);
+    groupInOrder(team, threads, n, found.hashes, found, SameVertex{vertices.data(), materials}, found.distinctOf,
+                 found.distinct);
 
     // Position ids over the distinct vertices: the first distinct vertex of the same position.
-    auto position = [&](std::size_t d) {
-        const glm::dvec3& p = vertices[found.distinct[d]].position;
-        return std::array<double, 3>{p.x + 0.0, p.y + 0.0, p.z + 0.0};  // + 0.0: −0 becomes +0
-    };
+    const PositionOf position{vertices.data(), found.distinct.data()};
     const std::size_t distinct = found.distinct.size();
     found.hashes.resize(distinct);
     team.run(distinct, threads, 4096, [&](std::size_t, std::size_t begin, std::size_t end) {
-        for (std::size_t d = begin; d < end; ++d) found.hashes[d] = runtime::hashWords(position(d));
+        std::uint64_t* const hashes = found.hashes.data();
+        for (std::size_t d = begin; d < end; ++d) hashes[d] = runtime::hashWords(position(d));
     });
-    groupInOrder(
-        team, threads, distinct, found.hashes, found, [&](std::size_t d, std::size_t e) { return position(d) == position(e); },
-        found.positionRank, found.positionFirsts);
+    groupInOrder(team, threads, distinct, found.hashes, found, SamePosition{position}, found.positionRank,
+                 found.positionFirsts);
     found.positionId.resize(distinct);
     for (std::size_t d = 0; d < distinct; ++d) found.positionId[d] = found.positionFirsts[found.positionRank[d]];
 }
