@@ -310,19 +310,37 @@ void shadeVertex(const Pipeline& pipeline, const DrawBatch& batch, const BatchMa
 }
 
 // Groups items [begin, end) by value into `table` (reset): rank[i] is the number of i's value
-// among them, values numbered in the order of their first items, which `firsts` lists. `equal`
-// is taken by value, and the arrays as pointers, so that the loop keeps them in registers (through
-// the lambdas' captured references it reloaded them at every item: a third of the grouping).
-template <class Equal>
-void groupRange(runtime::ProbeTable<runtime::GroupSlot>& table, const std::uint64_t* hashes, std::size_t begin,
-                std::size_t end, const Equal equal, std::uint32_t* rank, std::vector<std::uint32_t>& firsts) {
+// among them, values numbered in the order of their first items, which `firsts` lists. `Keys`
+// gives an item's hash (hash(i), written to hashes[i] where taken, for every first) and whether two
+// are equal (equal(i, j)); with Keys::kRecent, also a word of the item (word(i)) by which the last
+// item of each of 64 classes of words is kept, and an item equal to the last of its class takes
+// its number without a hash or the table (Keys::kRecent says why that pays). `keys` is taken by
+// value and the arrays as pointers, so that the loop keeps them in registers (through lambdas'
+// captured references it reloaded them at every item: a third of the grouping).
+template <class Keys>
+void groupRange(runtime::ProbeTable<runtime::GroupSlot>& table, const Keys keys, std::size_t begin, std::size_t end,
+                std::uint64_t* hashes, std::uint32_t* rank, std::vector<std::uint32_t>& firsts) {
     firsts.clear();
     table.reset(2 * (end - begin));
+    std::array<std::size_t, 64> last;
+    last.fill(end);  // none yet: not below the item
     for (std::size_t i = begin; i < end; ++i) {
-        const std::uint64_t hash = hashes[i];
+        [[maybe_unused]] std::size_t* lastOfClass = nullptr;
+        if constexpr (Keys::kRecent) {
+            const std::uint64_t word = keys.word(i);
+            lastOfClass = &last[std::size_t((word * 0x9e3779b97f4a7c15u) >> 58)];
+            const std::size_t j = *lastOfClass;
+            *lastOfClass = i;
+            if (j < i && keys.word(j) == word && keys.equal(i, j)) {
+                rank[i] = rank[j];
+                continue;
+            }
+        }
+        const std::uint64_t hash = keys.hash(i);
+        hashes[i] = hash;
         const std::uint16_t tag = std::uint16_t(hash >> 48);
         const auto found = table.find(
-            hash, [&](const runtime::GroupSlot& slot) { return slot.tag == tag && equal(i, std::size_t(slot.index)); });
+            hash, [&](const runtime::GroupSlot& slot) { return slot.tag == tag && keys.equal(i, std::size_t(slot.index)); });
         if (found.fresh) {
             found.slot->index = std::int32_t(i);
             found.slot->tag = tag;
@@ -334,17 +352,18 @@ void groupRange(runtime::ProbeTable<runtime::GroupSlot>& table, const std::uint6
     }
 }
 
-// Groups items 0 … n − 1 by value, given their hashes and `equal`, on up to `threads` threads
-// (vertices.chunks is working space): rank[i] is the number of i's value, values numbered in the
-// order of their first items, and firsts lists each value's first item in that order, as
-// runtime::groupByKey on one thread would find them. Each chunk groups its own items; this thread
-// then groups the chunks' firsts in chunk order (a value's first item overall is the first of its
-// chunk, and the chunks and their firsts are in item order), and the chunks renumber their items.
-template <class Equal>
-void groupInOrder(runtime::Team& team, int threads, std::size_t n, const std::vector<std::uint64_t>& hashes,
-                  DistinctVertices& work, const Equal& equal, std::vector<std::uint32_t>& rank,
-                  std::vector<std::uint32_t>& firsts) {
+// Groups items 0 … n − 1 by value (`keys`, as groupRange's), on up to `threads` threads
+// (vertices.chunks and .hashes are working space): rank[i] is the number of i's value, values
+// numbered in the order of their first items, and firsts lists each value's first item in that
+// order, as runtime::groupByKey on one thread would find them. Each chunk groups its own items;
+// this thread then groups the chunks' firsts in chunk order (a value's first item overall is the
+// first of its chunk, and the chunks and their firsts are in item order), and the chunks renumber
+// their items.
+template <class Keys>
+void groupInOrder(runtime::Team& team, int threads, std::size_t n, DistinctVertices& work, const Keys& keys,
+                  std::vector<std::uint32_t>& rank, std::vector<std::uint32_t>& firsts) {
     rank.resize(n);
+    work.hashes.resize(n);
     constexpr std::size_t kMinChunk = 8192;
     const std::size_t chunks = std::clamp<std::size_t>(n / kMinChunk, 1, std::size_t(std::clamp(threads, 1, team.size())));
     if (work.chunks.size() < chunks) work.chunks.resize(chunks);
@@ -352,12 +371,13 @@ void groupInOrder(runtime::Team& team, int threads, std::size_t n, const std::ve
         DistinctVertices::Chunk& chunk = work.chunks[c];
         chunk.begin = begin;
         chunk.end = end;
-        groupRange(chunk.table, hashes.data(), begin, end, equal, rank.data(), chunk.firsts);
+        groupRange(chunk.table, keys, begin, end, work.hashes.data(), rank.data(), chunk.firsts);
     });
     if (chunks == 1) {
         firsts.swap(work.chunks[0].firsts);
         return;
     }
+    const std::vector<std::uint64_t>& hashes = work.hashes;
     std::size_t candidates = 0;
     for (std::size_t c = 0; c < chunks; ++c) candidates += work.chunks[c].firsts.size();
     work.table.reset(2 * candidates);
@@ -370,7 +390,7 @@ void groupInOrder(runtime::Team& team, int threads, std::size_t n, const std::ve
             const std::uint16_t tag = std::uint16_t(hashes[i] >> 48);
             // The slot holds the value's number; its first item is firsts[number].
             const auto found = work.table.find(hashes[i], [&](const runtime::GroupSlot& slot) {
-                return slot.tag == tag && equal(i, firsts[std::size_t(slot.index)]);
+                return slot.tag == tag && keys.equal(i, firsts[std::size_t(slot.index)]);
             });
             if (found.fresh) {
                 found.slot->tag = tag;
@@ -386,61 +406,69 @@ void groupInOrder(runtime::Team& team, int threads, std::size_t n, const std::ve
     });
 }
 
-// Two input vertices are the same when their material states are (`materials`: each vertex's,
-// DrawBatch::materialOf, or null for one material throughout) and their twelve words are, bit for
-// bit.
-struct SameVertex {
+// The input vertices as groupRange's keys. Two are the same when their material states are
+// (`materials`: each vertex's, DrawBatch::materialOf, or null for one material throughout) and
+// their twelve words are, bit for bit.
+struct VertexKeys {
     const Vertex* vertices;
     const std::uint32_t* materials;
-    bool operator()(std::size_t i, std::size_t j) const {
+
+    [[nodiscard]] std::uint64_t hash(std::size_t i) const { return vertexHash(vertices[i], materials ? materials[i] : 0); }
+    [[nodiscard]] bool equal(std::size_t i, std::size_t j) const {
         if (materials && materials[i] != materials[j]) return false;
-        return std::memcmp(&vertices[i], &vertices[j], sizeof(Vertex)) == 0;
+        __extension__ using Lanes = std::uint64_t __attribute__((vector_size(16)));
+        const auto* x = reinterpret_cast<const unsigned char*>(&vertices[i]);
+        const auto* y = reinterpret_cast<const unsigned char*>(&vertices[j]);
+        Lanes differ{0, 0};
+#pragma GCC unroll 6
+        for (std::size_t k = 0; k < sizeof(Vertex); k += sizeof(Lanes)) {
+            Lanes a, b;
+            std::memcpy(&a, x + k, sizeof a);
+            std::memcpy(&b, y + k, sizeof b);
+            differ |= a ^ b;
+        }
+        return (differ[0] | differ[1]) == 0;
+    }
+    // A triangle list repeats a mesh's vertices close together: of a lat-long quad's six items
+    // (a b c, a c d) the fourth and fifth repeat the first and third, and the next quad's first
+    // and last its neighbour's second and third; so four in six are copies of the last vertex of
+    // the same x, found without a hash or the table (hashing and probing every input vertex was a
+    // fifth of the frame's instructions at 524 k triangles). A vertex of the same x and another
+    // normal (a flat-shaded mesh) goes on to the table.
+    static constexpr bool kRecent = true;
+    [[nodiscard]] std::uint64_t word(std::size_t i) const {
+        std::uint64_t x;
+        std::memcpy(&x, &vertices[i].position.x, sizeof x);
+        return x;
     }
 };
 
-// A distinct vertex's position with −0 as +0 (`distinct`: its input vertex).
-struct PositionOf {
+// The distinct vertices' positions as groupRange's keys, with −0 as +0 (`distinct`: each one's
+// input vertex).
+struct PositionKeys {
     const Vertex* vertices;
     const std::uint32_t* distinct;
-    std::array<double, 3> operator()(std::size_t d) const {
+
+    [[nodiscard]] std::array<double, 3> position(std::size_t d) const {
         const glm::dvec3& p = vertices[distinct[d]].position;
         return {p.x + 0.0, p.y + 0.0, p.z + 0.0};  // + 0.0: −0 becomes +0
     }
-};
-
-struct SamePosition {
-    PositionOf position;
-    bool operator()(std::size_t d, std::size_t e) const { return position(d) == position(e); }
+    [[nodiscard]] std::uint64_t hash(std::size_t d) const { return runtime::hashWords(position(d)); }
+    [[nodiscard]] bool equal(std::size_t d, std::size_t e) const { return position(d) == position(e); }
+    static constexpr bool kRecent = false;
 };
 
 // `materialOf`: each vertex's material state (DrawBatch::materialOf), or empty: vertices lit with
 // different materials are distinct even where their attributes agree.
 void findDistinctVertices(const std::vector<Vertex>& vertices, const std::vector<std::uint32_t>& materialOf,
                           runtime::Team& team, int threads, DistinctVertices& found) {
-    const std::size_t n = vertices.size();
     const std::uint32_t* const materials = materialOf.empty() ? nullptr : materialOf.data();
-    found.hashes.resize(n);
-    team.run(n, threads, 4096, [&](std::size_t, std::size_t begin, std::size_t end) {
-        const Vertex* const v = vertices.data();
-        std::uint64_t* const hashes = found.hashes.data();
-        if (materials)
-            for (std::size_t i = begin; i < end; ++i) hashes[i] = vertexHash(v[i], materials[i]);
-        else
-            for (std::size_t i = begin; i < end; ++i) hashes[i] = vertexHash(v[i], 0);
-    });
-    groupInOrder(team, threads, n, found.hashes, found, SameVertex{vertices.data(), materials}, found.distinctOf,
+    groupInOrder(team, threads, vertices.size(), found, VertexKeys{vertices.data(), materials}, found.distinctOf,
                  found.distinct);
-
     // Position ids over the distinct vertices: the first distinct vertex of the same position.
-    const PositionOf position{vertices.data(), found.distinct.data()};
     const std::size_t distinct = found.distinct.size();
-    found.hashes.resize(distinct);
-    team.run(distinct, threads, 4096, [&](std::size_t, std::size_t begin, std::size_t end) {
-        std::uint64_t* const hashes = found.hashes.data();
-        for (std::size_t d = begin; d < end; ++d) hashes[d] = runtime::hashWords(position(d));
-    });
-    groupInOrder(team, threads, distinct, found.hashes, found, SamePosition{position}, found.positionRank,
-                 found.positionFirsts);
+    groupInOrder(team, threads, distinct, found, PositionKeys{vertices.data(), found.distinct.data()},
+                 found.positionRank, found.positionFirsts);
     found.positionId.resize(distinct);
     for (std::size_t d = 0; d < distinct; ++d) found.positionId[d] = found.positionFirsts[found.positionRank[d]];
 }
