@@ -47,18 +47,44 @@ inline double maxChannelProduct(const Color& a, const Color& b) {
     return std::max({std::abs(a.r * b.r), std::abs(a.g * b.g), std::abs(a.b * b.b)});
 }
 
+// What lightingSensitivity() reads of a material with the lights (their largest channel
+// products): the same at every point lit with it, so that the vertex stage forms it once per
+// batch where colour material leaves the material as it is (four of these per vertex were a
+// quarter of lightingSensitivity()).
+struct SensitivityTerms {
+    double global = 0;     // max |e_cm| + max a_cm·a_cs
+    double shininess = 0;  // s_rm
+    struct PerLight {
+        double ambient = 0, diffuse = 0, specular = 0;  // max a_cm·a_cl, d_cm·d_cl, s_cm·s_cl
+    };
+    std::array<PerLight, kMaxLights> lights{};
+};
+
+inline SensitivityTerms sensitivityTerms(std::span<const Light> lights, const LightModel& model, const Material& m) {
+    if (lights.size() > std::size_t(kMaxLights)) throw std::invalid_argument("sensitivity: more than 8 lights");
+    SensitivityTerms out;
+    out.global = std::max({std::abs(m.emission.r), std::abs(m.emission.g), std::abs(m.emission.b)}) +
+                 maxChannelProduct(m.ambient, model.ambient);
+    out.shininess = m.shininess.value();
+    for (std::size_t i = 0; i < lights.size(); ++i)
+        out.lights[i] = {maxChannelProduct(m.ambient, lights[i].ambient), maxChannelProduct(m.diffuse, lights[i].diffuse),
+                         maxChannelProduct(m.specular, lights[i].specular)};
+    return out;
+}
+
 // `eye`: the point's eye position; `n`: its eye normal as GL lights it (rescaled, normalized or
-// not as the scene asks; the face's sign applied).
+// not as the scene asks; the face's sign applied); `terms`: sensitivityTerms() of its material.
 inline LightingSensitivity lightingSensitivity(std::span<const Light> lights, const LightModel& model,
-                                               const Policy& policy, const Material& m, const Vec3<double>& eye,
-                                               const Vec3<double>& n) {
+                                               const Policy& policy, const SensitivityTerms& terms,
+                                               const Vec3<double>& eye, const Vec3<double>& n) {
     LightingSensitivity out;
-    out.rounding = std::max({std::abs(m.emission.r), std::abs(m.emission.g), std::abs(m.emission.b)}) +
-                   maxChannelProduct(m.ambient, model.ambient);
-    const double s = m.shininess.value();
+    out.rounding = terms.global;
+    const double s = terms.shininess;
     const double nLength = glm::length(n);
     const Vec3<double> vpe = vpEye<double>(eye, model.localViewer);
-    for (const Light& l : lights) {
+    for (std::size_t i = 0; i < lights.size(); ++i) {
+        const Light& l = lights[i];
+        const SensitivityTerms::PerLight& k = terms.lights[i];
         const Vec3<double> vp = vpUnit<double>(l, eye);
         const double att = attenuation<double>(l, eye);
         const bool spotted = !l.spotCutoff.isOmni() && (l.isPositional() || policy.spotOnDirectional);
@@ -69,7 +95,7 @@ inline LightingSensitivity lightingSensitivity(std::span<const Light> lights, co
         }
         const double scale = att * spot;
         if (!(scale > 0)) continue;  // 0 exactly: nothing of this light reaches the colour
-        const double ks = maxChannelProduct(m.specular, l.specular);
+        const double ks = k.specular;
         double x = 0;
         if (ks > 0) {
             x = policy.specularModel == SpecularModel::blinnHalfway ? clampedDot(n, halfVector<double>(vp, vpe))
@@ -82,8 +108,7 @@ inline LightingSensitivity lightingSensitivity(std::span<const Light> lights, co
         const bool powTerm = ks > 0 && s > 0;
         const double xs = xMax != 1.0 || (powTerm && x != 0) ? std::pow(x, s) : 0.0;
         const double specular = ks > 0 ? ks * (xMax != 1.0 ? xs : 1.0) : 0.0;
-        const double light = scale * (maxChannelProduct(m.ambient, l.ambient) +
-                                      maxChannelProduct(m.diffuse, l.diffuse) * std::max(nLength, 1.0) + specular);
+        const double light = scale * (k.ambient + k.diffuse * std::max(nLength, 1.0) + specular);
         int factors = 1;
         if (l.isPositional() && !l.attenuation.isDefault()) ++factors;
         if (!l.spotCutoff.isOmni()) ++factors;
@@ -93,6 +118,12 @@ inline LightingSensitivity lightingSensitivity(std::span<const Light> lights, co
     if (!std::isfinite(out.rounding)) out.rounding = std::numeric_limits<double>::max();
     if (!std::isfinite(out.pow)) out.pow = std::numeric_limits<double>::max();
     return out;
+}
+
+inline LightingSensitivity lightingSensitivity(std::span<const Light> lights, const LightModel& model,
+                                               const Policy& policy, const Material& m, const Vec3<double>& eye,
+                                               const Vec3<double>& n) {
+    return lightingSensitivity(lights, model, policy, sensitivityTerms(lights, model, m), eye, n);
 }
 
 // --- Phong: how far the interpolation's error can move the colour -------------------------------

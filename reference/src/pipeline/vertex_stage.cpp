@@ -174,9 +174,12 @@ const Material& faceMaterial(const Material& m, const ColorMaterial& cm, Face fa
     return storage;
 }
 
-// Into `out`, which it overwrites whole (in place: a ShadedVertex is 200 bytes).
+// Into `out`, which it overwrites whole (in place: a ShadedVertex is 200 bytes). `terms`: the
+// front and back materials' sensitivityTerms() where colour material leaves them as they are, or
+// null.
 void shadeVertex(const Pipeline& pipeline, const DrawBatch& batch, const BatchMaterials& materials,
-                 const BatchVertexSetup& setup, const Vertex& input, ShadedVertex& out) {
+                 const BatchVertexSetup& setup, const Vertex& input, const std::array<SensitivityTerms, 2>* terms,
+                 ShadedVertex& out) {
     const SceneDesc& s = pipeline.scene;
     out = ShadedVertex{};
     const glm::dvec4 eye = batch.modelview * glm::dvec4(input.position, 1.0);
@@ -222,13 +225,15 @@ void shadeVertex(const Pipeline& pipeline, const DrawBatch& batch, const BatchMa
         // The lit colours' sensitivity for the per-pixel τ (sensitivity.h): the larger face's.
         const std::span<const Light> lights(pipeline.expanded.lightsEye);
         const Vec3<double> eyeD(vEye), nD(n);
-        auto sense = [&](const Material& m, const Vec3<double>& normal) {
-            const LightingSensitivity k = lightingSensitivity(lights, s.lightModel, pipeline.policy, m, eyeD, normal);
+        auto sense = [&](const Material& m, Face face, const Vec3<double>& normal) {
+            const LightingSensitivity k =
+                terms ? lightingSensitivity(lights, s.lightModel, pipeline.policy, (*terms)[face == Face::back], eyeD, normal)
+                      : lightingSensitivity(lights, s.lightModel, pipeline.policy, m, eyeD, normal);
             out.vertex.sensitivity.rounding = std::max(out.vertex.sensitivity.rounding, float(k.rounding));
             out.vertex.sensitivity.pow = std::max(out.vertex.sensitivity.pow, float(k.pow));
         };
-        sense(fm, nD);
-        if (s.lightModel.twoSide) sense(bm, -nD);
+        sense(fm, Face::front, nD);
+        if (s.lightModel.twoSide) sense(bm, Face::back, -nD);
     } else {
         front.primary = clampColor(color);
         back = front;
@@ -498,11 +503,24 @@ struct BatchShading {
     Viewport viewport;
     bool floatWindows;  // Policy::windowArithmetic = swiftshaderFloat
     glm::mat4 mvpf;     // its float P·MV
+    // Gouraud lighting without colour material: the faces' sensitivityTerms(), of the batch's
+    // materials and then of each of their states (BatchMaterials::states); empty otherwise.
+    std::vector<std::array<SensitivityTerms, 2>> terms;
 
-    BatchShading(const Pipeline& pipeline, const DrawBatch& batch, std::array<bool, 3> backFromFront)
+    BatchShading(const Pipeline& pipeline, const DrawBatch& batch, const BatchMaterials& materials,
+                 std::array<bool, 3> backFromFront)
         : setup(setupOf(pipeline, batch, backFromFront)), viewport{pipeline.scene.width, pipeline.scene.height},
           floatWindows(pipeline.policy.windowArithmetic == WindowArithmetic::swiftshaderFloat),
-          mvpf(glm::mat4(pipeline.expanded.projection) * glm::mat4(batch.modelview)) {}
+          mvpf(glm::mat4(pipeline.expanded.projection) * glm::mat4(batch.modelview)) {
+        const SceneDesc& s = pipeline.scene;
+        if (!s.lighting || s.colorMaterial.enabled || pipeline.shading == Shading::phong) return;
+        const std::span<const Light> lights(pipeline.expanded.lightsEye);
+        auto add = [&](const BatchMaterials& m) {
+            terms.push_back({sensitivityTerms(lights, s.lightModel, m.front), sensitivityTerms(lights, s.lightModel, m.back)});
+        };
+        add(materials);
+        for (const BatchMaterials& state : materials.states) add(state);
+    }
 
     static BatchVertexSetup setupOf(const Pipeline& pipeline, const DrawBatch& batch, std::array<bool, 3> backFromFront) {
         const SceneDesc& s = pipeline.scene;
@@ -524,7 +542,9 @@ struct BatchShading {
         const SceneDesc& s = pipeline.scene;
         // A material change between vertices: this vertex's state (materialOf).
         const BatchMaterials& m = batch.materialOf.empty() ? materials : materials.states[batch.materialOf[i]];
-        shadeVertex(pipeline, batch, m, setup, batch.vertices[i], shaded);
+        const std::array<SensitivityTerms, 2>* t =
+            terms.empty() ? nullptr : &terms[batch.materialOf.empty() ? 0 : 1 + std::size_t(batch.materialOf[i])];
+        shadeVertex(pipeline, batch, m, setup, batch.vertices[i], t, shaded);
         shaded.window = viewport.window(shaded.vertex);
         // Only a vertex GL has a finite window position for; the clipper takes the others.
         if (floatWindows && shaded.vertex.clip.w > 0)
@@ -550,7 +570,7 @@ std::vector<std::array<bool, 3>> backFromFrontOfBatches(const Pipeline& pipeline
 
 void shadeVertices(const Pipeline& pipeline, const DrawBatch& batch, const BatchMaterials& materials,
                    std::array<bool, 3> backFromFront, DistinctVertices& vertices, std::vector<ShadedVertex>& out) {
-    const BatchShading shade(pipeline, batch, backFromFront);
+    const BatchShading shade(pipeline, batch, materials, backFromFront);
     findDistinctVertices(batch.vertices, batch.materialOf, *pipeline.team, pipeline.threads, vertices);
     out.resize(vertices.distinct.size());
     // Each vertex on its own: the result does not depend on how they are shared out.
@@ -564,7 +584,7 @@ void shadeVertices(const Pipeline& pipeline, const DrawBatch& batch, const Batch
 
 void shadeInputs(const Pipeline& pipeline, const DrawBatch& batch, const BatchMaterials& materials,
                  std::array<bool, 3> backFromFront, std::span<const std::uint32_t> inputs, std::vector<ShadedVertex>& out) {
-    const BatchShading shade(pipeline, batch, backFromFront);
+    const BatchShading shade(pipeline, batch, materials, backFromFront);
     out.resize(inputs.size());
     pipeline.team->run(inputs.size(), pipeline.threads, 1024, [&](std::size_t, std::size_t begin, std::size_t end) {
         for (std::size_t k = begin; k < end; ++k) shade(pipeline, batch, materials, inputs[k], out[k]);
