@@ -50,6 +50,24 @@ template <int C, int R> std::array<std::array<double, C>, R> absRowsOf(const glm
     return rows;
 }
 
+// A matrix's columns as plain arrays, for transformed().
+using Columns = std::array<std::array<double, 4>, 4>;
+Columns columnsOf(const glm::dmat4& m) {
+    Columns out{};
+    for (int c = 0; c < 4; ++c)
+        for (int r = 0; r < 4; ++r) out[std::size_t(c)][std::size_t(r)] = m[c][r];
+    return out;
+}
+
+// m·v with glm's roundings ((m0·v0 + m1·v1) + (m2·v2 + m3·v3) per component, as its operator*
+// adds the columns' products), on plain arrays: glm's vec4 temporaries made the two transforms of
+// a vertex 150 instructions.
+glm::dvec4 transformed(const Columns& m, const glm::dvec4& v) {
+    std::array<double, 4> out;
+    for (std::size_t r = 0; r < 4; ++r) out[r] = (m[0][r] * v.x + m[1][r] * v.y) + (m[2][r] * v.z + m[3][r] * v.w);
+    return {out[0], out[1], out[2], out[3]};
+}
+
 // The bound for every vertex of one batch: the matrices it needs are the batch's.
 class VertexErrorModel {
 public:
@@ -109,6 +127,7 @@ struct BatchVertexSetup {
     float rescale;
     NormalOptions normals;
     bool clampSum;  // a fixed-point framebuffer clamps the colour sum
+    Columns modelviewColumns, projectionColumns;  // of the vertex transforms (transformed())
     VertexErrorModel errors;
     // Gouraud lighting: the bounds of the lighting decisions (decisions.h) need the modelview and
     // the normal transform in double.
@@ -177,13 +196,12 @@ const Material& faceMaterial(const Material& m, const ColorMaterial& cm, Face fa
 // Into `out`, which it overwrites whole (in place: a ShadedVertex is 200 bytes). `terms`: the
 // front and back materials' sensitivityTerms() where colour material leaves them as they are, or
 // null.
-void shadeVertex(const Pipeline& pipeline, const DrawBatch& batch, const BatchMaterials& materials,
-                 const BatchVertexSetup& setup, const Vertex& input, const std::array<SensitivityTerms, 2>* terms,
-                 ShadedVertex& out) {
+void shadeVertex(const Pipeline& pipeline, const BatchMaterials& materials, const BatchVertexSetup& setup,
+                 const Vertex& input, const std::array<SensitivityTerms, 2>* terms, ShadedVertex& out) {
     const SceneDesc& s = pipeline.scene;
     out = ShadedVertex{};
-    const glm::dvec4 eye = batch.modelview * glm::dvec4(input.position, 1.0);
-    out.vertex.clip = pipeline.expanded.projection * eye;
+    const glm::dvec4 eye = transformed(setup.modelviewColumns, glm::dvec4(input.position, 1.0));
+    out.vertex.clip = transformed(setup.projectionColumns, eye);
     const VertexErrors e = setup.errors(input.position, out.vertex.clip);
     out.vertex.err = e.position;
     out.vertex.zErr = e.depth;
@@ -528,7 +546,7 @@ struct BatchShading {
                 // Policy::normalization is the fixed-function program's; the Phong program normalizes in GLSL.
                 NormalOptions{s.rescaleNormal, s.normalize,
                               pipeline.shading == Shading::phong ? VectorNormalization::safe : pipeline.policy.normalization},
-                s.framebuffer == FramebufferFormat::rgba8,
+                s.framebuffer == FramebufferFormat::rgba8, columnsOf(batch.modelview), columnsOf(pipeline.expanded.projection),
                 VertexErrorModel(pipeline.expanded.projection, batch.modelview, s.width, s.height, pipeline.policy.subpixelBits),
                 s.lighting && pipeline.shading != Shading::phong, batch.modelview, normalMatrix<double>(batch.modelview),
                 rescaleFactor<double>(batch.modelview), absRowsOf(batch.modelview), absRowsOf(normalMatrix<double>(batch.modelview)),
@@ -544,7 +562,7 @@ struct BatchShading {
         const BatchMaterials& m = batch.materialOf.empty() ? materials : materials.states[batch.materialOf[i]];
         const std::array<SensitivityTerms, 2>* t =
             terms.empty() ? nullptr : &terms[batch.materialOf.empty() ? 0 : 1 + std::size_t(batch.materialOf[i])];
-        shadeVertex(pipeline, batch, m, setup, batch.vertices[i], t, shaded);
+        shadeVertex(pipeline, m, setup, batch.vertices[i], t, shaded);
         shaded.window = viewport.window(shaded.vertex);
         // Only a vertex GL has a finite window position for; the clipper takes the others.
         if (floatWindows && shaded.vertex.clip.w > 0)
