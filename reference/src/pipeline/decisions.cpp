@@ -49,14 +49,14 @@ struct LightDecisions {
     bool spotFlips = false, gateFlips = false;
 };
 
-LightDecisions lightDecisions(const Light& l, const Policy& policy, const Material& material, const DecisionInputs& in) {
+LightDecisions lightDecisions(const DecisionLight& dl, const Material& material, const DecisionInputs& in) {
     constexpr double eps = kFloatEps;
+    const Light& l = *dl.light;
     LightDecisions out;
-    const Vec3<double> p = vec3Of<double>(glm::dvec3(l.positionEye)) / (l.isPositional() ? l.positionEye.w : 1.0);
     Vec3<double> vp, dvp;
     if (l.isPositional()) {
-        const Vec3<double> d = p - in.eye;
-        const Vec3<double> dd = in.eyeError + 16 * eps * abs3(p) + eps * abs3(d);
+        const Vec3<double> d = dl.p - in.eye;
+        const Vec3<double> dd = in.eyeError + dl.pError + eps * abs3(d);
         const double len = glm::length(d), lenErr = glm::length(dd);
         if (len <= lenErr) {
             out.degenerate = true;
@@ -65,8 +65,8 @@ LightDecisions lightDecisions(const Light& l, const Policy& policy, const Materi
         vp = d / len;
         dvp = dd / len + abs3(vp) * (lenErr / len + 16 * eps);
     } else {
-        vp = safeNormalize(p);
-        dvp = 16 * eps * abs3(p) / glm::length(p) + 16 * eps * abs3(vp);
+        vp = dl.vp;
+        dvp = dl.vpError;
     }
     out.vp = vp;
     out.nl = glm::dot(in.normal, vp);
@@ -77,32 +77,52 @@ LightDecisions lightDecisions(const Light& l, const Policy& policy, const Materi
     // A zero bound: GL evaluates the decision exactly, and the policy's comparison decides it.
     out.gateFlips = out.specular && gateBound > 0 && std::abs(out.nl) <= gateBound;
 
-    out.spotted = !l.spotCutoff.isOmni() && (l.isPositional() || policy.spotOnDirectional);
+    out.spotted = dl.spotted;
     if (out.spotted) {
-        const Vec3<double> sd = safeNormalize(vec3Of<double>(l.spotDirectionEye));
+        const Vec3<double>& sd = dl.spotDirection;
         // The flip is judged on the unclamped cosine: where it is below 0 by more than its
         // bound, GL's clamped value is 0 exactly (spot/cutoff_90's upper half, lit at 0^0 by
         // the spec's inclusive boundary and dark by Mesa's strict one: a deviation, no tie).
         const double raw = glm::dot(-vp, sd);
         out.c = std::max(raw, 0.0);
-        out.cosCutoff = cosDegrees<double>(l.spotCutoff.degrees());
-        if (policy.clampSpotCosToZero) out.cosCutoff = std::max(out.cosCutoff, 0.0);
-        const double cBound = sum3(abs3(sd) * dvp) + 32 * eps * sum3(abs3(vp) * abs3(sd)) +
-                              3 * eps * sum3(abs3(vp * sd)) + (l.spotCutoff.degrees() == 90.0 ? 0.0 : 4 * eps);
+        out.cosCutoff = dl.cosCutoff;
+        const double cBound = sum3(dl.spotDirectionAbs * dvp) + 32 * eps * sum3(abs3(vp) * dl.spotDirectionAbs) +
+                              3 * eps * sum3(abs3(vp * sd)) + dl.cutoffError;
         out.spotFlips = cBound > 0 && std::abs(raw - out.cosCutoff) <= cBound;
     }
     out.spotIn = !out.spotted ||
-                 (policy.spotBoundary == SpotBoundary::inclusive ? out.c >= out.cosCutoff : out.cosCutoff < out.c);
+                 (dl.spotBoundary == SpotBoundary::inclusive ? out.c >= out.cosCutoff : out.cosCutoff < out.c);
     out.gateOn = out.nl > 0;
     return out;
 }
 
 }  // namespace
 
-bool decisionsCanFlip(std::span<const Light> lights, const Policy& policy, const Material& material,
-                      const DecisionInputs& in) {
-    for (const Light& l : lights) {
-        const LightDecisions d = lightDecisions(l, policy, material, in);
+DecisionLight decisionLight(const Light& l, const Policy& policy) {
+    constexpr double eps = kFloatEps;
+    DecisionLight out;
+    out.light = &l;
+    out.spotBoundary = policy.spotBoundary;
+    out.p = vec3Of<double>(glm::dvec3(l.positionEye)) / (l.isPositional() ? l.positionEye.w : 1.0);
+    out.pError = 16 * eps * abs3(out.p);
+    if (!l.isPositional()) {
+        out.vp = safeNormalize(out.p);
+        out.vpError = 16 * eps * abs3(out.p) / glm::length(out.p) + 16 * eps * abs3(out.vp);
+    }
+    out.spotted = !l.spotCutoff.isOmni() && (l.isPositional() || policy.spotOnDirectional);
+    if (out.spotted) {
+        out.spotDirection = safeNormalize(vec3Of<double>(l.spotDirectionEye));
+        out.spotDirectionAbs = abs3(out.spotDirection);
+        out.cosCutoff = cosDegrees<double>(l.spotCutoff.degrees());
+        if (policy.clampSpotCosToZero) out.cosCutoff = std::max(out.cosCutoff, 0.0);
+        out.cutoffError = l.spotCutoff.degrees() == 90.0 ? 0.0 : 4 * eps;
+    }
+    return out;
+}
+
+bool decisionsCanFlip(std::span<const DecisionLight> lights, const Material& material, const DecisionInputs& in) {
+    for (const DecisionLight& l : lights) {
+        const LightDecisions d = lightDecisions(l, material, in);
         if (d.degenerate || d.spotFlips || d.gateFlips) return true;
     }
     return false;
@@ -114,7 +134,7 @@ bool decisionInterval(std::span<const Light> lights, const LightModel& model, co
     // thousand on a lit sphere), and the lights' decisions are taken again there.
     bool flips = false, degenerate = false;
     for (const Light& l : lights) {
-        const LightDecisions d = lightDecisions(l, policy, material, in);
+        const LightDecisions d = lightDecisions(decisionLight(l, policy), material, in);
         degenerate = degenerate || d.degenerate;
         flips = flips || d.spotFlips || d.gateFlips;
     }
@@ -132,7 +152,7 @@ bool decisionInterval(std::span<const Light> lights, const LightModel& model, co
     const double s = material.shininess.value();
     Vec3<double> litLow = base, litHigh = base, specLow(0.0), specHigh(0.0);
     for (const Light& l : lights) {
-        const LightDecisions d = lightDecisions(l, policy, material, in);
+        const LightDecisions d = lightDecisions(decisionLight(l, policy), material, in);
         auto contribution = [&](bool inside, bool gate) {
             Contribution r;
             const double spot = !d.spotted ? 1.0 : inside ? lightingPow(d.c, l.spotExponent.value(), policy) : 0.0;

@@ -42,9 +42,24 @@ struct LitInterval {
 // Whether some decision of `material`'s lighting at the vertex can flip within GL's error, and if
 // so the interval of its lit colour over every combination of the flippable decisions (a vertex
 // on a positional light: every channel in [0, 1]). `flips` false leaves `out` unset.
-// Whether decisionInterval() returns true for these inputs, without forming the interval: the
-// vertex stage's test at every vertex (a vertex in ten thousand flips on a lit sphere).
-[[nodiscard]] bool decisionsCanFlip(std::span<const Light> lights, const Policy& policy, const Material& material,
+// What the bounds read of a light that is the same at every vertex: formed once per batch by the
+// vertex stage (decisionLight()).
+struct DecisionLight {
+    const Light* light = nullptr;
+    Vec3<double> p{0.0};       // P/w (P for a directional light)
+    Vec3<double> pError{0.0};  // 16ε·|P/w|: the light's own transform into eye space
+    Vec3<double> vp{0.0}, vpError{0.0};  // a directional light's VP and its bound
+    bool spotted = false;                // the spot factor applies (Policy::spotOnDirectional)
+    Vec3<double> spotDirection{0.0}, spotDirectionAbs{0.0};  // ŝ and |ŝ|, where spotted
+    double cosCutoff = 0, cutoffError = 0;  // cos(cutoff) as the policy clamps it, and its bound
+    SpotBoundary spotBoundary = SpotBoundary::inclusive;  // the policy's
+};
+[[nodiscard]] DecisionLight decisionLight(const Light& light, const Policy& policy);
+
+// Whether decisionInterval() returns true for these inputs (`lights`: decisionLight() of each),
+// without forming the interval: the vertex stage's test at every vertex (a vertex in ten thousand
+// flips on a lit sphere).
+[[nodiscard]] bool decisionsCanFlip(std::span<const DecisionLight> lights, const Material& material,
                                     const DecisionInputs& in);
 
 [[nodiscard]] bool decisionInterval(std::span<const Light> lights, const LightModel& model, const Policy& policy,

@@ -22,6 +22,7 @@
 #include <array>
 #include <cmath>
 #include <cstring>
+#include <new>
 #include <span>
 
 namespace glint::pipeline {
@@ -139,6 +140,7 @@ struct BatchVertexSetup {
     std::array<std::array<double, 3>, 3> normalRowsD;    // absRowsOf(normalMatrixD)
     // Policy::backLightProducts = mesa22_3: the back terms Mesa forms from the front (back_products.h).
     std::array<bool, 3> backFromFront{};
+    std::vector<DecisionLight> decisionLights{};  // decisionLight() of each light, where `decisions`
 };
 
 // The inputs of the decision bounds at one vertex. The eye position's bound is the componentwise
@@ -199,7 +201,7 @@ const Material& faceMaterial(const Material& m, const ColorMaterial& cm, Face fa
 void shadeVertex(const Pipeline& pipeline, const BatchMaterials& materials, const BatchVertexSetup& setup,
                  const Vertex& input, const std::array<SensitivityTerms, 2>* terms, ShadedVertex& out) {
     const SceneDesc& s = pipeline.scene;
-    out = ShadedVertex{};
+    ::new (&out) ShadedVertex{};  // in place: assigning a ShadedVertex{} built it aside and copied it
     const glm::dvec4 eye = transformed(setup.modelviewColumns, glm::dvec4(input.position, 1.0));
     out.vertex.clip = transformed(setup.projectionColumns, eye);
     const VertexErrors e = setup.errors(input.position, out.vertex.clip);
@@ -266,8 +268,8 @@ void shadeVertex(const Pipeline& pipeline, const BatchMaterials& materials, cons
             backIn = in;
             backIn.normal = -in.normal;
         }
-        const bool frontFlips = decisionsCanFlip(lights, pipeline.policy, fm, in);
-        const bool backFlips = s.lightModel.twoSide && decisionsCanFlip(lights, pipeline.policy, bm, backIn);
+        const bool frontFlips = decisionsCanFlip(setup.decisionLights, fm, in);
+        const bool backFlips = s.lightModel.twoSide && decisionsCanFlip(setup.decisionLights, bm, backIn);
         if (frontFlips || backFlips) {
             // A face whose decisions cannot flip keeps its own colour at both ends.
             auto intervalOf = [&](bool faceFlips, const Material& m, const DecisionInputs& at, const LitColor<float>& own) {
@@ -542,7 +544,7 @@ struct BatchShading {
 
     static BatchVertexSetup setupOf(const Pipeline& pipeline, const DrawBatch& batch, std::array<bool, 3> backFromFront) {
         const SceneDesc& s = pipeline.scene;
-        return {normalMatrix<float>(batch.modelview), rescaleFactor<float>(batch.modelview),
+        BatchVertexSetup setup{normalMatrix<float>(batch.modelview), rescaleFactor<float>(batch.modelview),
                 // Policy::normalization is the fixed-function program's; the Phong program normalizes in GLSL.
                 NormalOptions{s.rescaleNormal, s.normalize,
                               pipeline.shading == Shading::phong ? VectorNormalization::safe : pipeline.policy.normalization},
@@ -551,6 +553,9 @@ struct BatchShading {
                 s.lighting && pipeline.shading != Shading::phong, batch.modelview, normalMatrix<double>(batch.modelview),
                 rescaleFactor<double>(batch.modelview), absRowsOf(batch.modelview), absRowsOf(normalMatrix<double>(batch.modelview)),
                 backFromFront};
+        if (setup.decisions)
+            for (const Light& l : pipeline.expanded.lightsEye) setup.decisionLights.push_back(decisionLight(l, pipeline.policy));
+        return setup;
     }
 
     // Input vertex i of the batch into `shaded`, with its window position, depth and 1/w (its id
