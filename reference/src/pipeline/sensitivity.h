@@ -50,7 +50,7 @@ inline double maxChannelProduct(const Color& a, const Color& b) {
 // What lightingSensitivity() reads of a material with the lights (their largest channel
 // products): the same at every point lit with it, so that the vertex stage forms it once per
 // batch where colour material leaves the material as it is (four of these per vertex were a
-// quarter of lightingSensitivity()).
+// tenth of lightingSensitivity()).
 struct SensitivityTerms {
     double global = 0;     // max |e_cm| + max a_cm·a_cs
     double shininess = 0;  // s_rm

@@ -61,8 +61,8 @@ Columns columnsOf(const glm::dmat4& m) {
 }
 
 // m·v with glm's roundings ((m0·v0 + m1·v1) + (m2·v2 + m3·v3) per component, as its operator*
-// adds the columns' products), on plain arrays: glm's vec4 temporaries made the two transforms of
-// a vertex 150 instructions.
+// adds the columns' products), on plain arrays: through glm's vec4 temporaries the two transforms
+// of a vertex took 20 instructions more.
 glm::dvec4 transformed(const Columns& m, const glm::dvec4& v) {
     std::array<double, 4> out;
     for (std::size_t r = 0; r < 4; ++r) out[r] = (m[0][r] * v.x + m[1][r] * v.y) + (m[2][r] * v.z + m[3][r] * v.w);
@@ -195,7 +195,7 @@ const Material& faceMaterial(const Material& m, const ColorMaterial& cm, Face fa
     return storage;
 }
 
-// Into `out`, which it overwrites whole (in place: a ShadedVertex is 200 bytes). `terms`: the
+// Into `out`, which it overwrites whole (in place: a ShadedVertex is over 200 bytes). `terms`: the
 // front and back materials' sensitivityTerms() where colour material leaves them as they are, or
 // null.
 void shadeVertex(const Pipeline& pipeline, const BatchMaterials& materials, const BatchVertexSetup& setup,
@@ -341,7 +341,7 @@ void shadeVertex(const Pipeline& pipeline, const BatchMaterials& materials, cons
 // item of each of 64 classes of words is kept, and an item equal to the last of its class takes
 // its number without a hash or the table (Keys::kRecent says why that pays). `keys` is taken by
 // value and the arrays as pointers, so that the loop keeps them in registers (through lambdas'
-// captured references it reloaded them at every item: a third of the grouping).
+// captured references it reloaded them at every item: a tenth of the grouping).
 template <class Keys>
 void groupRange(runtime::ProbeTable<runtime::GroupSlot>& table, const Keys keys, std::size_t begin, std::size_t end,
                 std::uint64_t* hashes, std::uint32_t* rank, std::vector<std::uint32_t>& firsts) {
@@ -350,12 +350,11 @@ void groupRange(runtime::ProbeTable<runtime::GroupSlot>& table, const Keys keys,
     std::array<std::size_t, 64> last;
     last.fill(end);  // none yet: not below the item
     for (std::size_t i = begin; i < end; ++i) {
-        [[maybe_unused]] std::size_t* lastOfClass = nullptr;
         if constexpr (Keys::kRecent) {
             const std::uint64_t word = keys.word(i);
-            lastOfClass = &last[std::size_t((word * 0x9e3779b97f4a7c15u) >> 58)];
-            const std::size_t j = *lastOfClass;
-            *lastOfClass = i;
+            std::size_t& lastOfClass = last[std::size_t((word * 0x9e3779b97f4a7c15u) >> 58)];
+            const std::size_t j = lastOfClass;
+            lastOfClass = i;
             if (j < i && keys.word(j) == word && keys.equal(i, j)) {
                 rank[i] = rank[j];
                 continue;
@@ -457,8 +456,8 @@ struct VertexKeys {
     // A triangle list repeats a mesh's vertices close together: of a lat-long quad's six items
     // (a b c, a c d) the fourth and fifth repeat the first and third, and the next quad's first
     // and last its neighbour's second and third; so four in six are copies of the last vertex of
-    // the same x, found without a hash or the table (hashing and probing every input vertex was a
-    // fifth of the frame's instructions at 524 k triangles). A vertex of the same x and another
+    // the same x, found without a hash or the table (hashing and probing every input vertex was
+    // 8 % of the frame's instructions at 524 k triangles). A vertex of the same x and another
     // normal (a flat-shaded mesh) goes on to the table.
     static constexpr bool kRecent = true;
     [[nodiscard]] std::uint64_t word(std::size_t i) const {
