@@ -24,6 +24,7 @@
 #include <cstring>
 #include <new>
 #include <span>
+#include <type_traits>
 
 namespace glint::pipeline {
 namespace {
@@ -187,12 +188,19 @@ DecisionInputs decisionInputs(const BatchVertexSetup& setup, const Vertex& input
     return in;
 }
 
+// Room for the Material colour material makes, left unconstructed where it makes none (two
+// Materials default-initialized at every vertex cost as much as the copies they replaced).
+union MaterialRoom {
+    MaterialRoom() {}
+    Material material;
+};
+static_assert(std::is_trivially_destructible_v<Material>);
+
 // The face's material after colour material: `m` itself where colour material is off, else the
-// result in `storage`.
-const Material& faceMaterial(const Material& m, const ColorMaterial& cm, Face face, const Color& color, Material& storage) {
+// result, made in `room`.
+const Material& faceMaterial(const Material& m, const ColorMaterial& cm, Face face, const Color& color, MaterialRoom& room) {
     if (!cm.enabled) return m;
-    storage = applyColorMaterial(m, cm, face, color);
-    return storage;
+    return *::new (&room.material) Material(applyColorMaterial(m, cm, face, color));
 }
 
 // Into `out`, which it overwrites whole (in place: a ShadedVertex is over 200 bytes). `terms`: the
@@ -227,7 +235,7 @@ void shadeVertex(const Pipeline& pipeline, const BatchMaterials& materials, cons
     LitColor<float> front, back;
     // The faces' materials after colour material, where they are read (lighting on; the back
     // with two-sided lighting).
-    Material fmStorage, bmStorage;
+    MaterialRoom fmStorage, bmStorage;
     const Material& fm =
         s.lighting ? faceMaterial(materials.front, s.colorMaterial, Face::front, input.color, fmStorage) : materials.front;
     const Material& bm = s.lighting && s.lightModel.twoSide
