@@ -130,8 +130,8 @@ bool decisionsCanFlip(std::span<const DecisionLight> lights, const Material& mat
 
 bool decisionInterval(std::span<const Light> lights, const LightModel& model, const Policy& policy,
                       const Material& material, const DecisionInputs& in, LitInterval& out) {
-    // The decisions first: the colour interval is formed only where one can flip (a vertex in ten
-    // thousand on a lit sphere), and the lights' decisions are taken again there.
+    // The decisions first: the colour interval is formed only where one can flip (13 vertices in
+    // 262 k on a lit sphere), and the lights' decisions are taken again there.
     bool flips = false, degenerate = false;
     for (const Light& l : lights) {
         const LightDecisions d = lightDecisions(decisionLight(l, policy), material, in);

@@ -39,9 +39,6 @@ struct LitInterval {
     LitColor<double> low, high;
 };
 
-// Whether some decision of `material`'s lighting at the vertex can flip within GL's error, and if
-// so the interval of its lit colour over every combination of the flippable decisions (a vertex
-// on a positional light: every channel in [0, 1]). `flips` false leaves `out` unset.
 // What the bounds read of a light that is the same at every vertex: formed once per batch by the
 // vertex stage (decisionLight()).
 struct DecisionLight {
@@ -57,11 +54,14 @@ struct DecisionLight {
 [[nodiscard]] DecisionLight decisionLight(const Light& light, const Policy& policy);
 
 // Whether decisionInterval() returns true for these inputs (`lights`: decisionLight() of each),
-// without forming the interval: the vertex stage's test at every vertex (a vertex in ten thousand
-// flips on a lit sphere).
+// without forming the interval: the vertex stage's test at every vertex (13 of the 262 k vertices
+// of bench/sphere.toml at 512 × 512 segments flip).
 [[nodiscard]] bool decisionsCanFlip(std::span<const DecisionLight> lights, const Material& material,
                                     const DecisionInputs& in);
 
+// Whether some decision of `material`'s lighting at the vertex can flip within GL's error, and if
+// so the interval of its lit colour over every combination of the flippable decisions (a vertex
+// on a positional light: every channel in [0, 1]). `flips` false leaves `out` unset.
 [[nodiscard]] bool decisionInterval(std::span<const Light> lights, const LightModel& model, const Policy& policy,
                                     const Material& material, const DecisionInputs& in, LitInterval& out);
 
