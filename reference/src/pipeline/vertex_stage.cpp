@@ -22,7 +22,9 @@
 #include <array>
 #include <cmath>
 #include <cstring>
+#include <new>
 #include <span>
+#include <type_traits>
 
 namespace glint::pipeline {
 namespace {
@@ -39,28 +41,47 @@ struct VertexErrors {
     double clip = 0;  // γ·Σ_j |m_ij v_j|, the largest over the four clip coordinates
 };
 
-// A matrix's rows as plain arrays, for the error bounds' sums of |m_ij v_j|: glm's m[c][r] and
+// A matrix's rows of |m_ij| as plain arrays, for the error bounds' sums of |m_ij v_j| (as
+// |m_ij|·|v_j|, which rounds to the same value: rounding is symmetric in sign): glm's m[c][r] and
 // v[c] are a switch on the index each, which -O2 kept inside those loops (a sixth of the vertex's
 // own instructions). The sums add the same terms in the same order.
-template <int C, int R> std::array<std::array<double, C>, R> rowsOf(const glm::mat<C, R, double, glm::defaultp>& m) {
+template <int C, int R> std::array<std::array<double, C>, R> absRowsOf(const glm::mat<C, R, double, glm::defaultp>& m) {
     std::array<std::array<double, C>, R> rows{};
     for (int r = 0; r < R; ++r)
-        for (int c = 0; c < C; ++c) rows[std::size_t(r)][std::size_t(c)] = m[c][r];
+        for (int c = 0; c < C; ++c) rows[std::size_t(r)][std::size_t(c)] = std::abs(m[c][r]);
     return rows;
+}
+
+// A matrix's columns as plain arrays, for transformed().
+using Columns = std::array<std::array<double, 4>, 4>;
+Columns columnsOf(const glm::dmat4& m) {
+    Columns out{};
+    for (int c = 0; c < 4; ++c)
+        for (int r = 0; r < 4; ++r) out[std::size_t(c)][std::size_t(r)] = m[c][r];
+    return out;
+}
+
+// m·v with glm's roundings ((m0·v0 + m1·v1) + (m2·v2 + m3·v3) per component, as its operator*
+// adds the columns' products), on plain arrays: through glm's vec4 temporaries the two transforms
+// of a vertex took 20 instructions more.
+glm::dvec4 transformed(const Columns& m, const glm::dvec4& v) {
+    std::array<double, 4> out;
+    for (std::size_t r = 0; r < 4; ++r) out[r] = (m[0][r] * v.x + m[1][r] * v.y) + (m[2][r] * v.z + m[3][r] * v.w);
+    return {out[0], out[1], out[2], out[3]};
 }
 
 // The bound for every vertex of one batch: the matrices it needs are the batch's.
 class VertexErrorModel {
 public:
     VertexErrorModel(const glm::dmat4& projection, const glm::dmat4& modelview, int width, int height, int subpixelBits)
-        : mvp_(projection * modelview), mvpRows_(rowsOf(mvp_)), pf_(projection), mvf_(modelview), pmvf_(pf_ * mvf_), width_(width),
+        : mvp_(projection * modelview), mvpRows_(absRowsOf(mvp_)), pf_(projection), mvf_(modelview), pmvf_(pf_ * mvf_), width_(width),
           height_(height), scale_(std::ldexp(1.0, subpixelBits)), snapError_(raster::snapError(subpixelBits)) {}
 
     [[nodiscard]] VertexErrors operator()(const glm::dvec3& p, const glm::dvec4& clip) const {
-        const std::array<double, 4> v{p.x, p.y, p.z, 1.0};
+        const std::array<double, 4> v{std::abs(p.x), std::abs(p.y), std::abs(p.z), 1.0};
         std::array<double, 4> sum{};
         for (std::size_t r = 0; r < 4; ++r)
-            for (std::size_t c = 0; c < 4; ++c) sum[r] += std::abs(mvpRows_[r][c] * v[c]);
+            for (std::size_t c = 0; c < 4; ++c) sum[r] += mvpRows_[r][c] * v[c];
         const double gamma = 16 * kFloatEps;
         const double w = std::abs(clip.w);
         const glm::dvec3 ndc = glm::dvec3(clip) / clip.w;
@@ -85,17 +106,18 @@ public:
         auto winOf = [&](const glm::vec4& c) {
             return glm::dvec2((c.x / c.w + 1.0f) * float(width_) / 2.0f, (c.y / c.w + 1.0f) * float(height_) / 2.0f);
         };
-        const bool onGrid =
-            std::floor(winD.x * scale_) == winD.x * scale_ && std::floor(winD.y * scale_) == winD.y * scale_;
+        auto onGrid = [&] {
+            return std::floor(winD.x * scale_) == winD.x * scale_ && std::floor(winD.y * scale_) == winD.y * scale_;
+        };
         const bool exact =
-            glm::dvec3(vf) == p && onGrid && winOf(pf_ * (mvf_ * vf)) == winD && winOf(pmvf_ * vf) == winD;
+            glm::dvec3(vf) == p && onGrid() && winOf(pf_ * (mvf_ * vf)) == winD && winOf(pmvf_ * vf) == winD;
         e.position = exact ? 0.0 : snapError_ + std::hypot(errX, errY);
         return e;
     }
 
 private:
     glm::dmat4 mvp_;
-    std::array<std::array<double, 4>, 4> mvpRows_;
+    std::array<std::array<double, 4>, 4> mvpRows_;  // absRowsOf(mvp_)
     glm::mat4 pf_, mvf_, pmvf_;  // float P, MV and P·MV, as GL may compose them
     int width_, height_;
     double scale_, snapError_;
@@ -107,6 +129,7 @@ struct BatchVertexSetup {
     float rescale;
     NormalOptions normals;
     bool clampSum;  // a fixed-point framebuffer clamps the colour sum
+    Columns modelviewColumns, projectionColumns;  // of the vertex transforms (transformed())
     VertexErrorModel errors;
     // Gouraud lighting: the bounds of the lighting decisions (decisions.h) need the modelview and
     // the normal transform in double.
@@ -114,10 +137,11 @@ struct BatchVertexSetup {
     glm::dmat4 modelview;
     Mat3<double> normalMatrixD;
     double rescaleD;
-    std::array<std::array<double, 4>, 4> modelviewRows;  // rowsOf(modelview)
-    std::array<std::array<double, 3>, 3> normalRowsD;    // rowsOf(normalMatrixD)
+    std::array<std::array<double, 4>, 4> modelviewRows;  // absRowsOf(modelview)
+    std::array<std::array<double, 3>, 3> normalRowsD;    // absRowsOf(normalMatrixD)
     // Policy::backLightProducts = mesa22_3: the back terms Mesa forms from the front (back_products.h).
     std::array<bool, 3> backFromFront{};
+    std::vector<DecisionLight> decisionLights{};  // decisionLight() of each light, where `decisions`
 };
 
 // The inputs of the decision bounds at one vertex. The eye position's bound is the componentwise
@@ -127,24 +151,26 @@ struct BatchVertexSetup {
 // taken to within 16ε·‖n_eye‖ plus the product's own γ·Σ_j |N_ij n_j|. A normal turned by 2^-24 rad
 // is then within its bound, and a vertex whose n·VP is 0 exactly (hard/grazing_light_plane) may be
 // lit or not.
-DecisionInputs decisionInputs(const BatchVertexSetup& setup, const Vertex& input, const glm::dvec4& eye) {
+// `eyeDivided`: the eye position divided by its w.
+DecisionInputs decisionInputs(const BatchVertexSetup& setup, const Vertex& input, const glm::dvec4& eye,
+                              const Vec3<double>& eyeDivided) {
     constexpr double gamma = 16 * kFloatEps;
     DecisionInputs in;
-    in.eye = Vec3<double>(eye) / eye.w;
-    const std::array<double, 4> v{input.position.x, input.position.y, input.position.z, 1.0};
+    in.eye = eyeDivided;
+    const std::array<double, 4> v{std::abs(input.position.x), std::abs(input.position.y), std::abs(input.position.z), 1.0};
     std::array<double, 3> eyeError{};
     for (std::size_t r = 0; r < 3; ++r) {
         double sum = 0;
-        for (std::size_t c = 0; c < 4; ++c) sum += std::abs(setup.modelviewRows[r][c] * v[c]);
+        for (std::size_t c = 0; c < 4; ++c) sum += setup.modelviewRows[r][c] * v[c];
         eyeError[r] = gamma * sum / std::abs(eye.w);
     }
     in.eyeError = Vec3<double>(eyeError[0], eyeError[1], eyeError[2]);
     Vec3<double> n = setup.normalMatrixD * Vec3<double>(input.normal);
-    const std::array<double, 3> normal{input.normal.x, input.normal.y, input.normal.z};
+    const std::array<double, 3> normal{std::abs(input.normal.x), std::abs(input.normal.y), std::abs(input.normal.z)};
     double product = 0;
     for (std::size_t r = 0; r < 3; ++r) {
         double sum = 0;
-        for (std::size_t c = 0; c < 3; ++c) sum += std::abs(setup.normalRowsD[r][c] * normal[c]);
+        for (std::size_t c = 0; c < 3; ++c) sum += setup.normalRowsD[r][c] * normal[c];
         product = std::max(product, gamma * sum);
     }
     double scale = 1;
@@ -162,17 +188,36 @@ DecisionInputs decisionInputs(const BatchVertexSetup& setup, const Vertex& input
     return in;
 }
 
-ShadedVertex shadeVertex(const Pipeline& pipeline, const DrawBatch& batch, const BatchMaterials& materials,
-                         const BatchVertexSetup& setup, const Vertex& input) {
+// Room for the Material colour material makes, left unconstructed where it makes none (two
+// Materials default-initialized at every vertex cost as much as the copies they replaced).
+union MaterialRoom {
+    MaterialRoom() {}
+    Material material;
+};
+static_assert(std::is_trivially_destructible_v<Material>);
+
+// The face's material after colour material: `m` itself where colour material is off, else the
+// result, made in `room`.
+const Material& faceMaterial(const Material& m, const ColorMaterial& cm, Face face, const Color& color, MaterialRoom& room) {
+    if (!cm.enabled) return m;
+    return *::new (&room.material) Material(applyColorMaterial(m, cm, face, color));
+}
+
+// Into `out`, which it overwrites whole (in place: a ShadedVertex is over 200 bytes). `terms`: the
+// front and back materials' sensitivityTerms() where colour material leaves them as they are, or
+// null.
+void shadeVertex(const Pipeline& pipeline, const BatchMaterials& materials, const BatchVertexSetup& setup,
+                 const Vertex& input, const std::array<SensitivityTerms, 2>* terms, ShadedVertex& out) {
     const SceneDesc& s = pipeline.scene;
-    ShadedVertex out;
-    const glm::dvec4 eye = batch.modelview * glm::dvec4(input.position, 1.0);
-    out.vertex.clip = pipeline.expanded.projection * eye;
+    ::new (&out) ShadedVertex{};  // in place: assigning a ShadedVertex{} built it aside and copied it
+    const glm::dvec4 eye = transformed(setup.modelviewColumns, glm::dvec4(input.position, 1.0));
+    out.vertex.clip = transformed(setup.projectionColumns, eye);
     const VertexErrors e = setup.errors(input.position, out.vertex.clip);
     out.vertex.err = e.position;
     out.vertex.zErr = e.depth;
     out.vertex.clipErr = e.clip;
-    const Vec3<float> vEye(float(eye.x / eye.w), float(eye.y / eye.w), float(eye.z / eye.w));
+    const Vec3<double> eyeDivided = Vec3<double>(eye) / eye.w;
+    const Vec3<float> vEye(eyeDivided);
     const Vec3<float> n = normalEye<float>(setup.normalMatrix, setup.rescale, vec3Of<float>(input.normal), setup.normals);
     const Vec4<float> color = vec4Of<float>(input.color);
     Attrs& a = out.vertex.a;
@@ -185,14 +230,20 @@ ShadedVertex shadeVertex(const Pipeline& pipeline, const DrawBatch& batch, const
             a[phong::normal + std::size_t(i)] = n[i];
         }
         store(a, phong::color, color);
-        return out;  // flat colours are unused under Phong shading
+        return;  // flat colours are unused under Phong shading
     }
     LitColor<float> front, back;
+    // The faces' materials after colour material, where they are read (lighting on; the back
+    // with two-sided lighting).
+    MaterialRoom fmStorage, bmStorage;
+    const Material& fm =
+        s.lighting ? faceMaterial(materials.front, s.colorMaterial, Face::front, input.color, fmStorage) : materials.front;
+    const Material& bm = s.lighting && s.lightModel.twoSide
+                             ? faceMaterial(materials.back, s.colorMaterial, Face::back, input.color, bmStorage)
+                             : materials.back;
     if (s.lighting) {
-        const Material fm = applyColorMaterial(materials.front, s.colorMaterial, Face::front, input.color);
         front = pipeline.light(vEye, n, fm, materials.prepared ? &materials.preparedFront : nullptr);
         if (s.lightModel.twoSide) {
-            const Material bm = applyColorMaterial(materials.back, s.colorMaterial, Face::back, input.color);
             const std::array<bool, 3>& fromFront = setup.backFromFront;
             if (fromFront[0] || fromFront[1] || fromFront[2]) back = lightBackMesa(pipeline, vEye, -n, bm, fm, fromFront);
             else back = pipeline.light(vEye, -n, bm, materials.prepared ? &materials.preparedBack : nullptr);
@@ -202,14 +253,15 @@ ShadedVertex shadeVertex(const Pipeline& pipeline, const DrawBatch& batch, const
         // The lit colours' sensitivity for the per-pixel τ (sensitivity.h): the larger face's.
         const std::span<const Light> lights(pipeline.expanded.lightsEye);
         const Vec3<double> eyeD(vEye), nD(n);
-        auto sense = [&](const Material& m, const Vec3<double>& normal) {
-            const LightingSensitivity k = lightingSensitivity(lights, s.lightModel, pipeline.policy, m, eyeD, normal);
+        auto sense = [&](const Material& m, Face face, const Vec3<double>& normal) {
+            const LightingSensitivity k =
+                terms ? lightingSensitivity(lights, s.lightModel, pipeline.policy, (*terms)[face == Face::back], eyeD, normal)
+                      : lightingSensitivity(lights, s.lightModel, pipeline.policy, m, eyeD, normal);
             out.vertex.sensitivity.rounding = std::max(out.vertex.sensitivity.rounding, float(k.rounding));
             out.vertex.sensitivity.pow = std::max(out.vertex.sensitivity.pow, float(k.pow));
         };
-        sense(fm, nD);
-        if (s.lightModel.twoSide)
-            sense(applyColorMaterial(materials.back, s.colorMaterial, Face::back, input.color), -nD);
+        sense(fm, Face::front, nD);
+        if (s.lightModel.twoSide) sense(bm, Face::back, -nD);
     } else {
         front.primary = clampColor(color);
         back = front;
@@ -217,28 +269,25 @@ ShadedVertex shadeVertex(const Pipeline& pipeline, const DrawBatch& batch, const
     if (setup.decisions) {
         // A vertex whose decisions can flip: counted in the reference frame, lit with its
         // interval's end in the low and high frames (decisions.h).
-        const DecisionInputs in = decisionInputs(setup, input, eye);
+        const DecisionInputs in = decisionInputs(setup, input, eye, eyeDivided);
         const std::span<const Light> lights(pipeline.expanded.lightsEye);
-        // A face whose decisions cannot flip keeps its own colour at both ends.
-        auto intervalOf = [&](const Material& m, const DecisionInputs& at, const LitColor<float>& own, LitInterval& interval) {
-            if (decisionInterval(lights, s.lightModel, pipeline.policy, m, at, interval)) return true;
-            const LitColor<double> c{Vec4<double>(own.primary), Vec4<double>(own.secondary)};
-            interval = {c, c};
-            return false;
-        };
-        LitInterval fi, bi;
-        bool flips =
-            intervalOf(applyColorMaterial(materials.front, s.colorMaterial, Face::front, input.color), in, front, fi);
+        DecisionInputs backIn;
         if (s.lightModel.twoSide) {
-            DecisionInputs backIn = in;
+            backIn = in;
             backIn.normal = -in.normal;
-            flips = intervalOf(applyColorMaterial(materials.back, s.colorMaterial, Face::back, input.color), backIn, back,
-                             bi) ||
-                    flips;
-        } else {
-            bi = fi;
         }
-        if (flips) {
+        const bool frontFlips = decisionsCanFlip(setup.decisionLights, fm, in);
+        const bool backFlips = s.lightModel.twoSide && decisionsCanFlip(setup.decisionLights, bm, backIn);
+        if (frontFlips || backFlips) {
+            // A face whose decisions cannot flip keeps its own colour at both ends.
+            auto intervalOf = [&](bool faceFlips, const Material& m, const DecisionInputs& at, const LitColor<float>& own) {
+                LitInterval interval;
+                if (faceFlips && decisionInterval(lights, s.lightModel, pipeline.policy, m, at, interval)) return interval;
+                const LitColor<double> c{Vec4<double>(own.primary), Vec4<double>(own.secondary)};
+                return LitInterval{c, c};
+            };
+            const LitInterval fi = intervalOf(frontFlips, fm, in, front);
+            const LitInterval bi = s.lightModel.twoSide ? intervalOf(backFlips, bm, backIn, back) : fi;
             pipeline.flippableVertices.fetch_add(1, std::memory_order_relaxed);
             out.flips = true;
             // The interval's end, widened to hold the reference's own (float) colour.
@@ -261,7 +310,6 @@ ShadedVertex shadeVertex(const Pipeline& pipeline, const DrawBatch& batch, const
     store(a, gouraud::backSecondary, back.secondary);
     out.flatFront = toVec4(colorSum(front, setup.clampSum));
     out.flatBack = toVec4(colorSum(back, setup.clampSum));
-    return out;
 }
 
 // The dedup's hash of a vertex's twelve words and its material state: the words in pairs, each
@@ -271,7 +319,7 @@ ShadedVertex shadeVertex(const Pipeline& pipeline, const DrawBatch& batch, const
 // would not do: a sign flip adds 2^63 whatever the constant, so a vertex mirrored in two words
 // (x and n_x) would collide with its mirror. Which slots the vertices take changes nothing else
 // (probe_table.h).
-std::uint64_t vertexHash(const Vertex& v, std::uint32_t material) {
+[[gnu::always_inline]] inline std::uint64_t vertexHash(const Vertex& v, std::uint32_t material) {
     static_assert(sizeof(Vertex) == 12 * sizeof(double), "Vertex is twelve doubles, no padding");
     __extension__ using Wide = unsigned __int128;
     static constexpr std::array<std::uint64_t, 12> kSalt = {
@@ -294,49 +342,74 @@ std::uint64_t vertexHash(const Vertex& v, std::uint32_t material) {
     return fold(h ^ 0x8ebc6af09c88c6e3u, 0x589965cc75374cc3u);
 }
 
-// Groups items 0 … n − 1 by value, given their hashes and `equal`, on up to `threads` threads
-// (vertices.chunks is working space): rank[i] is the number of i's value, values numbered in the
-// order of their first items, and firsts lists each value's first item in that order, as
-// runtime::groupByKey on one thread would find them. Each chunk groups its own items; this thread
-// then groups the chunks' firsts in chunk order (a value's first item overall is the first of its
-// chunk, and the chunks and their firsts are in item order), and the chunks renumber their items.
-template <class Equal>
-void groupInOrder(runtime::Team& team, int threads, std::size_t n, const std::vector<std::uint64_t>& hashes,
-                  DistinctVertices& work, Equal equal, std::vector<std::uint32_t>& rank,
-                  std::vector<std::uint32_t>& firsts) {
+// Groups items [begin, end) by value into `table` (reset): rank[i] is the number of i's value
+// among them, values numbered in the order of their first items, which `firsts` lists. `Keys`
+// gives an item's hash (hash(i), written to hashes[i] where taken, for every first) and whether two
+// are equal (equal(i, j)); with Keys::kRecent, also a word of the item (word(i)) by which the last
+// item of each of 64 classes of words is kept, and an item equal to the last of its class takes
+// its number without a hash or the table (Keys::kRecent says why that pays). `keys` is taken by
+// value and the arrays as pointers, so that the loop keeps them in registers (through lambdas'
+// captured references it reloaded them at every item: a tenth of the grouping).
+template <class Keys>
+void groupRange(runtime::ProbeTable<runtime::GroupSlot>& table, const Keys keys, std::size_t begin, std::size_t end,
+                std::uint64_t* hashes, std::uint32_t* rank, std::vector<std::uint32_t>& firsts) {
+    firsts.clear();
+    table.reset(2 * (end - begin));
+    std::array<std::size_t, 64> last;
+    last.fill(end);  // none yet: not below the item
+    for (std::size_t i = begin; i < end; ++i) {
+        if constexpr (Keys::kRecent) {
+            const std::uint64_t word = keys.word(i);
+            std::size_t& lastOfClass = last[std::size_t((word * 0x9e3779b97f4a7c15u) >> 58)];
+            const std::size_t j = lastOfClass;
+            lastOfClass = i;
+            if (j < i && keys.word(j) == word && keys.equal(i, j)) {
+                rank[i] = rank[j];
+                continue;
+            }
+        }
+        const std::uint64_t hash = keys.hash(i);
+        hashes[i] = hash;
+        const std::uint16_t tag = std::uint16_t(hash >> 48);
+        const auto found = table.find(
+            hash, [&](const runtime::GroupSlot& slot) { return slot.tag == tag && keys.equal(i, std::size_t(slot.index)); });
+        if (found.fresh) {
+            found.slot->index = std::int32_t(i);
+            found.slot->tag = tag;
+            rank[i] = std::uint32_t(firsts.size());
+            firsts.push_back(std::uint32_t(i));
+        } else {
+            rank[i] = rank[std::size_t(found.slot->index)];
+        }
+    }
+}
+
+// Groups items 0 … n − 1 by value (`keys`, as groupRange's), on up to `threads` threads
+// (vertices.chunks and .hashes are working space): rank[i] is the number of i's value, values
+// numbered in the order of their first items, and firsts lists each value's first item in that
+// order, as runtime::groupByKey on one thread would find them. Each chunk groups its own items;
+// this thread then groups the chunks' firsts in chunk order (a value's first item overall is the
+// first of its chunk, and the chunks and their firsts are in item order), and the chunks renumber
+// their items.
+template <class Keys>
+void groupInOrder(runtime::Team& team, int threads, std::size_t n, DistinctVertices& work, const Keys& keys,
+                  std::vector<std::uint32_t>& rank, std::vector<std::uint32_t>& firsts) {
     rank.resize(n);
+    work.hashes.resize(n);
     constexpr std::size_t kMinChunk = 8192;
     const std::size_t chunks = std::clamp<std::size_t>(n / kMinChunk, 1, std::size_t(std::clamp(threads, 1, team.size())));
     if (work.chunks.size() < chunks) work.chunks.resize(chunks);
-    auto findIn = [&](runtime::ProbeTable<runtime::GroupSlot>& table, std::size_t i, auto&& sameAs) {
-        const std::uint16_t tag = std::uint16_t(hashes[i] >> 48);
-        const auto found = table.find(hashes[i], [&](const runtime::GroupSlot& slot) {
-            return slot.tag == tag && sameAs(std::size_t(slot.index));
-        });
-        if (found.fresh) found.slot->tag = tag;
-        return found;
-    };
     team.run(n, int(chunks), kMinChunk, [&](std::size_t c, std::size_t begin, std::size_t end) {
         DistinctVertices::Chunk& chunk = work.chunks[c];
         chunk.begin = begin;
         chunk.end = end;
-        chunk.firsts.clear();
-        chunk.table.reset(2 * (end - begin));
-        for (std::size_t i = begin; i < end; ++i) {
-            const auto found = findIn(chunk.table, i, [&](std::size_t j) { return equal(i, j); });
-            if (found.fresh) {
-                found.slot->index = std::int32_t(i);
-                rank[i] = std::uint32_t(chunk.firsts.size());
-                chunk.firsts.push_back(std::uint32_t(i));
-            } else {
-                rank[i] = rank[std::size_t(found.slot->index)];
-            }
-        }
+        groupRange(chunk.table, keys, begin, end, work.hashes.data(), rank.data(), chunk.firsts);
     });
     if (chunks == 1) {
         firsts.swap(work.chunks[0].firsts);
         return;
     }
+    const std::vector<std::uint64_t>& hashes = work.hashes;
     std::size_t candidates = 0;
     for (std::size_t c = 0; c < chunks; ++c) candidates += work.chunks[c].firsts.size();
     work.table.reset(2 * candidates);
@@ -346,9 +419,13 @@ void groupInOrder(runtime::Team& team, int threads, std::size_t n, const std::ve
         chunk.globalRank.resize(chunk.firsts.size());
         for (std::size_t k = 0; k < chunk.firsts.size(); ++k) {
             const std::size_t i = chunk.firsts[k];
+            const std::uint16_t tag = std::uint16_t(hashes[i] >> 48);
             // The slot holds the value's number; its first item is firsts[number].
-            const auto found = findIn(work.table, i, [&](std::size_t number) { return equal(i, firsts[number]); });
+            const auto found = work.table.find(hashes[i], [&](const runtime::GroupSlot& slot) {
+                return slot.tag == tag && keys.equal(i, firsts[std::size_t(slot.index)]);
+            });
             if (found.fresh) {
+                found.slot->tag = tag;
                 found.slot->index = std::int32_t(firsts.size());
                 firsts.push_back(std::uint32_t(i));
             }
@@ -361,37 +438,69 @@ void groupInOrder(runtime::Team& team, int threads, std::size_t n, const std::ve
     });
 }
 
+// The input vertices as groupRange's keys. Two are the same when their material states are
+// (`materials`: each vertex's, DrawBatch::materialOf, or null for one material throughout) and
+// their twelve words are, bit for bit.
+struct VertexKeys {
+    const Vertex* vertices;
+    const std::uint32_t* materials;
+
+    [[nodiscard]] std::uint64_t hash(std::size_t i) const { return vertexHash(vertices[i], materials ? materials[i] : 0); }
+    [[nodiscard]] bool equal(std::size_t i, std::size_t j) const {
+        if (materials && materials[i] != materials[j]) return false;
+        __extension__ using Lanes = std::uint64_t __attribute__((vector_size(16)));
+        const auto* x = reinterpret_cast<const unsigned char*>(&vertices[i]);
+        const auto* y = reinterpret_cast<const unsigned char*>(&vertices[j]);
+        Lanes differ{0, 0};
+#pragma GCC unroll 6
+        for (std::size_t k = 0; k < sizeof(Vertex); k += sizeof(Lanes)) {
+            Lanes a, b;
+            std::memcpy(&a, x + k, sizeof a);
+            std::memcpy(&b, y + k, sizeof b);
+            differ |= a ^ b;
+        }
+        return (differ[0] | differ[1]) == 0;
+    }
+    // A triangle list repeats a mesh's vertices close together: of a lat-long quad's six items
+    // (a b c, a c d) the fourth and fifth repeat the first and third, and the next quad's first
+    // and last its neighbour's second and third; so four in six are copies of the last vertex of
+    // the same x, found without a hash or the table (hashing and probing every input vertex was
+    // 8 % of the frame's instructions at 524 k triangles). A vertex of the same x and another
+    // normal (a flat-shaded mesh) goes on to the table.
+    static constexpr bool kRecent = true;
+    [[nodiscard]] std::uint64_t word(std::size_t i) const {
+        std::uint64_t x;
+        std::memcpy(&x, &vertices[i].position.x, sizeof x);
+        return x;
+    }
+};
+
+// The distinct vertices' positions as groupRange's keys, with −0 as +0 (`distinct`: each one's
+// input vertex).
+struct PositionKeys {
+    const Vertex* vertices;
+    const std::uint32_t* distinct;
+
+    [[nodiscard]] std::array<double, 3> position(std::size_t d) const {
+        const glm::dvec3& p = vertices[distinct[d]].position;
+        return {p.x + 0.0, p.y + 0.0, p.z + 0.0};  // + 0.0: −0 becomes +0
+    }
+    [[nodiscard]] std::uint64_t hash(std::size_t d) const { return runtime::hashWords(position(d)); }
+    [[nodiscard]] bool equal(std::size_t d, std::size_t e) const { return position(d) == position(e); }
+    static constexpr bool kRecent = false;
+};
+
 // `materialOf`: each vertex's material state (DrawBatch::materialOf), or empty: vertices lit with
 // different materials are distinct even where their attributes agree.
 void findDistinctVertices(const std::vector<Vertex>& vertices, const std::vector<std::uint32_t>& materialOf,
                           runtime::Team& team, int threads, DistinctVertices& found) {
-    const std::size_t n = vertices.size();
     const std::uint32_t* const materials = materialOf.empty() ? nullptr : materialOf.data();
-    const auto material = [&](std::size_t i) { return materials ? materials[i] : std::uint32_t(0); };
-    found.hashes.resize(n);
-    team.run(n, threads, 4096, [&](std::size_t, std::size_t begin, std::size_t end) {
-        for (std::size_t i = begin; i < end; ++i) found.hashes[i] = vertexHash(vertices[i], material(i));
-    });
-    groupInOrder(
-        team, threads, n, found.hashes, found,
-        [&](std::size_t i, std::size_t j) {
-            return material(i) == material(j) && std::memcmp(&vertices[i], &vertices[j], sizeof(Vertex)) == 0;
-        },
-        found.distinctOf, found.distinct);
-
+    groupInOrder(team, threads, vertices.size(), found, VertexKeys{vertices.data(), materials}, found.distinctOf,
+                 found.distinct);
     // Position ids over the distinct vertices: the first distinct vertex of the same position.
-    auto position = [&](std::size_t d) {
-        const glm::dvec3& p = vertices[found.distinct[d]].position;
-        return std::array<double, 3>{p.x + 0.0, p.y + 0.0, p.z + 0.0};  // + 0.0: −0 becomes +0
-    };
     const std::size_t distinct = found.distinct.size();
-    found.hashes.resize(distinct);
-    team.run(distinct, threads, 4096, [&](std::size_t, std::size_t begin, std::size_t end) {
-        for (std::size_t d = begin; d < end; ++d) found.hashes[d] = runtime::hashWords(position(d));
-    });
-    groupInOrder(
-        team, threads, distinct, found.hashes, found, [&](std::size_t d, std::size_t e) { return position(d) == position(e); },
-        found.positionRank, found.positionFirsts);
+    groupInOrder(team, threads, distinct, found, PositionKeys{vertices.data(), found.distinct.data()},
+                 found.positionRank, found.positionFirsts);
     found.positionId.resize(distinct);
     for (std::size_t d = 0; d < distinct; ++d) found.positionId[d] = found.positionFirsts[found.positionRank[d]];
 }
@@ -421,39 +530,57 @@ struct BatchShading {
     Viewport viewport;
     bool floatWindows;  // Policy::windowArithmetic = swiftshaderFloat
     glm::mat4 mvpf;     // its float P·MV
+    // Gouraud lighting without colour material: the faces' sensitivityTerms(), of the batch's
+    // materials and then of each of their states (BatchMaterials::states); empty otherwise.
+    std::vector<std::array<SensitivityTerms, 2>> terms;
 
-    BatchShading(const Pipeline& pipeline, const DrawBatch& batch, std::array<bool, 3> backFromFront)
+    BatchShading(const Pipeline& pipeline, const DrawBatch& batch, const BatchMaterials& materials,
+                 std::array<bool, 3> backFromFront)
         : setup(setupOf(pipeline, batch, backFromFront)), viewport{pipeline.scene.width, pipeline.scene.height},
           floatWindows(pipeline.policy.windowArithmetic == WindowArithmetic::swiftshaderFloat),
-          mvpf(glm::mat4(pipeline.expanded.projection) * glm::mat4(batch.modelview)) {}
+          mvpf(glm::mat4(pipeline.expanded.projection) * glm::mat4(batch.modelview)) {
+        const SceneDesc& s = pipeline.scene;
+        if (!s.lighting || s.colorMaterial.enabled || pipeline.shading == Shading::phong) return;
+        const std::span<const Light> lights(pipeline.expanded.lightsEye);
+        auto add = [&](const BatchMaterials& m) {
+            terms.push_back({sensitivityTerms(lights, s.lightModel, m.front), sensitivityTerms(lights, s.lightModel, m.back)});
+        };
+        add(materials);
+        for (const BatchMaterials& state : materials.states) add(state);
+    }
 
     static BatchVertexSetup setupOf(const Pipeline& pipeline, const DrawBatch& batch, std::array<bool, 3> backFromFront) {
         const SceneDesc& s = pipeline.scene;
-        return {normalMatrix<float>(batch.modelview), rescaleFactor<float>(batch.modelview),
+        BatchVertexSetup setup{normalMatrix<float>(batch.modelview), rescaleFactor<float>(batch.modelview),
                 // Policy::normalization is the fixed-function program's; the Phong program normalizes in GLSL.
                 NormalOptions{s.rescaleNormal, s.normalize,
                               pipeline.shading == Shading::phong ? VectorNormalization::safe : pipeline.policy.normalization},
-                s.framebuffer == FramebufferFormat::rgba8,
+                s.framebuffer == FramebufferFormat::rgba8, columnsOf(batch.modelview), columnsOf(pipeline.expanded.projection),
                 VertexErrorModel(pipeline.expanded.projection, batch.modelview, s.width, s.height, pipeline.policy.subpixelBits),
                 s.lighting && pipeline.shading != Shading::phong, batch.modelview, normalMatrix<double>(batch.modelview),
-                rescaleFactor<double>(batch.modelview), rowsOf(batch.modelview), rowsOf(normalMatrix<double>(batch.modelview)),
+                rescaleFactor<double>(batch.modelview), absRowsOf(batch.modelview), absRowsOf(normalMatrix<double>(batch.modelview)),
                 backFromFront};
+        if (setup.decisions)
+            for (const Light& l : pipeline.expanded.lightsEye) setup.decisionLights.push_back(decisionLight(l, pipeline.policy));
+        return setup;
     }
 
-    // Input vertex i of the batch, with its window position, depth and 1/w (its id left unset).
-    [[nodiscard]] ShadedVertex operator()(const Pipeline& pipeline, const DrawBatch& batch, const BatchMaterials& materials,
-                                          std::size_t i) const {
+    // Input vertex i of the batch into `shaded`, with its window position, depth and 1/w (its id
+    // left unset).
+    void operator()(const Pipeline& pipeline, const DrawBatch& batch, const BatchMaterials& materials, std::size_t i,
+                    ShadedVertex& shaded) const {
         const SceneDesc& s = pipeline.scene;
         // A material change between vertices: this vertex's state (materialOf).
         const BatchMaterials& m = batch.materialOf.empty() ? materials : materials.states[batch.materialOf[i]];
-        ShadedVertex shaded = shadeVertex(pipeline, batch, m, setup, batch.vertices[i]);
+        const std::array<SensitivityTerms, 2>* t =
+            terms.empty() ? nullptr : &terms[batch.materialOf.empty() ? 0 : 1 + std::size_t(batch.materialOf[i])];
+        shadeVertex(pipeline, m, setup, batch.vertices[i], t, shaded);
         shaded.window = viewport.window(shaded.vertex);
         // Only a vertex GL has a finite window position for; the clipper takes the others.
         if (floatWindows && shaded.vertex.clip.w > 0)
             shaded.window = swiftshaderWindow(mvpf, batch.vertices[i].position, s.width, s.height, shaded.window.err);
         shaded.z = viewport.depth(shaded.vertex);
         shaded.invW = 1 / shaded.vertex.clip.w;
-        return shaded;
     }
 };
 
@@ -473,13 +600,13 @@ std::vector<std::array<bool, 3>> backFromFrontOfBatches(const Pipeline& pipeline
 
 void shadeVertices(const Pipeline& pipeline, const DrawBatch& batch, const BatchMaterials& materials,
                    std::array<bool, 3> backFromFront, DistinctVertices& vertices, std::vector<ShadedVertex>& out) {
-    const BatchShading shade(pipeline, batch, backFromFront);
+    const BatchShading shade(pipeline, batch, materials, backFromFront);
     findDistinctVertices(batch.vertices, batch.materialOf, *pipeline.team, pipeline.threads, vertices);
     out.resize(vertices.distinct.size());
     // Each vertex on its own: the result does not depend on how they are shared out.
     pipeline.team->run(vertices.distinct.size(), pipeline.threads, 1024, [&](std::size_t, std::size_t begin, std::size_t end) {
         for (std::size_t k = begin; k < end; ++k) {
-            out[k] = shade(pipeline, batch, materials, vertices.distinct[k]);
+            shade(pipeline, batch, materials, vertices.distinct[k], out[k]);
             out[k].vertex.id = vertices.positionId[k];
         }
     });
@@ -487,10 +614,10 @@ void shadeVertices(const Pipeline& pipeline, const DrawBatch& batch, const Batch
 
 void shadeInputs(const Pipeline& pipeline, const DrawBatch& batch, const BatchMaterials& materials,
                  std::array<bool, 3> backFromFront, std::span<const std::uint32_t> inputs, std::vector<ShadedVertex>& out) {
-    const BatchShading shade(pipeline, batch, backFromFront);
+    const BatchShading shade(pipeline, batch, materials, backFromFront);
     out.resize(inputs.size());
     pipeline.team->run(inputs.size(), pipeline.threads, 1024, [&](std::size_t, std::size_t begin, std::size_t end) {
-        for (std::size_t k = begin; k < end; ++k) out[k] = shade(pipeline, batch, materials, inputs[k]);
+        for (std::size_t k = begin; k < end; ++k) shade(pipeline, batch, materials, inputs[k], out[k]);
     });
 }
 
