@@ -20,6 +20,13 @@ pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 find_package(Threads REQUIRED)
 
+# The reference's arithmetic is written as IEEE operation sequences (vector lanes that are the
+# scalar code's own chains, emulations of a driver's float setup that tests compare bit for bit):
+# no fused multiply-adds, which GCC would otherwise contract where the target has them
+# (-ffp-contract=fast is GNU C++'s default; x86-64's baseline has no FMA, so this changes nothing
+# there, and keeps an -march=native or non-x86 build computing the same values).
+add_compile_options(-ffp-contract=off)
+
 include(cmake/Warnings.cmake)
 include(cmake/Version.cmake)
 
