@@ -930,7 +930,7 @@ template <Shading S, bool DepthTest>
 void rasterizeBandAs(const Pipeline& pipeline, const std::vector<std::uint32_t>& bin, const raster::Grid& grid,
                      const raster::Window& window, BandPixels& pixels) {
     const std::size_t width = std::size_t(window.width);
-    // A primitive is six cache lines, and a band's bin jumps through the frame's list: fetched on
+    // A primitive is eight cache lines, and a band's bin jumps through the frame's list: fetched on
     // demand, the first read of each (a frame of 524 k small triangles) was a fifth of this loop.
     constexpr std::size_t kAhead = 4;
     const auto prefetch = [&](std::size_t j) {
