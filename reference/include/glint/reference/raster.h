@@ -531,18 +531,28 @@ void triangleInBand(const std::array<WindowVertex, 3>& v, const Grid& grid, cons
             for (std::size_t k = 0; k < 3; ++k) ef[k] = fixedAt(k, x);
             for (; x <= end; ++x) {
                 const double cx = x + 0.5;
-                bool covered = !degenerateFixed, certain = !degenerateFixed, maybe = true;
+                const std::array<std::int64_t, 3> at = ef;
+                for (std::size_t k = 0; k < 3; ++k) ef[k] -= step[k];
+                // First whether the centre is emitted at all (every edge's `m` below), with an exit at the
+                // first edge that rules it out: for the smallest triangles (a 524 k-triangle sphere
+                // at 512²) most centres the span bounds leave are outside: one in seven is
+                // emitted. The same expressions as the classification's, so the same
+                // decision; the classification then runs for the emitted centres alone.
+                const auto ruledOut = [&](std::size_t k) {
+                    if (at[k] > 0 || (at[k] == 0 && eOwns[k])) return false;
+                    return !(eErr[k] > 0) || !((rowTerm[k] - eDdy[k] * (cx - eDx0[k])) * eInvLen[k] > -eErr[k]);
+                };
+                if (ruledOut(0) || ruledOut(1) || ruledOut(2)) continue;
+                bool covered = !degenerateFixed, certain = !degenerateFixed;
                 bool watertight = !degenerateFixed;
                 int uncertainEdges = 0, lastUncertain = -1;
                 std::array<double, 3> ed{};
-                // All three edges, without an early exit: a centre outside one edge is rare within
-                // the span bounds, and the straight-line code is cheaper than the branch per edge.
-                // Unrolled, so that ef, ed and the constants stay in registers (-O2 kept them in
-                // memory).
+                // All three edges, without an early exit (every one of them passed the test above):
+                // the straight-line code is cheaper than the branch per edge. Unrolled, so that
+                // ed and the constants stay in registers (-O2 kept them in memory).
 #pragma GCC unroll 3
                 for (std::size_t k = 0; k < 3; ++k) {
-                    const std::int64_t here = ef[k];
-                    ef[k] -= step[k];
+                    const std::int64_t here = at[k];
                     // The side of this edge is meaningful even when the snapped triangle has no area.
                     const bool inside = here > 0 || (here == 0 && eOwns[k]);
                     ed[k] = rowTerm[k] - eDdy[k] * (cx - eDx0[k]);
@@ -559,9 +569,7 @@ void triangleInBand(const std::array<WindowVertex, 3>& v, const Grid& grid, cons
                         ++uncertainEdges;
                         lastUncertain = int(k);
                     }
-                    maybe = maybe && m;
                 }
-                if (!maybe) continue;
                 Fragment f;
                 f.x = x;
                 f.y = y;
