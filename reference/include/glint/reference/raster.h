@@ -346,35 +346,35 @@ void triangleInBand(const std::array<WindowVertex, 3>& v, const Grid& grid, cons
     const bool degenerateFixed = areaFixed == 0;
 
     // Edge k runs from vertex k+1 to vertex k+2 (opposite vertex k), multiplied by `orient` so
-    // that the interior is where every edge function is positive.
-    struct Edge {
-        std::int64_t dx, dy, x0, y0;  // fixed point, oriented
-        bool owns;
-        double ddx, ddy, dx0, dy0;  // double, oriented
-        double len, invLen, err;
-        double invDdy;  // 1 / ddy (0 when ddy is 0), for the span bounds
-    };
-    // Every field is set below (a zeroed array was a tenth of the setup). k + 1 and k + 2
-    // modulo 3 from tables: two integer divisions per edge otherwise.
+    // that the interior is where every edge function is positive. Each quantity of the three edges
+    // in an array of its own, which the loops below read directly: a struct of the edges, copied
+    // into such arrays for the pixel loop, was written and read back, and the rows' terms and
+    // span bounds reloaded its fields (a third of a small triangle's visit). Every element is set
+    // below (zeroed arrays were a tenth of the setup). k + 1 and k + 2 modulo 3 from tables: two
+    // integer divisions per edge otherwise.
     static constexpr std::array<std::size_t, 3> kNext = {1, 2, 0}, kAfterNext = {2, 0, 1};
-    std::array<Edge, 3> e;
+    std::array<std::int64_t, 3> eDx, eDy, eX0, eY0;  // fixed point, oriented
+    std::array<bool, 3> eOwns;
+    std::array<double, 3> eDdx, eDdy, eDx0, eDy0;  // double, oriented
+    std::array<double, 3> eLen, eInvLen, eErr;
+    std::array<double, 3> eInvDdy;  // 1 / ddy (0 when ddy is 0), for the span bounds
+#pragma GCC unroll 3
     for (std::size_t k = 0; k < 3; ++k) {
         const std::size_t a = kNext[k], c = kAfterNext[k];
-        Edge& g = e[k];
-        g.dx = orient * (X[c] - X[a]);
-        g.dy = orient * (Y[c] - Y[a]);
-        g.x0 = X[a];
-        g.y0 = Y[a];
-        g.owns = ownsCentres(g.dx, g.dy, grid.fill);
-        g.ddx = orient * (v[c].x - v[a].x);
-        g.ddy = orient * (v[c].y - v[a].y);
-        g.dx0 = v[a].x;
-        g.dy0 = v[a].y;
+        eDx[k] = orient * (X[c] - X[a]);
+        eDy[k] = orient * (Y[c] - Y[a]);
+        eX0[k] = X[a];
+        eY0[k] = Y[a];
+        eOwns[k] = ownsCentres(eDx[k], eDy[k], grid.fill);
+        eDdx[k] = orient * (v[c].x - v[a].x);
+        eDdy[k] = orient * (v[c].y - v[a].y);
+        eDx0[k] = v[a].x;
+        eDy0[k] = v[a].y;
         // No overflow: the renderer clips window coordinates to within 2^21 (its guard band).
-        g.len = std::sqrt(g.ddx * g.ddx + g.ddy * g.ddy);
-        g.invLen = g.len > 0 ? 1.0 / g.len : 0.0;
-        g.err = std::max(v[a].err, v[c].err);
-        g.invDdy = g.ddy != 0 ? 1.0 / g.ddy : 0.0;
+        eLen[k] = std::sqrt(eDdx[k] * eDdx[k] + eDdy[k] * eDdy[k]);
+        eInvLen[k] = eLen[k] > 0 ? 1.0 / eLen[k] : 0.0;
+        eErr[k] = std::max(v[a].err, v[c].err);
+        eInvDdy[k] = eDdy[k] != 0 ? 1.0 / eDdy[k] : 0.0;
     }
 
     // Span bounds. With E(P) = ddx·(P_y − y0) − ddy·(P_x − x0) an edge's double edge function
@@ -386,10 +386,11 @@ void triangleInBand(const std::array<WindowVertex, 3>& v, const Grid& grid, cons
     // quotient taken as a product with 1/ddy included).
     const double s = std::sqrt(0.5) / scale;  // snapError(b)
     const double diag = std::sqrt((maxX - minX) * (maxX - minX) + (maxY - minY) * (maxY - minY));
-    std::array<double, 3> margin{};
+    std::array<double, 3> margin;
+#pragma GCC unroll 3
     for (std::size_t k = 0; k < 3; ++k) {
-        const double len = e[k].len;
-        margin[k] = e[k].err * len + 2 * s * diag + s * len + 2 * s * s + 0.125 * len;
+        const double len = eLen[k];
+        margin[k] = eErr[k] * len + 2 * s * diag + s * len + 2 * s * s + 0.125 * len;
     }
 
     const std::int64_t half = std::int64_t(1) << (b - 1);
@@ -412,46 +413,37 @@ void triangleInBand(const std::array<WindowVertex, 3>& v, const Grid& grid, cons
             sq[k] = (dy * ax - dx * ay) * invAreaFixed;
         }
     }
-    // Per edge, the constants of the pixel loop in arrays of their own: the fixed-point function
-    // steps by −dy·2^b per column, and the loop reads nothing else of Edge (kept in memory, the
-    // struct's fields were reloaded and the step recomputed at every pixel).
-    std::array<std::int64_t, 3> step{};
-    std::array<double, 3> eDdy{}, eDx0{}, eInvLen{}, eErr{};
-    std::array<bool, 3> eOwns{};
-    for (std::size_t k = 0; k < 3; ++k) {
-        step[k] = e[k].dy << b;
-        eDdy[k] = e[k].ddy;
-        eDx0[k] = e[k].dx0;
-        eInvLen[k] = e[k].invLen;
-        eErr[k] = e[k].err;
-        eOwns[k] = e[k].owns;
-    }
+    // The fixed-point function steps by −dy·2^b per column.
+    std::array<std::int64_t, 3> step;
+    for (std::size_t k = 0; k < 3; ++k) step[k] = eDy[k] << b;
     for (int y = y0; y <= y1; ++y) {
-        const std::int64_t py = (std::int64_t(y) << b) + half;
         const double cy = y + 0.5;
+        // Per row: the row's part of each edge's double function, which the span bounds, the
+        // interior run's ends and the pixel loop all take.
+        const std::array<double, 3> rowTerm = {eDdx[0] * (cy - eDy0[0]), eDdx[1] * (cy - eDy0[1]),
+                                               eDdx[2] * (cy - eDy0[2])};
         int xa = x0, xb = x1;
         if (traversal == Traversal::spans) {
-            for (std::size_t k = 0; k < 3 && xa <= xb; ++k) {
-                const Edge& g = e[k];
+#pragma GCC unroll 3
+            for (std::size_t k = 0; k < 3; ++k) {
+                if (xa > xb) break;
                 // E ≥ −M  ⇔  ddy·(c_x − x0) ≤ M + ddx·(c_y − y0), with c_x = x + 0.5.
-                const double rhs = margin[k] + g.ddx * (cy - g.dy0);
+                const double rhs = margin[k] + rowTerm[k];
                 if (std::isnan(rhs)) continue;  // an infinite error bound: no restriction
-                if (g.ddy > 0) {
-                    xb = std::min(xb, floorBound(rhs * g.invDdy + g.dx0 - 0.5, x0 - 1, x1));
-                } else if (g.ddy < 0) {
-                    xa = std::max(xa, ceilBound(rhs * g.invDdy + g.dx0 - 0.5, x0, x1 + 1));
+                if (eDdy[k] > 0) {
+                    xb = std::min(xb, floorBound(rhs * eInvDdy[k] + eDx0[k] - 0.5, x0 - 1, x1));
+                } else if (eDdy[k] < 0) {
+                    xa = std::max(xa, ceilBound(rhs * eInvDdy[k] + eDx0[k] - 0.5, x0, x1 + 1));
                 } else if (rhs < 0) {
                     xb = xa - 1;
                 }
             }
         }
-        // Per row: the row's part of each edge's double function.
-        std::array<double, 3> rowTerm{};
-        for (std::size_t k = 0; k < 3; ++k) rowTerm[k] = e[k].ddx * (cy - e[k].dy0);
+        if (xa > xb) continue;  // no centre of the row: nothing below would be done
+        const std::int64_t py = (std::int64_t(y) << b) + half;
         // Each edge's fixed-point function at centre x (it steps by −dy·2^b per column, exactly).
         const auto fixedAt = [&](std::size_t k, int x) {
-            const Edge& g = e[k];
-            return g.dx * (py - g.y0) - g.dy * (((std::int64_t(x) << b) + half) - g.x0);
+            return eDx[k] * (py - eY0[k]) - eDy[k] * (((std::int64_t(x) << b) + half) - eX0[k]);
         };
         // The surely covered run [ca, cb] of the row (empty: ca > cb), handed to emitInterior.
         // A centre is certain when it passes, for every edge, the fixed-point test and (err > 0)
@@ -480,14 +472,13 @@ void triangleInBand(const std::array<WindowVertex, 3>& v, const Grid& grid, cons
             };
             int ia = xa, ib = xb;
             for (std::size_t k = 0; k < 3 && ia <= ib; ++k) {
-                const Edge& g = e[k];
-                const double rhs = g.ddx * (cy - g.dy0) - margin[k];
+                const double rhs = rowTerm[k] - margin[k];
                 if (std::isnan(rhs)) {
                     ib = ia - 1;
-                } else if (g.ddy > 0) {
-                    ib = std::min(ib, floorBound(rhs * g.invDdy + g.dx0 - 0.5, xa - 1, xb));
-                } else if (g.ddy < 0) {
-                    ia = std::max(ia, ceilBound(rhs * g.invDdy + g.dx0 - 0.5, xa, xb + 1));
+                } else if (eDdy[k] > 0) {
+                    ib = std::min(ib, floorBound(rhs * eInvDdy[k] + eDx0[k] - 0.5, xa - 1, xb));
+                } else if (eDdy[k] < 0) {
+                    ia = std::max(ia, ceilBound(rhs * eInvDdy[k] + eDx0[k] - 0.5, xa, xb + 1));
                 } else if (rhs < 0) {
                     ib = ia - 1;
                 }
