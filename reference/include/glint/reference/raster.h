@@ -430,10 +430,12 @@ void triangleInBand(const std::array<WindowVertex, 3>& v, const Grid& grid, cons
                 // E ≥ −M  ⇔  ddy·(c_x − x0) ≤ M + ddx·(c_y − y0), with c_x = x + 0.5.
                 const double rhs = margin[k] + rowTerm[k];
                 if (std::isnan(rhs)) continue;  // an infinite error bound: no restriction
+                // min(xb, floorBound(…, x0 − 1, x1)) and max(xa, ceilBound(…, x0, x1 + 1)) with the
+                // running bound as the clamp: the same values (x0 ≤ xa ≤ xb ≤ x1 here), one step less.
                 if (eDdy[k] > 0) {
-                    xb = std::min(xb, floorBound(rhs * eInvDdy[k] + eDx0[k] - 0.5, x0 - 1, x1));
+                    xb = floorBound(rhs * eInvDdy[k] + eDx0[k] - 0.5, x0 - 1, xb);
                 } else if (eDdy[k] < 0) {
-                    xa = std::max(xa, ceilBound(rhs * eInvDdy[k] + eDx0[k] - 0.5, x0, x1 + 1));
+                    xa = ceilBound(rhs * eInvDdy[k] + eDx0[k] - 0.5, xa, x1 + 1);
                 } else if (rhs < 0) {
                     xb = xa - 1;
                 }
