@@ -54,9 +54,6 @@ struct Renderer::State {
     std::unique_ptr<runtime::Team> team;
     std::vector<std::uint32_t> binCursors;  // binPrimitives': per chunk of primitives and band
     FlipColumns flipColumns;                // where the decision frames are drawn
-    // Per worker of a decision frame: a band's primitives' columns, and those that meet one run.
-    std::vector<std::vector<std::array<int, 2>>> binColumns;
-    std::vector<std::vector<std::uint32_t>> runBins;
     RefImage low, high;  // the decision frames (pipeline/decisions.h), drawn only when needed
 };
 
@@ -185,9 +182,7 @@ void findFlipColumns(const Pipeline& p, const std::vector<std::vector<std::uint3
 // Draws the bands of memory.bins (binPrimitives'). `flips` null: every band, every pixel; else
 // only its runs of columns (the decision frames), every other pixel left as it was but for its
 // candidates' offsets, which give it none.
-void drawBands(const Pipeline& p, pipeline::WorkingMemory& memory, RefImage& out, const FlipColumns* flips = nullptr,
-               std::vector<std::vector<std::array<int, 2>>>* binColumns = nullptr,
-               std::vector<std::vector<std::uint32_t>>* runBins = nullptr) {
+void drawBands(const Pipeline& p, pipeline::WorkingMemory& memory, RefImage& out, const FlipColumns* flips = nullptr) {
     const SceneDesc& scene = p.scene;
     const int W = scene.width, H = scene.height;
     const raster::Grid grid{p.policy.subpixelBits, p.policy.fillConvention, p.policy.planesThroughSnappedVertices};
@@ -216,8 +211,8 @@ void drawBands(const Pipeline& p, pipeline::WorkingMemory& memory, RefImage& out
     const int workers = std::clamp(p.threads, 1, std::max(1, bands));
     memory.bandPixels.resize(std::size_t(workers));
     if (flips) {
-        binColumns->resize(std::size_t(workers));
-        runBins->resize(std::size_t(workers));
+        memory.binColumns.resize(std::size_t(workers));
+        memory.runBins.resize(std::size_t(workers));
     }
     p.team->forEachItem(std::size_t(std::max(bands, 0)), workers, [&](std::size_t worker, std::size_t band) {
         const int b = int(band);
@@ -238,8 +233,8 @@ void drawBands(const Pipeline& p, pipeline::WorkingMemory& memory, RefImage& out
         // in a window narrowed to them: its pixels get every fragment the whole band gives them,
         // and no pixel outside the runs gets any.
         const std::span<const std::array<int, 2>> runs = flips->of(band);
-        std::vector<std::array<int, 2>>& columns = (*binColumns)[worker];
-        std::vector<std::uint32_t>& runBin = (*runBins)[worker];
+        std::vector<std::array<int, 2>>& columns = memory.binColumns[worker];
+        std::vector<std::uint32_t>& runBin = memory.runBins[worker];
         columns.clear();
         for (const std::uint32_t i : bins[band]) columns.push_back(primitiveColumns(p, p.primitives[i]));
         for (const std::array<int, 2>& run : runs) {
@@ -436,7 +431,7 @@ void Renderer::render(const SceneDesc& scene, const ExpandedScene& expanded, con
             // The vertex stage's map from input vertex to shaded vertex serves for these alone.
             pipeline::recolorBatch(p, batch, flipping, memory.shaded, memory.distinctVertices.distinctOf);
         }
-        drawBands(p, memory, into, &state_->flipColumns, &state_->binColumns, &state_->runBins);
+        drawBands(p, memory, into, &state_->flipColumns);
     };
     try {
         referenceFrame();

@@ -94,7 +94,7 @@ public:
             pixels_.resize(n);
             std::fill(pixels_.begin(), pixels_.end(), PixelState{});
             sensitivity_.assign(n, PixelSensitivity{});
-            if (!deferred_.empty() || deferring_) deferred_.assign(n, DeferredFragment{});
+            if (!deferred_.empty()) deferred_.assign(n, DeferredFragment{});
         }
         clean_ = false;
         deferring_ = false;
@@ -259,7 +259,7 @@ private:
     }
     std::vector<DeferredFragment> deferred_;  // per pixel, once a frame defers any
     bool clean_ = false;      // every pixel in its initial state (all taken since the last reset)
-    bool deferring_ = false;  // pushDeferred was called since the last reset
+    bool deferring_ = false;  // something was deferred (defer()) since the last reset
 };
 
 // One band's ambiguous pixels' candidates as resolveBand leaves them, joined into RefImage's CSR

@@ -12,6 +12,7 @@
 
 #include <glm/glm.hpp>
 
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -27,6 +28,10 @@ struct WorkingMemory {
     std::vector<std::vector<std::uint32_t>> bins;        // per band: the primitives that may touch it
     std::vector<BandCandidates> bandCandidates;  // per band: its ambiguous pixels' candidates
     std::vector<BandPixels> bandPixels;                  // per worker
+    // Per worker of a decision frame (render.cpp): a band's primitives' columns, and those that
+    // meet one run of flipping columns.
+    std::vector<std::vector<std::array<int, 2>>> binColumns;
+    std::vector<std::vector<std::uint32_t>> runBins;
 };
 
 }  // namespace glint::pipeline
