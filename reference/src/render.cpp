@@ -107,6 +107,12 @@ pipeline::BatchMaterials materialsOf(const Pipeline& p, const DrawBatch& batch) 
 // state, so the result does not depend on which thread took it or how many there are.
 constexpr int kBand = 16;
 
+// The bands [b0, b1] a primitive is listed in: those of the rows it can draw in (empty: b1 < b0).
+std::array<int, 2> bandsOf(const pipeline::RasterPrimitive& prim, int height) {
+    if (prim.yMax < 0 || prim.yMin >= height) return {0, -1};
+    return {std::max(0, prim.yMin) / kBand, std::min(height - 1, prim.yMax) / kBand};
+}
+
 // Each band's primitives, in submission order, on all threads: each chunk of the primitives
 // counts what it adds to each band, and then writes its own from where the chunks before it end
 // (`cursors`: per chunk and band).
@@ -121,9 +127,7 @@ void binPrimitives(const Pipeline& p, int bands, std::vector<std::vector<std::ui
     cursors.assign(chunks * nb, 0);
     auto eachBand = [&](std::size_t begin, std::size_t end, auto&& f) {
         for (std::size_t i = begin; i < end; ++i) {
-            const pipeline::RasterPrimitive& prim = p.primitives[i];
-            if (prim.yMax < 0 || prim.yMin >= H) continue;
-            const int b0 = std::max(0, prim.yMin) / kBand, b1 = std::min(H - 1, prim.yMax) / kBand;
+            const auto [b0, b1] = bandsOf(p.primitives[i], H);
             for (int b = b0; b <= b1; ++b) f(std::size_t(b), i);
         }
     };
@@ -155,21 +159,36 @@ std::array<int, 2> primitiveColumns(const Pipeline& p, const pipeline::RasterPri
 // a few pixels drawn twice over cost less than another scan.
 constexpr int kRunGap = 16;
 
-// FlipColumns of the bins: per band, the columns of its flipping primitives, merged.
-void findFlipColumns(const Pipeline& p, const std::vector<std::vector<std::uint32_t>>& bins, FlipColumns& out) {
+// FlipColumns of the frame's flipping primitives (`flipping`: assembly's list of their sources;
+// a source's primitives follow its first), per band the columns of those binned in it, merged.
+// From the list rather than the bins: a bin's primitives are scattered through the frame's list,
+// and asking each whether it flips was a cache miss per binned primitive (7 ms of a 524 k-triangle
+// frame, on one thread, for the 13 vertices that flip).
+void findFlipColumns(const Pipeline& p, const std::vector<pipeline::FlippingBatch>& flipping, int bands,
+                     FlipColumns& out) {
+    const int H = p.scene.height;
+    // (band, x0, x1) of each flipping primitive in each band it is binned in (binPrimitives' rows).
+    std::vector<std::array<int, 3>> spans;
+    for (const pipeline::FlippingBatch& batch : flipping)
+        for (const std::size_t first : batch.firsts)
+            for (std::size_t i = first; i < p.primitives.size() && p.primitives[i].batch == batch.batch &&
+                                        p.primitives[i].source == p.primitives[first].source;
+                 ++i) {
+                const pipeline::RasterPrimitive& prim = p.primitives[i];
+                if (!prim.flips) continue;
+                const auto [b0, b1] = bandsOf(prim, H);
+                const std::array<int, 2> c = primitiveColumns(p, prim);
+                if (c[0] > c[1]) continue;
+                for (int b = b0; b <= b1; ++b) spans.push_back({b, c[0], c[1]});
+            }
+    std::sort(spans.begin(), spans.end());
     out.begin.assign(1, 0);
     out.runs.clear();
-    std::vector<std::array<int, 2>> spans;
-    for (const std::vector<std::uint32_t>& bin : bins) {
-        spans.clear();
-        for (const std::uint32_t i : bin) {
-            if (!p.primitives[i].flips) continue;
-            const std::array<int, 2> c = primitiveColumns(p, p.primitives[i]);
-            if (c[0] <= c[1]) spans.push_back(c);
-        }
-        std::sort(spans.begin(), spans.end());
+    auto span = spans.begin();
+    for (int b = 0; b < bands; ++b) {
         const std::size_t first = out.runs.size();
-        for (const std::array<int, 2>& c : spans) {
+        for (; span != spans.end() && (*span)[0] == b; ++span) {
+            const std::array<int, 2> c = {(*span)[1], (*span)[2]};
             if (out.runs.size() > first && c[0] <= out.runs.back()[1] + kRunGap)
                 out.runs.back()[1] = std::max(out.runs.back()[1], c[1]);
             else
@@ -439,7 +458,7 @@ void Renderer::render(const SceneDesc& scene, const ExpandedScene& expanded, con
         // Some vertex's lighting decision can flip within GL's error: the frames at both ends of
         // the vertices' intervals bound what GL may draw (pipeline/decisions.h).
         if (p.flippableVertices.load() > 0) {
-            findFlipColumns(p, memory.bins, state_->flipColumns);
+            findFlipColumns(p, memory.flipping, bandCount(scene), state_->flipColumns);
             decisionFrame(pipeline::DecisionFrame::low, state_->low);
             decisionFrame(pipeline::DecisionFrame::high, state_->high);
             decisionRanges(scene, out, state_->low, state_->high, state_->flipColumns);
