@@ -70,6 +70,51 @@ std::string loadAverage() {
     return fmt::format("{:.2f} {:.2f} {:.2f}", a, b, c);
 }
 
+// --- Stage times ---------------------------------------------------------------------------------
+
+// The stages of StageTimes, in frame order, with their column names.
+constexpr std::array<std::pair<const char*, double StageTimes::*>, 11> kStages = {{
+    {"vertex", &StageTimes::vertex},
+    {"assembly", &StageTimes::assembly},
+    {"edges", &StageTimes::sharedEdges},
+    {"binning", &StageTimes::binning},
+    {"bands", &StageTimes::bands},
+    {"join", &StageTimes::join},
+    {"decisions", &StageTimes::decisions},
+    {"other", &StageTimes::other},
+    {"total", &StageTimes::total},
+    {"raster", &StageTimes::raster},
+    {"resolve", &StageTimes::resolve},
+}};
+
+// One mode's stage times: each stage's median over the frames.
+struct StageRow {
+    std::string mode;
+    std::array<double, kStages.size()> ms{};
+};
+
+StageRow stageMedians(const std::string& mode, const std::vector<StageTimes>& frames) {
+    StageRow row{mode, {}};
+    for (std::size_t k = 0; k < kStages.size(); ++k) {
+        std::vector<double> v;
+        for (const StageTimes& f : frames) v.push_back(f.*kStages[k].second);
+        row.ms[k] = suite::summarize(v).median;
+    }
+    return row;
+}
+
+void printStages(const std::vector<StageRow>& rows) {
+    fmt::print("\nreference stages, wall ms (median per stage; raster and resolve: thread time summed, within bands)\n");
+    fmt::print("{:<7}", "mode");
+    for (const auto& [name, member] : kStages) fmt::print(" {:>9}", name);
+    fmt::print("\n");
+    for (const StageRow& row : rows) {
+        fmt::print("{:<7}", row.mode);
+        for (const double ms : row.ms) fmt::print(" {:>9.2f}", ms);
+        fmt::print("\n");
+    }
+}
+
 // --- The ladder ----------------------------------------------------------------------------------
 
 struct LadderArgs {
@@ -465,6 +510,10 @@ int main(int argc, char** argv) {
     app.add_flag("--sequential", sequential,
                  "time all reference frames, then all GL frames (each side with warm caches; ref / GL is then the "
                  "ratio of the medians) instead of alternating them");
+    bool stages = false;
+    app.add_flag("--stages", stages,
+                 "also time the reference's stages (vertex stage, assembly, shared edges, binning, bands with their "
+                 "raster and resolve thread time, join, decision frames): per mode the medians of --runs more frames");
     bool ladder = false;
     LadderArgs ladderArgs;
     std::string jsonPath, plotPath, svgPath = std::string(GLINT_SOURCE_DIR) + "/docs/scaling.svg";
@@ -525,6 +574,7 @@ int main(int argc, char** argv) {
         // The reference keeps its threads and working memory from frame to frame, as a GL context
         // does: neither side allocates or starts threads per timed frame.
         Renderer renderer;
+        std::vector<StageRow> stageRows;
         for (const std::string& name : modes) {
             scene.shadeModel = shadeModelOf(name);
             // Both sides draw into images kept from frame to frame, as into a window: what is timed
@@ -553,7 +603,13 @@ int main(int argc, char** argv) {
                        withGl ? cell(t.b, "{:.2f} ({:.2f}–{:.2f})") : "-",
                        withGl ? cell(t.ratio, sequential ? "{:.2f}" : "{:.2f} ({:.2f}–{:.2f})") : "-",
                        ambiguousPercent(ref));
+            if (stages) {
+                std::vector<StageTimes> frames(static_cast<std::size_t>(runs));
+                for (StageTimes& f : frames) renderer.render(scene, expanded, policy, {threads, false, &f}, ref);
+                stageRows.push_back(stageMedians(name, frames));
+            }
         }
+        if (stages) printStages(stageRows);
     } catch (const suite::SceneError& e) {
         fmt::print(stderr, "glint_render_bench: {}\n", e.what());
         return 2;

@@ -21,6 +21,7 @@
 
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <memory>
 #include <span>
 #include <stdexcept>
@@ -106,6 +107,24 @@ pipeline::BatchMaterials materialsOf(const Pipeline& p, const DrawBatch& batch) 
 // submission order, and is rasterized and resolved whole by one thread into a band-sized pixel
 // state, so the result does not depend on which thread took it or how many there are.
 constexpr int kBand = 16;
+
+// Milliseconds on the steady clock since `from`, and `from` moved on to now.
+double lapMs(std::chrono::steady_clock::time_point& from) {
+    const auto now = std::chrono::steady_clock::now();
+    const double ms = std::chrono::duration<double, std::milli>(now - from).count();
+    from = now;
+    return ms;
+}
+
+// A frame's stage times (RenderOptions::stages, null: none taken), each stage a lap of one
+// clock, so that they add up to the frame.
+struct StageClock {
+    StageTimes* times = nullptr;
+    std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now(), at = start;
+    void lap(double StageTimes::*stage) {
+        if (times) times->*stage += lapMs(at);
+    }
+};
 
 // The bands [b0, b1] a primitive is listed in: those of the rows it can draw in (empty: b1 < b0).
 std::array<int, 2> bandsOf(const pipeline::RasterPrimitive& prim, int height) {
@@ -201,7 +220,11 @@ void findFlipColumns(const Pipeline& p, const std::vector<pipeline::FlippingBatc
 // Draws the bands of memory.bins (binPrimitives'). `flips` null: every band, every pixel; else
 // only its runs of columns (the decision frames), every other pixel left as it was but for its
 // candidates' offsets, which give it none.
-void drawBands(const Pipeline& p, pipeline::WorkingMemory& memory, RefImage& out, const FlipColumns* flips = nullptr) {
+// `clock`: where not null, its laps of the bands (with their raster and resolve thread time) and
+// of the join.
+void drawBands(const Pipeline& p, pipeline::WorkingMemory& memory, RefImage& out, const FlipColumns* flips = nullptr,
+               StageClock* clock = nullptr) {
+    StageTimes* const times = clock ? clock->times : nullptr;
     const SceneDesc& scene = p.scene;
     const int W = scene.width, H = scene.height;
     const raster::Grid grid{p.policy.subpixelBits, p.policy.fillConvention, p.policy.planesThroughSnappedVertices};
@@ -233,6 +256,7 @@ void drawBands(const Pipeline& p, pipeline::WorkingMemory& memory, RefImage& out
         memory.binColumns.resize(std::size_t(workers));
         memory.runBins.resize(std::size_t(workers));
     }
+    std::array<double, kMaxRenderThreads> rasterMs{}, resolveMs{};  // per worker, where timed
     p.team->forEachItem(std::size_t(std::max(bands, 0)), workers, [&](std::size_t worker, std::size_t band) {
         const int b = int(band);
         if (flips && flips->of(band).empty()) return;
@@ -243,8 +267,16 @@ void drawBands(const Pipeline& p, pipeline::WorkingMemory& memory, RefImage& out
         const std::size_t count = std::size_t(window.yEnd - window.yBegin) * std::size_t(W);
         pipeline::BandCandidates& candidates = bandCandidates[band];
         if (!flips) {
-            pipeline::rasterizeBand(p, bins[band], grid, window, pixels);
-            pipeline::resolveBand(p, pixels, first, 0, count, background, out, candidates);
+            if (!times) {
+                pipeline::rasterizeBand(p, bins[band], grid, window, pixels);
+                pipeline::resolveBand(p, pixels, first, 0, count, background, out, candidates);
+            } else {
+                auto at = std::chrono::steady_clock::now();
+                pipeline::rasterizeBand(p, bins[band], grid, window, pixels);
+                rasterMs[worker] += lapMs(at);
+                pipeline::resolveBand(p, pixels, first, 0, count, background, out, candidates);
+                resolveMs[worker] += lapMs(at);
+            }
             pixels.markTaken();
             return;
         }
@@ -284,6 +316,13 @@ void drawBands(const Pipeline& p, pipeline::WorkingMemory& memory, RefImage& out
         pixels.markTaken();
     });
 
+    if (times) {
+        clock->lap(&StageTimes::bands);
+        for (int w = 0; w < workers; ++w) {
+            times->raster += rasterMs[std::size_t(w)];
+            times->resolve += resolveMs[std::size_t(w)];
+        }
+    }
     // Join the bands' candidates into one CSR array.
     std::size_t base = 0;
     for (int b = 0; b < bands; ++b) {
@@ -305,6 +344,7 @@ void drawBands(const Pipeline& p, pipeline::WorkingMemory& memory, RefImage& out
         base += cands.colors.size();
     }
     out.candidateBegin[pixelCount] = std::uint32_t(out.candidates.size());
+    if (clock) clock->lap(&StageTimes::join);
 }
 
 // RefImage::ranges from the reference frame and the two decision frames, at the pixels of their
@@ -386,6 +426,9 @@ void Renderer::render(const SceneDesc& scene, const ExpandedScene& expanded, con
     if (policy.subpixelBits < 1 || policy.subpixelBits > 16)
         throw std::invalid_argument("policy: subpixel bits must be in [1, 16]");
     pipeline::WorkingMemory& memory = state_->memory;
+    StageClock clock{options.stages};
+    if (clock.times) *clock.times = {};
+    const auto lap = [&](double StageTimes::*stage) { clock.lap(stage); };
     // Policy::zeroPowZeroUnderLit: whether the frame takes Mesa's shininess-0 fast path (of the
     // fixed-function program; the Phong program's pow is GLSL's).
     const auto perVertexShininess = [&] {
@@ -428,15 +471,20 @@ void Renderer::render(const SceneDesc& scene, const ExpandedScene& expanded, con
             const DrawBatch& batch = expanded.batches[i];
             const pipeline::BatchMaterials& materials = p.batches.emplace_back(materialsOf(p, batch));
             const std::size_t firstPrimitive = used;
+            lap(&StageTimes::other);
             pipeline::shadeVertices(p, batch, materials, backFromFrontOf(i), memory.distinctVertices, memory.shaded);
+            lap(&StageTimes::vertex);
             used = pipeline::assembleBatch(p, batch, int(i), memory.shaded, memory.distinctVertices, used,
                                            memory.primitiveParts, memory.flipping);
+            lap(&StageTimes::assembly);
             p.nextEdgeId = pipeline::markInternalEdges(p.primitives, firstPrimitive, used, p.nextEdgeId, memory.edges,
                                                        team, p.threads);
+            lap(&StageTimes::sharedEdges);
         }
         memory.primitives.resize(used);
         binPrimitives(p, bandCount(scene), memory.bins, state_->binCursors);
-        drawBands(p, memory, out);
+        lap(&StageTimes::binning);
+        drawBands(p, memory, out, nullptr, &clock);
     };
     // A decision frame: the reference frame's primitives, bins and shared edges, only the flipping
     // primitives' colours made again, from their vertices lit at `which` end (only colours differ
@@ -462,12 +510,15 @@ void Renderer::render(const SceneDesc& scene, const ExpandedScene& expanded, con
             decisionFrame(pipeline::DecisionFrame::low, state_->low);
             decisionFrame(pipeline::DecisionFrame::high, state_->high);
             decisionRanges(scene, out, state_->low, state_->high, state_->flipColumns);
+            lap(&StageTimes::decisions);
         }
     } catch (...) {
         team.rest();
         throw;
     }
     team.rest();
+    lap(&StageTimes::other);
+    if (clock.times) clock.times->total = std::chrono::duration<double, std::milli>(clock.at - clock.start).count();
 }
 
 // The calling thread's Renderer (a thread_local is not captured by the workers' lambdas: name it

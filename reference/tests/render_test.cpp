@@ -195,6 +195,42 @@ TEST_CASE("reference.render.deterministic_for_any_thread_count", "[unit]") {
     }
 }
 
+TEST_CASE("reference.render.stage_times_add_up_to_the_frame_and_change_nothing", "[unit]") {
+    // A Gouraud sphere over a strip, on 2 threads: timing the stages leaves the image as it is,
+    // the stages and `other` add up to the frame (each is a lap of one clock), and the raster and
+    // resolve thread time fits in the bands' wall time on both threads.
+    SceneDesc s;
+    s.width = 96;
+    s.height = 80;
+    s.shadeModel = ShadeModel::smooth;
+    LightDesc l;
+    l.light = Light::defaults(0);
+    l.position = {1, 2, 3, 1};
+    s.lights.push_back(l);
+    s.frontMaterial.specular = Color(0.5, 0.5, 0.5, 1);
+    s.frontMaterial.shininess = Exponent(20);
+    s.objects.push_back(test::uvSphere(0.8, 24, 12));
+    s.objects.push_back(test::object(Primitive::triangleStrip, {{-2, -1, -0.5}, {-2, 1, -0.5}, {2, -1, -0.5}, {2, 1, -0.5}}));
+    const RefImage plain = render(s, Policy{}, {2});
+    StageTimes t;
+    t.vertex = -1;  // overwritten
+    const RefImage timed = render(s, Policy{}, {2, false, &t});
+    REQUIRE(std::memcmp(plain.color.pixels.data(), timed.color.pixels.data(), plain.color.pixels.size() * sizeof(glm::vec4)) == 0);
+    REQUIRE(plain.coverage == timed.coverage);
+    REQUIRE(plain.candidateBegin == timed.candidateBegin);
+    const std::vector<double> wall = {t.vertex, t.assembly, t.sharedEdges, t.binning, t.bands, t.join, t.decisions, t.other};
+    double sum = 0;
+    for (const double ms : wall) {
+        CHECK(ms >= 0);
+        sum += ms;
+    }
+    CHECK(t.total > 0);
+    CHECK(sum == Approx(t.total).epsilon(1e-9));
+    CHECK(t.raster > 0);
+    CHECK(t.resolve > 0);
+    CHECK(t.raster + t.resolve <= 2 * t.bands);
+}
+
 TEST_CASE("reference.render.sphere_ambiguous_band_is_thin", "[unit]") {
     // A lit 64×32 sphere filling most of a 256×256 image: the ambiguous pixels are those within
     // about 0.003 px of a mesh edge (silhouette and shared edges with differing values) and must

@@ -94,6 +94,25 @@ struct RefImage {
 
 inline constexpr int kMaxRenderThreads = 64;
 
+// Where one frame's wall-clock time went, stage by stage, in ms (RenderOptions::stages). Each
+// stage runs from when the calling thread starts it until its last thread is done, so the stages
+// and `other` (what lies between them: the frame's setup, the batches' materials) add up to
+// `total`. The bands rasterize and resolve band by band on all threads at once: `raster` (the
+// triangle setup and the fragments) and `resolve` are those parts' thread time summed over the
+// threads, within `bands`' wall time.
+struct StageTimes {
+    double vertex = 0;       // the vertex stage: the dedup, lighting and its bounds, window positions
+    double assembly = 0;     // assembly, clipping, culling, plane magnitudes
+    double sharedEdges = 0;  // the shared-edge table
+    double binning = 0;      // the primitives listed per band
+    double bands = 0;        // rasterization, fragments and resolve, on all threads
+    double join = 0;         // the bands' candidates joined into the image's
+    double decisions = 0;    // the decision frames and their ranges (0 where no lighting decision can flip)
+    double other = 0;
+    double total = 0;
+    double raster = 0, resolve = 0;  // thread time within `bands`
+};
+
 struct RenderOptions {
     // 0: hardware concurrency. The result is identical for every count. At most kMaxRenderThreads
     // (64) are used: a 1024-row frame has 64 bands of 16 rows, one thread each, and thousands of
@@ -102,6 +121,8 @@ struct RenderOptions {
     // Run the general pipeline instead of the one specialized to the scene's effects (effects.h);
     // both give bit-identical images, this exists to show it and to time the difference.
     bool generalPipeline = false;
+    // Where not null, the frame's stage times are written there (a few clock reads a band).
+    StageTimes* stages = nullptr;
 };
 
 // The reference renderer as an object that keeps its worker threads and its working memory
