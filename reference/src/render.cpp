@@ -53,7 +53,8 @@ struct FlipColumns {
 struct Renderer::State {
     pipeline::WorkingMemory memory;
     std::unique_ptr<runtime::Team> team;
-    std::vector<std::uint32_t> binCursors;  // binPrimitives': per chunk of primitives and band
+    std::vector<std::uint32_t> binCursors;     // binPrimitives': per chunk of primitives and band
+    std::vector<std::array<int, 2>> binBands;  // and per primitive its bands
     FlipColumns flipColumns;                // where the decision frames are drawn
     RefImage low, high;  // the decision frames (pipeline/decisions.h), drawn only when needed
 };
@@ -134,9 +135,10 @@ std::array<int, 2> bandsOf(const pipeline::RasterPrimitive& prim, int height) {
 
 // Each band's primitives, in submission order, on all threads: each chunk of the primitives
 // counts what it adds to each band, and then writes its own from where the chunks before it end
-// (`cursors`: per chunk and band).
+// (`cursors`: per chunk and band). The counting pass keeps each primitive's bands (`bandsOfAll`),
+// so that the writing pass reads 8 bytes a primitive, not a cache line of its 504.
 void binPrimitives(const Pipeline& p, int bands, std::vector<std::vector<std::uint32_t>>& bins,
-                   std::vector<std::uint32_t>& cursors) {
+                   std::vector<std::uint32_t>& cursors, std::vector<std::array<int, 2>>& bandsOfAll) {
     const int H = p.scene.height;
     bins.resize(std::size_t(std::max(bands, 0)));
     if (bands <= 0) return;
@@ -144,15 +146,14 @@ void binPrimitives(const Pipeline& p, int bands, std::vector<std::vector<std::ui
     constexpr std::size_t kMinChunk = 8192;
     const std::size_t chunks = std::clamp<std::size_t>(n / kMinChunk, 1, std::size_t(std::max(p.threads, 1)));
     cursors.assign(chunks * nb, 0);
-    auto eachBand = [&](std::size_t begin, std::size_t end, auto&& f) {
-        for (std::size_t i = begin; i < end; ++i) {
-            const auto [b0, b1] = bandsOf(p.primitives[i], H);
-            for (int b = b0; b <= b1; ++b) f(std::size_t(b), i);
-        }
-    };
+    if (bandsOfAll.size() < n) bandsOfAll.resize(n);
     p.team->run(n, int(chunks), kMinChunk, [&](std::size_t c, std::size_t begin, std::size_t end) {
         std::uint32_t* const count = cursors.data() + c * nb;
-        eachBand(begin, end, [&](std::size_t b, std::size_t) { ++count[b]; });
+        for (std::size_t i = begin; i < end; ++i) {
+            const std::array<int, 2> range = bandsOf(p.primitives[i], H);
+            bandsOfAll[i] = range;
+            for (int b = range[0]; b <= range[1]; ++b) ++count[std::size_t(b)];
+        }
     });
     for (std::size_t b = 0; b < nb; ++b) {
         std::uint32_t at = 0;
@@ -161,7 +162,9 @@ void binPrimitives(const Pipeline& p, int bands, std::vector<std::vector<std::ui
     }
     p.team->run(n, int(chunks), kMinChunk, [&](std::size_t c, std::size_t begin, std::size_t end) {
         std::uint32_t* const cursor = cursors.data() + c * nb;
-        eachBand(begin, end, [&](std::size_t b, std::size_t i) { bins[b][cursor[b]++] = std::uint32_t(i); });
+        for (std::size_t i = begin; i < end; ++i)
+            for (int b = bandsOfAll[i][0]; b <= bandsOfAll[i][1]; ++b)
+                bins[std::size_t(b)][cursor[std::size_t(b)]++] = std::uint32_t(i);
     });
 }
 
@@ -482,7 +485,7 @@ void Renderer::render(const SceneDesc& scene, const ExpandedScene& expanded, con
             lap(&StageTimes::sharedEdges);
         }
         memory.primitives.resize(used);
-        binPrimitives(p, bandCount(scene), memory.bins, state_->binCursors);
+        binPrimitives(p, bandCount(scene), memory.bins, state_->binCursors, state_->binBands);
         lap(&StageTimes::binning);
         drawBands(p, memory, out, nullptr, &clock);
     };
