@@ -136,7 +136,7 @@ std::array<int, 2> bandsOf(const pipeline::RasterPrimitive& prim, int height) {
 // Each band's primitives, in submission order, on all threads: each chunk of the primitives
 // counts what it adds to each band, and then writes its own from where the chunks before it end
 // (`cursors`: per chunk and band). The counting pass keeps each primitive's bands (`bandsOfAll`),
-// so that the writing pass reads 8 bytes a primitive, not a cache line of its 504.
+// so that the writing pass reads 8 bytes a primitive, not a cache line of its 512.
 void binPrimitives(const Pipeline& p, int bands, std::vector<std::vector<std::uint32_t>>& bins,
                    std::vector<std::uint32_t>& cursors, std::vector<std::array<int, 2>>& bandsOfAll) {
     const int H = p.scene.height;

@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <limits>
 #include <memory>
@@ -276,8 +277,9 @@ struct BatchAssembly {
         const bool useBack = twoSide && !front;
 
         // Every field of the primitive, whatever next() left in it: a field added to
-        // RasterPrimitive must be written here too.
-        static_assert(sizeof(RasterPrimitive) == 504, "RasterPrimitive changed: write its new field here");
+        // RasterPrimitive must be written here too (it moves `a`, its last, or grows it).
+        static_assert(sizeof(RasterPrimitive) == 512 && offsetof(RasterPrimitive, a) == 280,
+                      "RasterPrimitive changed: write its new field here");
         RasterPrimitive& prim = next();
         prim.window = {v[0]->window, v[1]->window, v[2]->window};
         prim.z = {v[0]->z, v[1]->z, v[2]->z};

@@ -932,10 +932,13 @@ void rasterizeBandAs(const Pipeline& pipeline, const std::vector<std::uint32_t>&
     const std::size_t width = std::size_t(window.width);
     // A primitive is eight cache lines, and a band's bin jumps through the frame's list: fetched on
     // demand, the first read of each (a frame of 524 k small triangles) was a fifth of this loop.
+    // Flat shading reads only its leading three (kFlatPrimitiveBytes).
     constexpr std::size_t kAhead = 4;
+    constexpr std::size_t kBytes = S == Shading::flat ? kFlatPrimitiveBytes : sizeof(RasterPrimitive);
     const auto prefetch = [&](std::size_t j) {
         const char* p = reinterpret_cast<const char*>(&pipeline.primitives[bin[j]]);
-        for (std::size_t line = 0; line < sizeof(RasterPrimitive); line += 64) __builtin_prefetch(p + line);
+        for (std::size_t line = 0; line < kBytes; line += 64) __builtin_prefetch(p + line);
+        __builtin_prefetch(p + kBytes - 1);  // the last line, where the primitive does not start one
     };
     for (std::size_t j = 0; j < std::min(kAhead, bin.size()); ++j) prefetch(j);
     // What every Phong fragment's sensitivity reads of the lights, once per band.

@@ -101,30 +101,36 @@ struct PlaneMagnitudes {
     glm::dvec3 normal{0.0}, position{0.0};
 };
 
-// A point or triangle as the rasterizer draws it.
-struct RasterPrimitive {
+// A point or triangle as the rasterizer draws it. In the order a band reads it: what every
+// fragment of a flat-shaded triangle reads comes first, within kFlatPrimitiveBytes (three cache
+// lines of its eight, which the rasterizer prefetches alone under flat shading), then the colour
+// planes' bounds and the attributes, which the other shadings read too. Aligned to its eight
+// cache lines, so that it spans no ninth; `a` stays last (assembly's direct fill checks it).
+struct alignas(64) RasterPrimitive {
     std::array<raster::WindowVertex, 3> window{};
     std::array<double, 3> z{}, invW{};
-    std::array<Attrs, 3> a{};
     double zErr = 0;
-    bool back = false;  // the back face is showing and two-sided lighting is on: use back values
     glm::vec4 flatColor{0.0f};
     int polygon = -1;  // index into Pipeline::polygons: colours by the scanline-trapezoid method
     int batch = 0;
     bool point = false;
+    bool back = false;  // the back face is showing and two-sided lighting is on: use back values
+    // Some vertex it is made from flips (ShadedVertex::flips): it may draw other colours in the
+    // decision frames. Only counted while the frame has such vertices.
+    bool flips = false;
+    std::array<bool, 3> internalEdge{};     // edge k (vertex k+1 → k+2) shared with a neighbour
+    std::array<int, 3> edgeId{-1, -1, -1};  // the shared edge's id, the same in both triangles
+    int yMin = 0, yMax = -1;                // rows it may touch
     // The largest over its vertices: a Gouraud colour is a convex combination of theirs, so its
     // error is at most the largest of theirs.
     VertexSensitivity sensitivity{};
     std::array<std::uint32_t, 3> vertexId{};  // ClipVertex::id of each vertex
-    std::array<bool, 3> internalEdge{};       // edge k (vertex k+1 → k+2) shared with a neighbour
-    std::array<int, 3> edgeId{-1, -1, -1};    // the shared edge's id, the same in both triangles
-    int yMin = 0, yMax = -1;                  // rows it may touch
-    PlaneMagnitudes planes{};                 // set by assembly (primitivePlaneMagnitudes)
-    // Some vertex it is made from flips (ShadedVertex::flips): it may draw other colours in the
-    // decision frames. Only counted while the frame has such vertices.
-    bool flips = false;
     std::uint32_t source = 0;  // the AssembledPrimitive of its batch it was made from (assembly.h)
+    PlaneMagnitudes planes{};  // set by assembly (primitivePlaneMagnitudes)
+    std::array<Attrs, 3> a{};
 };
+// The leading bytes of a RasterPrimitive that a flat-shaded triangle's fragments read.
+inline constexpr std::size_t kFlatPrimitiveBytes = offsetof(RasterPrimitive, sensitivity);
 
 struct Pipeline;
 // The lit colours of a Phong fragment from its interpolated attributes (before texturing and the
