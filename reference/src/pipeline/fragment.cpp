@@ -772,7 +772,16 @@ struct GouraudColors {
             }
         ready = true;
     }
-    [[nodiscard]] glm::vec4 four(const Weights& mu, std::size_t first) const {
+    // four() as one vector.
+    using Float4 = float __attribute__((vector_size(16)));
+    [[nodiscard, gnu::always_inline]] Float4 four4(const Weights& mu, std::size_t first) const {
+        const Double2 m0 = {mu[0], mu[0]}, m1 = {mu[1], mu[1]}, m2 = {mu[2], mu[2]};
+        const Float2 lo = __builtin_convertvector(m0 * v[0][first] + m1 * v[1][first] + m2 * v[2][first], Float2);
+        const Float2 hi =
+            __builtin_convertvector(m0 * v[0][first + 1] + m1 * v[1][first + 1] + m2 * v[2][first + 1], Float2);
+        return Float4{lo[0], lo[1], hi[0], hi[1]};
+    }
+    [[nodiscard, gnu::always_inline]] glm::vec4 four(const Weights& mu, std::size_t first) const {
         const Double2 m0 = {mu[0], mu[0]}, m1 = {mu[1], mu[1]}, m2 = {mu[2], mu[2]};
         float out[4];
         for (std::size_t j = 0; j < 2; ++j) {
@@ -782,8 +791,21 @@ struct GouraudColors {
         }
         return glm::vec4(out[0], out[1], out[2], out[3]);
     }
-    [[nodiscard]] glm::vec4 at(const RasterPrimitive& prim, const raster::Fragment& f) const {
-        const Weights mu = interpolationWeights(perspective, prim, f);
+    [[nodiscard, gnu::always_inline]] glm::vec4 at(const RasterPrimitive& prim, const raster::Fragment& f) const {
+        return withWeights(interpolationWeights(perspective, prim, f));
+    }
+    // The colour at the fragment whose weights (interpolationWeights) are mu. Always inlined
+    // (interiorRun's pairs): out of line, the weights went through memory and the vec4 came back
+    // in two registers, reassembled through memory.
+    [[nodiscard, gnu::always_inline]] glm::vec4 withWeights(const Weights& mu) const {
+        if (!clampSum) {
+            // colorSum's primary + secondary (+ 0 without one) in the four lanes of one vector,
+            // each lane the scalar sum: the colour never leaves its register.
+            const Float4 sum = four4(mu, 0) + (secondary ? four4(mu, 2) : Float4{0.0f, 0.0f, 0.0f, 0.0f});
+            glm::vec4 out;
+            std::memcpy(&out, &sum, sizeof out);
+            return out;
+        }
         LitColor<float> c;
         c.primary = four(mu, 0);
         c.secondary = secondary ? four(mu, 2) : glm::vec4(0.0f);
@@ -911,6 +933,112 @@ template <bool Textured, Shading S, bool DepthTest, class AttrsOf, class Sense>
     pushAll(color);
 }
 
+// What a Gouraud fragment's sensitivity takes of its primitive (rasterizeBandAs' gouraudSense):
+// the primitive's own, and where w varies enough (perFragment) gouraudSensitivityAt's terms.
+struct RunSensitivity {
+    PixelSensitivity primitive;
+    bool perFragment = false;
+    double invWLo = 0, invWHi = 0;
+    const PlaneMagnitudes* magnitudes = nullptr;
+};
+
+// An interior run (raster::InteriorSpan: every fragment covered and certain, no shared edge) of a
+// flat or Gouraud triangle without a texture, whose colours GouraudColors makes (`colors` ready;
+// unread for flat shading): processFragment's path for such fragments, two at a time. A pair's
+// arithmetic (barycentrics, depth, perspective weights, the sensitivity's 1/w) is in the two lanes
+// of SSE2 vectors, each lane the scalar code's own chain of IEEE operations (the same expressions
+// in the same order, divisions included), so bit for bit the values processFragment computes; the
+// per-pixel decisions are then made lane by lane, as processFragment makes them. The two pixels of
+// a pair are distinct, so that deciding both before writing either reads what it would have read.
+// The weights' three divisions and the sensitivity's one were most of a smooth fragment's latency
+// at 2048² (8 k triangles); a pair whose two fragments are both surely hidden makes no colour.
+template <Shading S, bool DepthTest, raster::InteriorSpan::Planes P>
+void interiorRun(const raster::InteriorSpan& span, const RasterPrimitive& prim, const PrimitiveDepth& depth,
+                 const GouraudColors& colors, const RunSensitivity& sense, BandPixels& band, PixelState* row) {
+    static_assert(S != Shading::phong);
+    using D2 = raster::InteriorSpan::Double2;
+    const double e = depth.e;
+    const D2 invW0 = splat(prim.invW[0]), invW1 = splat(prim.invW[1]), invW2 = splat(prim.invW[2]);
+    // gouraudSensitivityAt's differences, the same at every fragment.
+    const D2 dInvW1 = splat(prim.invW[1] - prim.invW[0]), dInvW2 = splat(prim.invW[2] - prim.invW[0]);
+    // Whether a fragment at depth z reaches its pixel (processFragment's refPasses and candidate).
+    struct Fate {
+        bool refPasses, candidate;
+    };
+    const auto fateAt = [&](const PixelState& px, double z) __attribute__((always_inline)) {
+        if constexpr (DepthTest) return Fate{z < px.refDepth, z - e < px.certainMin && z - e < 1.0};
+        else return Fate{true, true};
+    };
+    // processFragment's updates for a certain, covered fragment at depth z that reaches the pixel.
+    const auto land = [&](PixelState& px, Fate fate, double z, const glm::vec4& color,
+                          const PixelSensitivity& s) __attribute__((always_inline)) {
+        if constexpr (DepthTest) {
+            if (fate.refPasses) {
+                px.refDepth = z;
+                px.refColor = color;
+                px.refSet = true;
+            }
+            if (!fate.candidate) return;
+            band.eraseIf(px, [&](const Candidate& c) { return c.zNear > z + e; });
+            px.certainMin = std::min(px.certainMin, z + e);
+            if (z + e < 1.0) px.backgroundPossible = false;
+        } else {
+            px.refColor = color;
+            px.refSet = true;
+            band.eraseIf(px, [](const Candidate&) { return true; });
+            px.backgroundPossible = false;
+        }
+        band.push(px, {color, z - depth.eFloat}, s);
+    };
+    for (int x = span.xBegin; x <= span.xEnd; x += 2) {
+        // Lane 1 is x + 1, past the run's end when x is its last: computed, never landed.
+        const bool two = x < span.xEnd;
+        const std::array<D2, 3> lambda = span.lambdaPairAs<P>(x);
+        const D2 z = depth.z0 + lambda[1] * depth.dz1 + lambda[2] * depth.dz2;
+        PixelState& px0 = row[x];
+        const Fate fate0 = fateAt(px0, z[0]);
+        const bool land0 = fate0.refPasses || fate0.candidate;
+        PixelState* const px1 = two ? &row[x + 1] : nullptr;
+        const Fate fate1 = two ? fateAt(*px1, z[1]) : Fate{false, false};
+        const bool land1 = fate1.refPasses || fate1.candidate;
+        if (!land0 && !land1) continue;
+        if constexpr (S == Shading::flat) {
+            if (land0) land(px0, fate0, z[0], prim.flatColor, PixelSensitivity{});
+            if (land1) land(*px1, fate1, z[1], prim.flatColor, PixelSensitivity{});
+        } else {
+            // interpolationWeights.
+            D2 mu0 = lambda[0], mu1 = lambda[1], mu2 = lambda[2];
+            if (colors.perspective) {
+                mu0 *= invW0;
+                mu1 *= invW1;
+                mu2 *= invW2;
+                D2 sum = splat(0);
+                sum += mu0;
+                sum += mu1;
+                sum += mu2;
+                mu0 /= sum;
+                mu1 /= sum;
+                mu2 /= sum;
+            }
+            // gouraudSensitivityAt: std::clamp is min(max(v, lo), hi), std::min(a, b) b < a ? b : a.
+            PixelSensitivity s0 = sense.primitive, s1 = sense.primitive;
+            if (sense.perFragment) {
+                const D2 invW = invW0 + lambda[1] * dInvW1 + lambda[2] * dInvW2;
+                const D2 lo = splat(sense.invWLo), hi = splat(sense.invWHi);
+                const D2 atLeast = invW < lo ? lo : invW;
+                const D2 w = splat(1.0) / (hi < atLeast ? hi : atLeast);
+                const PlaneMagnitudes& m = *sense.magnitudes;
+                const D2 t = splat(m.colorPerW) * w + splat(m.colorFixed);
+                const D2 bound = t < splat(m.color) ? t : splat(m.color);
+                s0.interpolation = float(bound[0]);
+                s1.interpolation = float(bound[1]);
+            }
+            if (land0) land(px0, fate0, z[0], colors.withWeights({mu0[0], mu1[0], mu2[0]}), s0);
+            if (land1) land(*px1, fate1, z[1], colors.withWeights({mu0[1], mu1[1], mu2[1]}), s1);
+        }
+    }
+}
+
 }  // namespace
 
 PlaneMagnitudes primitivePlaneMagnitudes(const Pipeline& pipeline, const RasterPrimitive& prim) {
@@ -1004,6 +1132,24 @@ void rasterizeBandAs(const Pipeline& pipeline, const std::vector<std::uint32_t>&
             // known here (covered and certain, no shared edge), so that its tests fold away.
             auto emitInterior = [&](const raster::InteriorSpan& span) {
                 const std::size_t row = std::size_t(span.y - window.yBegin) * width;
+                if constexpr (S != Shading::phong && !kTextured) {
+                    if constexpr (S == Shading::smooth)
+                        if (!gouraudColors.made) gouraudColors.prepare(pipeline, prim);
+                    if (S == Shading::flat || gouraudColors.ready) {
+                        const RunSensitivity runSense{primSensitivity, perFragment, invWLo, invWHi, &magnitudes};
+                        PixelState* const rowPixels = &pixels[row];
+                        using Planes = raster::InteriorSpan::Planes;
+                        const auto run = [&]<Planes P>() {
+                            interiorRun<S, DepthTest, P>(span, prim, depth, gouraudColors, runSense, pixels, rowPixels);
+                        };
+                        switch (span.planes) {
+                        case Planes::edges: run.template operator()<Planes::edges>(); return;
+                        case Planes::snapped: run.template operator()<Planes::snapped>(); return;
+                        case Planes::none: run.template operator()<Planes::none>(); return;
+                        }
+                        return;
+                    }
+                }
                 span.forEach([&](const raster::Fragment& f) __attribute__((always_inline)) {
                     // Each fragment's own sensitivity: emit's path, with the run's fragments.
                     if constexpr (S == Shading::phong) phongAt(f, row + std::size_t(f.x));

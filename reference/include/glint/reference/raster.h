@@ -149,6 +149,25 @@ struct InteriorSpan {
         else
             return {1.0 / 3, 1.0 / 3, 1.0 / 3};
     }
+    // lambdaAs(x) and lambdaAs(x + 1) in the two lanes of SSE2-sized vectors, λ_k in element k:
+    // each lane is the scalar expressions' own chain of IEEE operations (the shared y term is
+    // computed once, as the same scalar), so bit for bit the scalar values. A caller's run
+    // arithmetic then takes two fragments per instruction.
+    using Double2 = double __attribute__((vector_size(16)));
+    template <Planes P> [[nodiscard]] std::array<Double2, 3> lambdaPairAs(int x) const {
+        const Double2 cx = Double2{double(x), double(x + 1)} + 0.5;
+        // Written out, not a loop over k: -O2 kept a loop's array in memory.
+        if constexpr (P == Planes::edges) {
+            return {(rowTerm[0] - ddy[0] * (cx - dx0[0])) * invArea, (rowTerm[1] - ddy[1] * (cx - dx0[1])) * invArea,
+                    (rowTerm[2] - ddy[2] * (cx - dx0[2])) * invArea};
+        } else if constexpr (P == Planes::snapped) {
+            const double cy = y + 0.5;
+            return {sx[0] * cx + sy[0] * cy + sq[0], sx[1] * cx + sy[1] * cy + sq[1], sx[2] * cx + sy[2] * cy + sq[2]};
+        } else {
+            const Double2 third = {1.0 / 3, 1.0 / 3};
+            return {third, third, third};
+        }
+    }
     template <Planes P> [[nodiscard]] Fragment fragmentAs(int x) const {
         Fragment f;
         f.x = x;
