@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <random>
 #include <utility>
@@ -370,6 +371,66 @@ TEST_CASE("reference.raster.interior_spans_are_the_certain_runs_of_the_pixel_loo
     // Not every widening is caught: a run may stop short of the last certain centre (its ends
     // are estimated conservatively), and then the widened run is still right.
     CHECK(widenedCaught > widenedTried / 2);
+}
+
+TEST_CASE("reference.raster.interior_span_pairs_are_its_fragments_bit_for_bit", "[unit]") {
+    // InteriorSpan::lambdaPairAs(x) holds, lane by lane, lambdaAt(x) and lambdaAt(x + 1) with
+    // every bit (signed zeros included): the renderer's interior runs take a pair's barycentrics
+    // from it and must compute what the fragment-by-fragment loop did. Over random large triangles
+    // with both kinds of planes (edge functions; planes through the snapped vertices), and a run
+    // without area (1/3 each). Negative control: lane 1 against x's own barycentrics differs
+    // wherever they vary along the row, so the comparison sees which lane is which.
+    std::mt19937_64 rng(20261225);
+    std::uniform_real_distribution<double> pos(-20.0, 220.0), unit(0.0, 1.0);
+    const raster::Window window{200, 200, 0, 200};
+    using Planes = raster::InteriorSpan::Planes;
+    std::size_t pairs = 0, snappedPairs = 0, laneSwapsCaught = 0;
+    const auto pairAt = [](const raster::InteriorSpan& run, int x) {
+        switch (run.planes) {
+        case Planes::edges: return run.lambdaPairAs<Planes::edges>(x);
+        case Planes::snapped: return run.lambdaPairAs<Planes::snapped>(x);
+        case Planes::none: break;
+        }
+        return run.lambdaPairAs<Planes::none>(x);
+    };
+    const auto check = [&](const raster::InteriorSpan& run) {
+        for (int x = run.xBegin; x + 1 <= run.xEnd; x += 2) {
+            const auto pair = pairAt(run, x);
+            for (int lane = 0; lane < 2; ++lane) {
+                const std::array<double, 3> scalar = run.lambdaAt(x + lane);
+                for (std::size_t k = 0; k < 3; ++k) {
+                    const double v = pair[k][lane];
+                    INFO("row " << run.y << " x " << x + lane << " k " << k << ": pair " << v << ", scalar "
+                                << scalar[k]);
+                    REQUIRE(std::memcmp(&v, &scalar[k], sizeof v) == 0);
+                }
+            }
+            const double swapped = pair[0][1], own = run.lambdaAt(x)[0];
+            if (std::memcmp(&swapped, &own, sizeof own) != 0) ++laneSwapsCaught;
+            ++pairs;
+            if (run.planes == Planes::snapped) ++snappedPairs;
+        }
+    };
+    for (int i = 0; i < 300; ++i) {
+        std::array<raster::WindowVertex, 3> t{};
+        for (std::size_t k = 0; k < 3; ++k) {
+            t[k].x = pos(rng);
+            t[k].y = pos(rng);
+            t[k].err = unit(rng) < 0.3 ? 0.0 : std::pow(10.0, -4 + 3.5 * unit(rng));
+        }
+        const raster::Grid grid{i % 3 == 0 ? 4 : 8, FillConvention::topLeft, i % 2 == 1};
+        raster::triangleSpans(t, grid, window, {false, false, false}, [](const raster::Fragment&) {}, check);
+    }
+    raster::InteriorSpan none;
+    none.planes = Planes::none;
+    none.y = 7;
+    none.xBegin = 3;
+    none.xEnd = 10;
+    check(none);
+    CAPTURE(pairs, snappedPairs, laneSwapsCaught);
+    CHECK(pairs > 100000);
+    CHECK(snappedPairs > pairs / 4);
+    CHECK(laneSwapsCaught > pairs * 9 / 10);
 }
 
 TEST_CASE("reference.raster.triangle_rows_bound_every_fragment", "[unit]") {
