@@ -26,8 +26,7 @@ namespace glint::pipeline {
 
 namespace {
 
-// How many primitives assemble() makes of n vertices (a batch has up to a million: reserved, not
-// grown by reallocation).
+// How many primitives n vertices drawn with `mode` make.
 std::size_t primitiveCount(Primitive mode, std::size_t n, const Policy& policy) {
     switch (mode) {
         case Primitive::points: return n;
@@ -45,68 +44,54 @@ std::size_t primitiveCount(Primitive mode, std::size_t n, const Policy& policy) 
 
 }  // namespace
 
+PrimitiveList::PrimitiveList(Primitive mode, std::size_t n, const SceneDesc& scene, const Policy& policy, bool clipping)
+    : mode_(mode), n_(n), size_(primitiveCount(mode, n, policy)), last_(scene.provokingVertex == ProvokingVertex::last),
+      quadsLast_(last_ || !policy.quadsFollowProvokingVertex),
+      mesaSplit_((clipping ? policy.quadSplitWhenClipping : policy.quadSplit) == QuadSplit::mesa),
+      whole_(policy.polygonMode == PolygonMode::scanlineTrapezoid) {}
+
 // GL 2.1 table 2.12 and ARB_provoking_vertex, vertices counted from 0.
-std::vector<AssembledPrimitive> assemble(Primitive mode, std::size_t n, const SceneDesc& scene, const Policy& policy,
-                                         bool clipping) {
-    std::vector<AssembledPrimitive> out;
-    out.reserve(primitiveCount(mode, n, policy));
-    const bool last = scene.provokingVertex == ProvokingVertex::last;
-    const bool quadsLast = last || !policy.quadsFollowProvokingVertex;
-    const QuadSplit split = clipping ? policy.quadSplitWhenClipping : policy.quadSplit;
-    auto quad = [&](std::array<std::size_t, 4> q, std::size_t provoking) {
-        if (split == QuadSplit::mesa) {
-            out.push_back({{q[0], q[1], q[3]}, provoking});
-            out.push_back({{q[1], q[2], q[3]}, provoking});
-        } else {
-            out.push_back({{q[0], q[1], q[2]}, provoking});
-            out.push_back({{q[0], q[2], q[3]}, provoking});
-        }
+AssembledPrimitive PrimitiveList::operator[](std::size_t k) const {
+    // Half h of a quad q (two triangles per quad, in order).
+    auto half = [&](std::array<std::size_t, 4> q, std::size_t h, std::size_t provoking) -> AssembledPrimitive {
+        if (mesaSplit_) return h == 0 ? AssembledPrimitive{{q[0], q[1], q[3]}, provoking} : AssembledPrimitive{{q[1], q[2], q[3]}, provoking};
+        return h == 0 ? AssembledPrimitive{{q[0], q[1], q[2]}, provoking} : AssembledPrimitive{{q[0], q[2], q[3]}, provoking};
     };
-    switch (mode) {
-        case Primitive::points:
-            for (std::size_t i = 0; i < n; ++i) out.push_back({{i}, i});
-            break;
-        case Primitive::triangles:
-            for (std::size_t i = 0; i + 2 < n; i += 3) out.push_back({{i, i + 1, i + 2}, last ? i + 2 : i});
-            break;
+    switch (mode_) {
+        case Primitive::points: return {{k}, k};
+        case Primitive::triangles: {
+            const std::size_t i = 3 * k;
+            return {{i, i + 1, i + 2}, last_ ? i + 2 : i};
+        }
         case Primitive::triangleStrip:
-            for (std::size_t i = 0; i + 2 < n; ++i) {
-                // Odd triangles are wound (i+1, i, i+2) so that all faces of a strip agree.
-                const std::array<std::size_t, 3> t = i % 2 == 0 ? std::array<std::size_t, 3>{i, i + 1, i + 2}
-                                                                : std::array<std::size_t, 3>{i + 1, i, i + 2};
-                out.push_back({t, last ? i + 2 : i});
-            }
-            break;
-        case Primitive::triangleFan:
-            for (std::size_t i = 0; i + 2 < n; ++i) out.push_back({{0, i + 1, i + 2}, last ? i + 2 : i + 1});
-            break;
-        case Primitive::quads:
-            for (std::size_t i = 0; i + 3 < n; i += 4) quad({i, i + 1, i + 2, i + 3}, quadsLast ? i + 3 : i);
-            break;
-        case Primitive::quadStrip:
+            // Odd triangles are wound (i+1, i, i+2) so that all faces of a strip agree.
+            return {k % 2 == 0 ? std::array<std::size_t, 3>{k, k + 1, k + 2} : std::array<std::size_t, 3>{k + 1, k, k + 2},
+                    last_ ? k + 2 : k};
+        case Primitive::triangleFan: return {{0, k + 1, k + 2}, last_ ? k + 2 : k + 1};
+        case Primitive::quads: {
+            const std::size_t i = 4 * (k / 2);
+            return half({i, i + 1, i + 2, i + 3}, k % 2, quadsLast_ ? i + 3 : i);
+        }
+        case Primitive::quadStrip: {
             // Quad k is (v2k, v2k+1, v2k+3, v2k+2). Under `last` it is split as the draw module
             // does after rotating it to end at its provoking vertex v2k+3 — the order geometry.cpp
             // uses when it expands a quad strip into quads.
-            for (std::size_t i = 0; i + 3 < n; i += 2) {
-                if (quadsLast) quad({i + 2, i, i + 1, i + 3}, i + 3);
-                else quad({i, i + 1, i + 3, i + 2}, i);
-            }
-            break;
+            const std::size_t i = 2 * (k / 2);
+            if (quadsLast_) return half({i + 2, i, i + 1, i + 3}, k % 2, i + 3);
+            return half({i, i + 1, i + 3, i + 2}, k % 2, i);
+        }
         case Primitive::polygon:
-            if (n < 3) break;
             // The polygon's provoking vertex is its first under both conventions.
-            if (policy.polygonMode == PolygonMode::scanlineTrapezoid) {
+            if (whole_) {
                 AssembledPrimitive whole;
                 whole.provoking = 0;
                 whole.wholePolygon = true;
-                whole.polygonSize = n;
-                out.push_back(whole);
-            } else {
-                for (std::size_t i = 1; i + 1 < n; ++i) out.push_back({{0, i, i + 1}, 0});
+                whole.polygonSize = n_;
+                return whole;
             }
-            break;
+            return {{0, k + 1, k + 2}, 0};
     }
-    return out;
+    return {};
 }
 
 namespace {
@@ -222,16 +207,21 @@ struct BatchAssembly {
     int batchIndex;
     const std::vector<ShadedVertex>& shaded;
     std::span<const std::uint32_t> slotOf;  // per input vertex: its index in `shaded`
-    const std::vector<AssembledPrimitive>& primitives;
+    // The primitives: `made`'s, or where that is null, `listed` (a decision frame's, recolorBatch).
+    const PrimitiveList* made;
+    std::span<const AssembledPrimitive> listed;
     double guard;     // the guard band, in units of w
     bool clipper;     // run the clipper (else no plane can clip anything)
     std::uint64_t createdBase;  // ids of clipper-made vertices start here
     std::vector<ScanlinePolygon>& polygons;  // where whole polygons go
 
+    [[nodiscard]] AssembledPrimitive primitive(std::size_t index) const { return made ? (*made)[index] : listed[index]; }
+
     // Input vertex i, shaded.
     [[nodiscard]] const ShadedVertex& vertex(std::size_t i) const { return shaded[slotOf[i]]; }
 
-    template <class Sink> void point(const AssembledPrimitive& p, std::size_t index, Sink&& next) const {
+    template <class Sink, class Flipped>
+    void point(const AssembledPrimitive& p, std::size_t index, Sink&& next, Flipped&& flipped) const {
         const ShadedVertex& shadedVertex = vertex(p.vertices[0]);
         const ClipVertex& v = shadedVertex.vertex;
         // A point is discarded when its vertex is outside the clip volume (§2.12).
@@ -248,6 +238,7 @@ struct BatchAssembly {
         prim.zErr = v.zErr;
         prim.flatColor = shadedVertex.flatFront;  // points always take the front colour
         prim.flips = shadedVertex.flips;
+        if (prim.flips) flipped(index);
         // Its rows: ⌊y⌋ ± 1, clamped before the int conversion (a point off-screen may lie 1e300
         // pixels away); one clamped to −2 or height + 1 touches no row.
         const int row = raster::floorBound(prim.window[0].y, -2, pipeline.scene.height + 1);
@@ -259,8 +250,9 @@ struct BatchAssembly {
     // RasterPrimitive, each field written once. (Value-initializing the primitive, half a
     // kilobyte, and then copying each vertex in through a ClippedVertex were a fifth of
     // assembly's own instructions.) The face, culling and fields as run's general path makes them.
-    template <class Sink>
-    void unclipped(const AssembledPrimitive& p, std::size_t index, bool twoSide, bool anyFlips, Sink&& next) const {
+    template <class Sink, class Flipped>
+    void unclipped(const AssembledPrimitive& p, std::size_t index, bool twoSide, bool anyFlips, Sink&& next,
+                   Flipped&& flipped) const {
         const SceneDesc& s = pipeline.scene;
         const std::array<const ShadedVertex*, 3> v = {&vertex(p.vertices[0]), &vertex(p.vertices[1]),
                                                       &vertex(p.vertices[2])};
@@ -303,6 +295,7 @@ struct BatchAssembly {
         prim.internalEdge = {};  // markInternalEdges' to set
         prim.edgeId = {-1, -1, -1};
         prim.flips = anyFlips && (v[0]->flips || v[1]->flips || v[2]->flips);
+        if (prim.flips) flipped(index);
         prim.source = std::uint32_t(index);
         const raster::RowBounds rows = raster::triangleRows(prim.window, s.width, s.height);
         prim.yMin = rows.yMin;
@@ -312,8 +305,9 @@ struct BatchAssembly {
 
     // Primitives [begin, end), in order, each into the RasterPrimitive that next() returns, which
     // may hold anything (a former frame's primitive): each is value-initialized first or has every
-    // field written (unclipped).
-    template <class Sink> void run(std::size_t begin, std::size_t end, Sink&& next) const {
+    // field written (unclipped). flipped(index) is called once its first RasterPrimitive is made,
+    // where those flip (RasterPrimitive::flips), before the next one is asked for.
+    template <class Sink, class Flipped> void run(std::size_t begin, std::size_t end, Sink&& next, Flipped&& flipped) const {
         const SceneDesc& s = pipeline.scene;
         const Viewport viewport{s.width, s.height};
         const bool twoSide = s.lighting && s.lightModel.twoSide;
@@ -322,13 +316,13 @@ struct BatchAssembly {
         std::vector<ClipVertex> poly, scratch;  // reused: one polygon at a time
         std::vector<ClippedVertex> kept;        // the clipper's, or a whole polygon's
         for (std::size_t index = begin; index < end; ++index) {
-            const AssembledPrimitive& p = primitives[index];
+            const AssembledPrimitive p = primitive(index);
             if (batch.primitive == Primitive::points) {
-                point(p, index, next);
+                point(p, index, next, flipped);
                 continue;
             }
             if (!clipper && !p.wholePolygon) {
-                unclipped(p, index, twoSide, anyFlips, next);
+                unclipped(p, index, twoSide, anyFlips, next, flipped);
                 continue;
             }
             std::span<const ClippedVertex> clipped;
@@ -397,6 +391,7 @@ struct BatchAssembly {
                 prim.flatColor = flat;
                 prim.polygon = polygonIndex;
                 prim.flips = flips;
+                if (flips && k == 1) flipped(index);
                 for (std::size_t c = 0; c < 3; ++c) {
                     const ClippedVertex& v = clipped[fan[c]];
                     prim.window[c] = v.window;
@@ -422,28 +417,25 @@ struct BatchAssembly {
     }
 };
 
-// The batch's primitives of the frame [first, end) that some flipping vertex makes, if any
-// (FlippingBatch).
-void listFlipping(const Pipeline& pipeline, int batchIndex, bool clipping,
-                  const std::vector<AssembledPrimitive>& primitives, std::size_t first, std::size_t end,
-                  std::vector<FlippingBatch>& flipping) {
+// A FlippingBatch of the batch's primitives of the frame that some flipping vertex makes, if any:
+// `made` lists, in order, each one's position in pipeline.primitives (that of its first
+// RasterPrimitive) and its index in `primitives`.
+void listFlipping(int batchIndex, bool clipping, const PrimitiveList& primitives,
+                  std::span<const std::array<std::size_t, 2>> made, std::vector<FlippingBatch>& flipping) {
+    if (made.empty()) return;
     FlippingBatch f;
     f.batch = batchIndex;
     f.clipping = clipping;
-    for (std::size_t i = first; i < end; ++i) {
-        const RasterPrimitive& prim = pipeline.primitives[i];
-        // A clipped primitive's later triangles follow its first.
-        if (!prim.flips || (i > first && pipeline.primitives[i - 1].source == prim.source)) continue;
-        const AssembledPrimitive& source = primitives[prim.source];
+    for (const auto& [position, index] : made) {
+        const AssembledPrimitive source = primitives[index];
         f.sources.push_back(source);
-        f.firsts.push_back(i);
+        f.firsts.push_back(position);
         if (source.wholePolygon) {
             for (std::size_t v = 0; v < source.polygonSize; ++v) f.inputs.push_back(std::uint32_t(v));
         } else {
             for (std::size_t v : source.vertices) f.inputs.push_back(std::uint32_t(v));
         }
     }
-    if (f.sources.empty()) return;
     std::sort(f.inputs.begin(), f.inputs.end());
     f.inputs.erase(std::unique(f.inputs.begin(), f.inputs.end()), f.inputs.end());
     flipping.push_back(std::move(f));
@@ -456,12 +448,8 @@ std::size_t assembleBatch(Pipeline& pipeline, const DrawBatch& batch, int batchI
                           std::vector<std::vector<RasterPrimitive>>& parts, std::vector<FlippingBatch>& flipping) {
     const SceneDesc& s = pipeline.scene;
     const double guard = guardBand(s);
-    const bool clipping = std::any_of(shaded.begin(), shaded.end(), [](const ShadedVertex& v) {
-        const glm::dvec4& c = v.vertex.clip;
-        return !(std::abs(c.x) <= c.w && std::abs(c.y) <= c.w && std::abs(c.z) <= c.w);
-    });
-    const std::vector<AssembledPrimitive> primitives =
-        assemble(batch.primitive, batch.vertices.size(), s, pipeline.policy, clipping);
+    const bool clipping = vertices.outside;
+    const PrimitiveList primitives(batch.primitive, batch.vertices.size(), s, pipeline.policy, clipping);
     // Ids of clipper-made vertices: primitive p's polygon vertex j gets createdBase + 16·p + j (a
     // clipped triangle has at most 9 vertices; a whole polygon is its batch's only primitive).
     const std::uint64_t createdBase = shaded.size();
@@ -469,14 +457,13 @@ std::size_t assembleBatch(Pipeline& pipeline, const DrawBatch& batch, int batchI
     if (createdBase + 16 * std::uint64_t(primitives.size()) + maxPolygon > kMaxVertexId)
         throw std::length_error("render: a batch has too many vertices");
     const bool clipper = runsClipper(clipping, guard);
-    const BatchAssembly assembly{pipeline, batch,   batchIndex, shaded,     vertices.distinctOf, primitives,
+    const BatchAssembly assembly{pipeline, batch,   batchIndex,  shaded,           vertices.distinctOf, &primitives, {},
                                  guard,    clipper, createdBase, pipeline.polygons};
 
     // Primitives are independent but for whole polygons, which append to pipeline.polygons: those
     // batches, and small ones, are assembled by this thread alone; the others in contiguous
     // chunks, one per thread, in order.
-    const bool wholePolygons = std::any_of(primitives.begin(), primitives.end(),
-                                           [](const AssembledPrimitive& p) { return p.wholePolygon; });
+    const bool wholePolygons = primitives.wholePolygon();
     std::vector<RasterPrimitive>& out = pipeline.primitives;
     const std::size_t chunks =
         wholePolygons ? 1 : std::clamp<std::size_t>(primitives.size() / 1024, 1, std::size_t(pipeline.threads));
@@ -487,7 +474,11 @@ std::size_t assembleBatch(Pipeline& pipeline, const DrawBatch& batch, int batchI
     auto room = [&](std::size_t count) {
         if (out.size() < used + count) out.resize(used + count);
     };
-    std::size_t end = used;
+    // Per chunk, its flipping primitives as listFlipping takes them, but for their positions,
+    // counted from the chunk's first RasterPrimitive (on the chunks' threads: a pass over the
+    // frame's primitives for their flags afterwards was a serial tenth of assembly).
+    std::array<std::vector<std::array<std::size_t, 2>>, kMaxRenderThreads> flipped;
+    std::array<std::size_t, kMaxRenderThreads + 1> offsets{};  // where each chunk's primitives go, from `used`
     if (!clipper && !wholePolygons) {
         // At most one primitive each: every chunk writes its own in place, from its first
         // primitive's position on, and the chunks close up behind the first (which moves
@@ -497,15 +488,18 @@ std::size_t assembleBatch(Pipeline& pipeline, const DrawBatch& batch, int batchI
         pipeline.team->run(primitives.size(), int(chunks), 1024, [&](std::size_t c, std::size_t begin, std::size_t stop) {
             RasterPrimitive* const first = out.data() + used + begin;
             RasterPrimitive* at = first;
-            assembly.run(begin, stop, [&]() -> RasterPrimitive& { return *at++; });
+            flipped[c].clear();
+            assembly.run(
+                begin, stop, [&]() -> RasterPrimitive& { return *at++; },
+                [&](std::size_t index) { flipped[c].push_back({std::size_t(at - first) - 1, index}); });
             begins[c] = begin;
             counts[c] = std::size_t(at - first);
         });
-        end = used + counts[0];
-        for (std::size_t c = 1; c < chunks; ++c) {
+        for (std::size_t c = 0; c < chunks; ++c) {
+            offsets[c + 1] = offsets[c] + counts[c];
+            if (c == 0 || offsets[c] == begins[c]) continue;
             const auto from = out.begin() + std::ptrdiff_t(used + begins[c]);
-            if (end != used + begins[c]) std::copy(from, from + std::ptrdiff_t(counts[c]), out.begin() + std::ptrdiff_t(end));
-            end += counts[c];
+            std::copy(from, from + std::ptrdiff_t(counts[c]), out.begin() + std::ptrdiff_t(used + offsets[c]));
         }
     } else {
         // Clipping can make several primitives of one: each chunk into its own list, then all of
@@ -514,21 +508,26 @@ std::size_t assembleBatch(Pipeline& pipeline, const DrawBatch& batch, int batchI
         pipeline.team->run(primitives.size(), int(chunks), 1024, [&](std::size_t c, std::size_t begin, std::size_t stop) {
             std::vector<RasterPrimitive>& part = parts[c];
             part.clear();
-            assembly.run(begin, stop, [&]() -> RasterPrimitive& { return part.emplace_back(); });
+            flipped[c].clear();
+            assembly.run(
+                begin, stop, [&]() -> RasterPrimitive& { return part.emplace_back(); },
+                [&](std::size_t index) { flipped[c].push_back({part.size() - 1, index}); });
         });
-        std::array<std::size_t, kMaxRenderThreads + 1> offsets{};
         for (std::size_t c = 0; c < chunks; ++c) offsets[c + 1] = offsets[c] + parts[c].size();
         room(offsets[chunks]);
         pipeline.team->run(chunks, int(chunks), 1, [&](std::size_t, std::size_t begin, std::size_t stop) {
             for (std::size_t c = begin; c < stop; ++c)
                 std::copy(parts[c].begin(), parts[c].end(), out.begin() + std::ptrdiff_t(used + offsets[c]));
         });
-        end = used + offsets[chunks];
     }
     // Only a frame with flipping vertices so far has flipping primitives.
-    if (pipeline.flippableVertices.load(std::memory_order_relaxed) > 0)
-        listFlipping(pipeline, batchIndex, clipping, primitives, used, end, flipping);
-    return end;
+    if (pipeline.flippableVertices.load(std::memory_order_relaxed) > 0) {
+        std::vector<std::array<std::size_t, 2>> made;
+        for (std::size_t c = 0; c < chunks; ++c)
+            for (const auto& [position, index] : flipped[c]) made.push_back({used + offsets[c] + position, index});
+        listFlipping(batchIndex, clipping, primitives, made, flipping);
+    }
+    return used + offsets[chunks];
 }
 
 void recolorBatch(Pipeline& pipeline, const DrawBatch& batch, const FlippingBatch& flipping,
@@ -538,13 +537,13 @@ void recolorBatch(Pipeline& pipeline, const DrawBatch& batch, const FlippingBatc
     const double guard = guardBand(pipeline.scene);
     std::vector<ScanlinePolygon> polygons;
     // The clipper's own vertices' ids (createdBase) do not matter here: the frame keeps its shared edges.
-    const BatchAssembly assembly{pipeline, batch, flipping.batch, shaded, slotOf, flipping.sources, guard,
+    const BatchAssembly assembly{pipeline, batch, flipping.batch, shaded, slotOf, nullptr, flipping.sources, guard,
                                  runsClipper(flipping.clipping, guard), 0, polygons};
     std::vector<RasterPrimitive> made;
     for (std::size_t r = 0; r < flipping.sources.size(); ++r) {
         made.clear();
         polygons.clear();
-        assembly.run(r, r + 1, [&]() -> RasterPrimitive& { return made.emplace_back(); });
+        assembly.run(r, r + 1, [&]() -> RasterPrimitive& { return made.emplace_back(); }, [](std::size_t) {});
         // The same geometry makes the same primitives (culling, clipping, the fan), in the same
         // places: checked, as the frames' correspondence rests on it (decisionRanges).
         const std::vector<RasterPrimitive>& frame = pipeline.primitives;

@@ -27,10 +27,26 @@ struct AssembledPrimitive {
     std::size_t polygonSize = 0;  // scanline-trapezoid method (`vertices` unused)
 };
 
-// The primitives of n vertices drawn with `mode`. `clipping`: some vertex of the batch lies
-// outside the clip volume (Policy::quadSplitWhenClipping).
-[[nodiscard]] std::vector<AssembledPrimitive> assemble(Primitive mode, std::size_t n, const SceneDesc& scene,
-                                                       const Policy& policy, bool clipping);
+// The primitives of n vertices drawn with `mode`, each made when asked for (a batch has up to a
+// million: listing them took a tenth of the frame's time on one thread at 524 k triangles).
+// `clipping`: some vertex of the batch lies outside the clip volume (Policy::quadSplitWhenClipping).
+class PrimitiveList {
+public:
+    PrimitiveList(Primitive mode, std::size_t n, const SceneDesc& scene, const Policy& policy, bool clipping);
+    [[nodiscard]] std::size_t size() const { return size_; }
+    // The k-th primitive (k < size()).
+    [[nodiscard]] AssembledPrimitive operator[](std::size_t k) const;
+    // Its primitive is one whole polygon (Policy::polygonMode = scanlineTrapezoid).
+    [[nodiscard]] bool wholePolygon() const { return mode_ == Primitive::polygon && whole_ && size_ == 1; }
+
+private:
+    Primitive mode_;
+    std::size_t n_, size_;
+    bool last_;       // the provoking vertex is the last (ProvokingVertex::last)
+    bool quadsLast_;  // so is a quad's (or Policy::quadsFollowProvokingVertex is off)
+    bool mesaSplit_;  // QuadSplit::mesa
+    bool whole_;      // PolygonMode::scanlineTrapezoid
+};
 
 // The primitives of one batch that some flipping vertex makes (RasterPrimitive::flips), with what
 // their assembly needs to make them again in the decision frames (recolorBatch).

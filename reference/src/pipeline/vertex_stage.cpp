@@ -20,6 +20,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <cstring>
 #include <new>
@@ -385,12 +386,18 @@ void groupRange(runtime::ProbeTable<runtime::GroupSlot>& table, const Keys keys,
 }
 
 // Groups items 0 … n − 1 by value (`keys`, as groupRange's), on up to `threads` threads
-// (vertices.chunks and .hashes are working space): rank[i] is the number of i's value, values
-// numbered in the order of their first items, and firsts lists each value's first item in that
-// order, as runtime::groupByKey on one thread would find them. Each chunk groups its own items;
-// this thread then groups the chunks' firsts in chunk order (a value's first item overall is the
-// first of its chunk, and the chunks and their firsts are in item order), and the chunks renumber
-// their items.
+// (vertices.chunks, .hashes and the candidates' arrays are working space): rank[i] is the number
+// of i's value, values numbered in the order of their first items, and firsts lists each value's
+// first item in that order, as runtime::groupByKey on one thread would find them.
+//
+// Each chunk groups its own items. A value's first item overall is the first of its chunk, and
+// the chunks and their firsts are in item order: the chunks' firsts in chunk order (the
+// candidates) hold the values' first items in order, each after the candidates of the same value
+// in earlier chunks. So a candidate is new (the first of its value) exactly when no earlier
+// chunk's table holds its value, which the threads find out by reading those tables, each for a
+// share of the candidates; the new ones are then numbered in candidate order (the chunk before
+// the shares' counts), and the chunks renumber their items. Chunk 0's candidates are all new and
+// keep their numbers, so that only the later chunks' items are renumbered.
 template <class Keys>
 void groupInOrder(runtime::Team& team, int threads, std::size_t n, DistinctVertices& work, const Keys& keys,
                   std::vector<std::uint32_t>& rank, std::vector<std::uint32_t>& firsts) {
@@ -409,32 +416,72 @@ void groupInOrder(runtime::Team& team, int threads, std::size_t n, DistinctVerti
         firsts.swap(work.chunks[0].firsts);
         return;
     }
-    const std::vector<std::uint64_t>& hashes = work.hashes;
-    std::size_t candidates = 0;
-    for (std::size_t c = 0; c < chunks; ++c) candidates += work.chunks[c].firsts.size();
-    work.table.reset(2 * candidates);
-    firsts.clear();
-    for (std::size_t c = 0; c < chunks; ++c) {
-        DistinctVertices::Chunk& chunk = work.chunks[c];
-        chunk.globalRank.resize(chunk.firsts.size());
-        for (std::size_t k = 0; k < chunk.firsts.size(); ++k) {
-            const std::size_t i = chunk.firsts[k];
-            const std::uint16_t tag = std::uint16_t(hashes[i] >> 48);
-            // The slot holds the value's number; its first item is firsts[number].
-            const auto found = work.table.find(hashes[i], [&](const runtime::GroupSlot& slot) {
-                return slot.tag == tag && keys.equal(i, firsts[std::size_t(slot.index)]);
-            });
-            if (found.fresh) {
-                found.slot->tag = tag;
-                found.slot->index = std::int32_t(firsts.size());
-                firsts.push_back(std::uint32_t(i));
-            }
-            chunk.globalRank[k] = std::uint32_t(found.slot->index);
+    const std::vector<DistinctVertices::Chunk>& parts = work.chunks;
+    // Chunk c's k-th first is candidate base[c] + k.
+    std::vector<std::size_t>& base = work.candidateBase;
+    base.assign(chunks + 1, 0);
+    for (std::size_t c = 0; c < chunks; ++c) base[c + 1] = base[c] + parts[c].firsts.size();
+    const std::size_t lead = base[1], later = base[chunks] - lead;
+    // Calls f(c, k) for the later candidates [lead + from, lead + to), in order.
+    auto eachLater = [&](std::size_t from, std::size_t to, auto&& f) {
+        std::size_t c = 1;
+        for (std::size_t x = lead + from; x < lead + to; ++x) {
+            while (x >= base[c + 1]) ++c;
+            f(c, x - base[c]);
         }
-    }
-    team.run(n, int(chunks), kMinChunk, [&](std::size_t c, std::size_t begin, std::size_t end) {
-        const DistinctVertices::Chunk& chunk = work.chunks[c];
-        for (std::size_t i = begin; i < end; ++i) rank[i] = chunk.globalRank[rank[i]];
+    };
+    constexpr std::uint32_t kNew = ~std::uint32_t(0);
+    constexpr std::size_t kMinShare = 4096, kAhead = 8;
+    const std::vector<std::uint64_t>& hashes = work.hashes;
+    // Per later candidate: kNew, or the earlier chunk's candidate of its value (a new one).
+    work.origin.resize(later);
+    work.news.assign(std::size_t(team.size()), 0);  // per share: its new candidates
+    team.run(later, threads, kMinShare, [&](std::size_t share, std::size_t from, std::size_t to) {
+        std::size_t news = 0;
+        const runtime::ProbeTable<runtime::GroupSlot>& firstTable = parts[0].table;
+        eachLater(from, to, [&](std::size_t c, std::size_t k) {
+            // The first table's slot a few candidates on (most candidates end their probe there).
+            if (k + kAhead < parts[c].firsts.size()) firstTable.prefetch(hashes[parts[c].firsts[k + kAhead]]);
+            const std::size_t i = parts[c].firsts[k];
+            const std::uint16_t tag = std::uint16_t(hashes[i] >> 48);
+            std::uint32_t origin = kNew;
+            for (std::size_t j = 0; j < c && origin == kNew; ++j) {
+                const runtime::GroupSlot* slot = parts[j].table.lookup(hashes[i], [&](const runtime::GroupSlot& s) {
+                    return s.tag == tag && keys.equal(i, std::size_t(s.index));
+                });
+                // rank[] of chunk j's items is still their number within chunk j.
+                if (slot) origin = std::uint32_t(base[j] + rank[std::size_t(slot->index)]);
+            }
+            work.origin[base[c] + k - lead] = origin;
+            news += origin == kNew;
+        });
+        work.news[share] = news;
+    });
+    std::size_t values = lead;
+    for (std::size_t& news : work.news) values += std::exchange(news, values);  // now each share's first number
+    // Per candidate of a later chunk: its value's number, once numbered (a new one's, or where it
+    // repeats chunk 0's, that one's, which is its candidate index).
+    work.number.resize(base[chunks]);
+    firsts.resize(values);
+    std::copy(parts[0].firsts.begin(), parts[0].firsts.end(), firsts.begin());
+    team.run(later, threads, kMinShare, [&](std::size_t share, std::size_t from, std::size_t to) {
+        std::uint32_t next = std::uint32_t(work.news[share]);
+        eachLater(from, to, [&](std::size_t c, std::size_t k) {
+            const std::size_t x = base[c] + k;
+            if (work.origin[x - lead] != kNew) return;
+            work.number[x] = next;
+            firsts[next++] = parts[c].firsts[k];
+        });
+    });
+    const std::size_t renumbered = n - parts[1].begin;
+    team.run(renumbered, threads, kMinChunk, [&](std::size_t, std::size_t from, std::size_t to) {
+        std::size_t c = 1;
+        for (std::size_t i = parts[1].begin + from; i < parts[1].begin + to; ++i) {
+            while (i >= parts[c].end) ++c;
+            const std::size_t x = base[c] + rank[i];
+            const std::uint32_t origin = work.origin[x - lead];
+            rank[i] = origin == kNew ? work.number[x] : origin < lead ? origin : work.number[origin];
+        }
     });
 }
 
@@ -502,7 +549,9 @@ void findDistinctVertices(const std::vector<Vertex>& vertices, const std::vector
     groupInOrder(team, threads, distinct, found, PositionKeys{vertices.data(), found.distinct.data()},
                  found.positionRank, found.positionFirsts);
     found.positionId.resize(distinct);
-    for (std::size_t d = 0; d < distinct; ++d) found.positionId[d] = found.positionFirsts[found.positionRank[d]];
+    team.run(distinct, threads, 8192, [&](std::size_t, std::size_t begin, std::size_t end) {
+        for (std::size_t d = begin; d < end; ++d) found.positionId[d] = found.positionFirsts[found.positionRank[d]];
+    });
 }
 
 // Policy::windowArithmetic = swiftshaderFloat: the window position SwiftShader snaps, from the
@@ -604,18 +653,24 @@ void shadeVertices(const Pipeline& pipeline, const DrawBatch& batch, const Batch
     findDistinctVertices(batch.vertices, batch.materialOf, *pipeline.team, pipeline.threads, vertices);
     out.resize(vertices.distinct.size());
     // Each vertex on its own: the result does not depend on how they are shared out.
+    std::atomic<bool> outside{false};
     pipeline.team->run(vertices.distinct.size(), pipeline.threads, 1024, [&](std::size_t, std::size_t begin, std::size_t end) {
+        bool chunkOutside = false;
         for (std::size_t k = begin; k < end; ++k) {
             shade(pipeline, batch, materials, vertices.distinct[k], out[k]);
             out[k].vertex.id = vertices.positionId[k];
+            const glm::dvec4& c = out[k].vertex.clip;
+            chunkOutside = chunkOutside || !(std::abs(c.x) <= c.w && std::abs(c.y) <= c.w && std::abs(c.z) <= c.w);
         }
+        if (chunkOutside) outside.store(true, std::memory_order_relaxed);
     });
+    vertices.outside = outside.load(std::memory_order_relaxed);
 }
 
 void shadeInputs(const Pipeline& pipeline, const DrawBatch& batch, const BatchMaterials& materials,
                  std::array<bool, 3> backFromFront, std::span<const std::uint32_t> inputs, std::vector<ShadedVertex>& out) {
     const BatchShading shade(pipeline, batch, materials, backFromFront);
-    out.resize(inputs.size());
+    if (out.size() < inputs.size()) out.resize(inputs.size());
     pipeline.team->run(inputs.size(), pipeline.threads, 1024, [&](std::size_t, std::size_t begin, std::size_t end) {
         for (std::size_t k = begin; k < end; ++k) shade(pipeline, batch, materials, inputs[k], out[k]);
     });

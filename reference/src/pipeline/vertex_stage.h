@@ -54,25 +54,29 @@ struct ShadedVertex {
 // projection to equal window positions, so the edges they span can be shared (shared_edges.h).
 //
 // The grouping runs on all threads: each thread groups a contiguous chunk of the inputs on its
-// own, and this thread then groups only the chunks' first occurrences, in chunk order, which
-// numbers the values in order of their first occurrence, as one thread going through the inputs
-// in order would.
+// own, and then the chunks' first occurrences are numbered in chunk order, each value at the first
+// of them, as one thread going through the inputs in order would number them (groupInOrder).
 struct DistinctVertices {
     // Working space: one chunk's grouping.
     struct Chunk {
         runtime::ProbeTable<runtime::GroupSlot> table;
-        std::vector<std::uint32_t> firsts;      // its items that are first of their value within it
-        std::vector<std::uint32_t> globalRank;  // per first: the value's number over all chunks
+        std::vector<std::uint32_t> firsts;  // its items that are first of their value within it
         std::size_t begin = 0, end = 0;
     };
     std::vector<Chunk> chunks;
-    runtime::ProbeTable<runtime::GroupSlot> table;  // working space: the chunks' firsts, grouped
+    // Working space: the chunks' firsts in chunk order (the candidates): where each chunk's begin,
+    // and per candidate of a later chunk than the first, the earlier one it repeats and its number.
+    std::vector<std::size_t> candidateBase, news;
+    std::vector<std::uint32_t> origin, number;
     std::vector<std::uint64_t> hashes;              // working space: per input vertex, then per distinct one
     std::vector<std::uint32_t> positionRank;        // working space: per distinct vertex
     std::vector<std::uint32_t> positionFirsts;      // working space
     std::vector<std::uint32_t> distinctOf;          // per input vertex: its index in `distinct`
     std::vector<std::uint32_t> distinct;            // the first vertex of each distinct value, in order
     std::vector<std::uint32_t> positionId;          // per distinct vertex
+    // Some shaded vertex lies outside the clip volume (shadeVertices', on its threads, for
+    // assembleBatch: the quad split and whether the clipper runs).
+    bool outside = false;
 };
 
 // Policy::backLightProducts = mesa22_3: per batch of pipeline.expanded, the back terms Mesa forms
@@ -88,7 +92,9 @@ void shadeVertices(const Pipeline& pipeline, const DrawBatch& batch, const Batch
 
 // The decision frames' vertex stage (render.cpp): only the batch's input vertices `inputs`, into
 // out[k] for inputs[k], each as shadeVertices shades it but for its id (left kCreated: the frame
-// keeps the reference frame's shared edges).
+// keeps the reference frame's shared edges). `out` is grown to inputs.size() where shorter, never
+// shrunk: the reference frame's shadeVertices then finds it as long as it left it, instead of
+// constructing its vertices again.
 void shadeInputs(const Pipeline& pipeline, const DrawBatch& batch, const BatchMaterials& materials,
                  std::array<bool, 3> backFromFront, std::span<const std::uint32_t> inputs, std::vector<ShadedVertex>& out);
 

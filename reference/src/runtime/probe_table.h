@@ -67,6 +67,19 @@ public:
         }
     }
 
+    // The first slot on hash's probe sequence that is in use and `is` accepts, or null where an
+    // empty slot comes first: find() without the claim, for a table that several threads read.
+    template <class Is> [[nodiscard]] const Slot* lookup(std::uint64_t hash, Is is) const {
+        for (std::size_t at = std::size_t(hash) & mask_;; at = (at + 1) & mask_) {
+            const Slot& slot = slots_[at];
+            if (slot.generation != generation_) return nullptr;
+            if (is(slot)) return &slot;
+        }
+    }
+
+    // Asks for the cache line of hash's first slot, for a find() or lookup() soon after.
+    void prefetch(std::uint64_t hash) const { __builtin_prefetch(&slots_[std::size_t(hash) & mask_]); }
+
 private:
     std::vector<Slot> slots_;
     std::uint16_t generation_ = 0;
