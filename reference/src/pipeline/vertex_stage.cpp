@@ -20,6 +20,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <atomic>
 #include <cmath>
 #include <cstring>
@@ -320,27 +321,40 @@ void shadeVertex(const Pipeline& pipeline, const BatchMaterials& materials, cons
 // would not do: a sign flip adds 2^63 whatever the constant, so a vertex mirrored in two words
 // (x and n_x) would collide with its mirror. Which slots the vertices take changes nothing else
 // (probe_table.h).
+// A 128-bit product folded to 64 bits: vertexHash's and positionHash's step.
+[[gnu::always_inline]] inline std::uint64_t foldProduct(std::uint64_t a, std::uint64_t b) {
+    __extension__ using Wide = unsigned __int128;
+    const Wide m = Wide(a) * Wide(b);
+    return std::uint64_t(m) ^ std::uint64_t(m >> 64);
+}
+
 [[gnu::always_inline]] inline std::uint64_t vertexHash(const Vertex& v, std::uint32_t material) {
     static_assert(sizeof(Vertex) == 12 * sizeof(double), "Vertex is twelve doubles, no padding");
-    __extension__ using Wide = unsigned __int128;
     static constexpr std::array<std::uint64_t, 12> kSalt = {
         0x9e3779b97f4a7c15u, 0xc2b2ae3d27d4eb4fu, 0x165667b19e3779f9u, 0xd6e8feb86659fd93u,
         0xff51afd7ed558ccdu, 0xc4ceb9fe1a85ec53u, 0x94d049bb133111ebu, 0xbf58476d1ce4e5b9u,
         0x2545f4914f6cdd1du, 0x9fb21c651e98df25u, 0xa0761d6478bd642fu, 0xe7037ed1a0b428dbu};
-    auto fold = [](std::uint64_t a, std::uint64_t b) {
-        const Wide m = Wide(a) * Wide(b);
-        return std::uint64_t(m) ^ std::uint64_t(m >> 64);
-    };
     const auto* bytes = reinterpret_cast<const unsigned char*>(&v);
     auto pair = [&](std::size_t k) {
         std::uint64_t a, b;
         std::memcpy(&a, bytes + 8 * k, 8);
         std::memcpy(&b, bytes + 8 * k + 8, 8);
-        return fold(a ^ kSalt[k], b ^ kSalt[k + 1]);
+        return foldProduct(a ^ kSalt[k], b ^ kSalt[k + 1]);
     };
     // Written out: -O2 keeps a loop over the pairs as a loop, at twice the instructions.
     const std::uint64_t h = pair(0) ^ pair(2) ^ pair(4) ^ pair(6) ^ pair(8) ^ pair(10) ^ material;
-    return fold(h ^ 0x8ebc6af09c88c6e3u, 0x589965cc75374cc3u);
+    return foldProduct(h ^ 0x8ebc6af09c88c6e3u, 0x589965cc75374cc3u);
+}
+
+// The position grouping's hash of a position's three words, as vertexHash's: hashWords' low bits,
+// which pick the slot, mixed the words of a sphere's positions poorly (a third more slots shared
+// a start than at random, and a lookup of an absent position probed half as long again).
+[[gnu::always_inline]] inline std::uint64_t positionHash(const std::array<double, 3>& p) {
+    const std::uint64_t x = std::bit_cast<std::uint64_t>(p[0]), y = std::bit_cast<std::uint64_t>(p[1]),
+                        z = std::bit_cast<std::uint64_t>(p[2]);
+    const std::uint64_t h = foldProduct(x ^ 0x9e3779b97f4a7c15u, y ^ 0xc2b2ae3d27d4eb4fu) ^
+                            foldProduct(z ^ 0x165667b19e3779f9u, 0xd6e8feb86659fd93u);
+    return foldProduct(h ^ 0x8ebc6af09c88c6e3u, 0x589965cc75374cc3u);
 }
 
 // Groups items [begin, end) by value into `table` (reset): rank[i] is the number of i's value
@@ -532,7 +546,7 @@ struct PositionKeys {
         const glm::dvec3& p = vertices[distinct[d]].position;
         return {p.x + 0.0, p.y + 0.0, p.z + 0.0};  // + 0.0: −0 becomes +0
     }
-    [[nodiscard]] std::uint64_t hash(std::size_t d) const { return runtime::hashWords(position(d)); }
+    [[nodiscard]] std::uint64_t hash(std::size_t d) const { return positionHash(position(d)); }
     [[nodiscard]] bool equal(std::size_t d, std::size_t e) const { return position(d) == position(e); }
     static constexpr bool kRecent = false;
 };
