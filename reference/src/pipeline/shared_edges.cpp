@@ -116,22 +116,27 @@ int markInternalEdges(std::vector<RasterPrimitive>& primitives, std::size_t firs
     // An edge is internal when its slots were drawn both ways (its own way and the other): the
     // shared edges numbered in the order of their first edges, each share of the candidates
     // counting its own before it numbers them from where the shares before it end.
+    // (One share, as on one thread, numbers them without counting.)
     edges.shares.assign(std::size_t(team.size()), 0);
     auto shared = [](const EdgeTable::Slot& s) { return s.id != kRepeat && s.directions == 3; };
-    team.run(base[chunks], threads, kMinShare, [&](std::size_t share, std::size_t from, std::size_t to) {
-        std::size_t n = 0;
-        each(from, to, [&](std::size_t c, std::size_t k) { n += shared(*edges.fresh[c][k]); });
-        edges.shares[share] = n;
-    });
+    const bool oneShare = base[chunks] / kMinShare < 2 || std::min(threads, team.size()) < 2;
+    if (!oneShare)
+        team.run(base[chunks], threads, kMinShare, [&](std::size_t share, std::size_t from, std::size_t to) {
+            std::size_t n = 0;
+            each(from, to, [&](std::size_t c, std::size_t k) { n += shared(*edges.fresh[c][k]); });
+            edges.shares[share] = n;
+        });
     std::size_t numbered = std::size_t(nextId);
-    for (std::size_t& n : edges.shares) numbered += std::exchange(n, numbered);
+    for (std::size_t& n : edges.shares) numbered += std::exchange(n, numbered);  // now where each share's ids begin
     team.run(base[chunks], threads, kMinShare, [&](std::size_t share, std::size_t from, std::size_t to) {
         int id = int(edges.shares[share]);
         each(from, to, [&](std::size_t c, std::size_t k) {
             EdgeTable::Slot& s = *edges.fresh[c][k];
             if (s.id != kRepeat) s.id = s.directions == 3 ? id++ : -1;
         });
+        edges.shares[share] = std::size_t(id);  // now where its ids end: the last share's, after them all
     });
+    numbered = *std::max_element(edges.shares.begin(), edges.shares.end());
     for (const auto& [repeat, earliest] : repeats) repeat->id = earliest->id;
     team.run(triangles, int(chunks), kMinChunk, [&](std::size_t, std::size_t begin, std::size_t stop) {
         for (std::size_t t = begin; t < stop; ++t) {
