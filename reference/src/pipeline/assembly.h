@@ -28,7 +28,8 @@ struct AssembledPrimitive {
 };
 
 // The primitives of n vertices drawn with `mode`, each made when asked for (a batch has up to a
-// million: listing them took a tenth of the frame's time on one thread at 524 k triangles).
+// million: listing them, 48 bytes each, held the other threads up for 3 % of a frame at 524 k
+// triangles, and for ten times that in the first frames, which faulted the list's pages in).
 // `clipping`: some vertex of the batch lies outside the clip volume (Policy::quadSplitWhenClipping).
 class PrimitiveList {
 public:

@@ -20,8 +20,8 @@
 
 #include <algorithm>
 #include <array>
-#include <bit>
 #include <atomic>
+#include <bit>
 #include <cmath>
 #include <cstring>
 #include <new>
@@ -314,13 +314,6 @@ void shadeVertex(const Pipeline& pipeline, const BatchMaterials& materials, cons
     out.flatBack = toVec4(colorSum(back, setup.clampSum));
 }
 
-// The dedup's hash of a vertex's twelve words and its material state: the words in pairs, each
-// pair's 128-bit product (after a xor with constants, so that no pair is zero) folded to 64 bits,
-// and the pairs' folds xored. The six products do not wait on one another as hashWords' chain of
-// twelve steps did (a twentieth of the frame at 131 k triangles). A plain sum of word products
-// would not do: a sign flip adds 2^63 whatever the constant, so a vertex mirrored in two words
-// (x and n_x) would collide with its mirror. Which slots the vertices take changes nothing else
-// (probe_table.h).
 // A 128-bit product folded to 64 bits: vertexHash's and positionHash's step.
 [[gnu::always_inline]] inline std::uint64_t foldProduct(std::uint64_t a, std::uint64_t b) {
     __extension__ using Wide = unsigned __int128;
@@ -328,6 +321,13 @@ void shadeVertex(const Pipeline& pipeline, const BatchMaterials& materials, cons
     return std::uint64_t(m) ^ std::uint64_t(m >> 64);
 }
 
+// The dedup's hash of a vertex's twelve words and its material state: the words in pairs, each
+// pair's 128-bit product (after a xor with constants, so that no pair is zero) folded to 64 bits,
+// and the pairs' folds xored. The six products do not wait on one another as hashWords' chain of
+// twelve steps did (a twentieth of the frame at 131 k triangles). A plain sum of word products
+// would not do: a sign flip adds 2^63 whatever the constant, so a vertex mirrored in two words
+// (x and n_x) would collide with its mirror. Which slots the vertices take changes nothing else
+// (probe_table.h).
 [[gnu::always_inline]] inline std::uint64_t vertexHash(const Vertex& v, std::uint32_t material) {
     static_assert(sizeof(Vertex) == 12 * sizeof(double), "Vertex is twelve doubles, no padding");
     static constexpr std::array<std::uint64_t, 12> kSalt = {
@@ -409,9 +409,10 @@ void groupRange(runtime::ProbeTable<runtime::GroupSlot>& table, const Keys keys,
 // candidates) hold the values' first items in order, each after the candidates of the same value
 // in earlier chunks. So a candidate is new (the first of its value) exactly when no earlier
 // chunk's table holds its value, which the threads find out by reading those tables, each for a
-// share of the candidates; the new ones are then numbered in candidate order (the chunk before
-// the shares' counts), and the chunks renumber their items. Chunk 0's candidates are all new and
-// keep their numbers, so that only the later chunks' items are renumbered.
+// share of the candidates; the new ones are then numbered in candidate order (each share from
+// where the new ones of the shares before it end), and the chunks renumber their items. Chunk 0's
+// candidates are all new and keep their numbers, so that only the later chunks' items are
+// renumbered.
 template <class Keys>
 void groupInOrder(runtime::Team& team, int threads, std::size_t n, DistinctVertices& work, const Keys& keys,
                   std::vector<std::uint32_t>& rank, std::vector<std::uint32_t>& firsts) {
