@@ -33,10 +33,9 @@ struct EdgeTable {
         std::uint16_t generation = 0;
     };
     static_assert(sizeof(Slot) == 16);
-    // Per chunk of the batch's triangles (the first for one thread, all of them), the table of its
-    // edges: larger than its directed edges, so never full; a mesh draws each edge twice, which
+    // Larger than the batch's directed edges, so never full; a mesh draws each edge twice, which
     // keeps it about a third full (a soup of separate triangles fills it more).
-    std::vector<runtime::ProbeTable<Slot>> tables;
+    runtime::ProbeTable<Slot> table;
     // Per edge of each triangle, the k-th edge at 3·i + k: its key, then its slot.
     union KeyOrSlot {
         std::uint64_t key;
@@ -44,9 +43,7 @@ struct EdgeTable {
     };
     std::vector<KeyOrSlot> slotOf;
     std::vector<std::uint8_t> directionOf;  // 1 or 2 as Slot::directions; 0: the triangle has no edges
-    // Per chunk: its table's slots in use, in the order of their first edges (3·i + k).
-    std::vector<std::vector<Slot*>> fresh;
-    std::vector<std::size_t> shares;  // working space: per share of the slots, what it numbers
+    std::vector<Slot*> fresh;               // the slots in use, in the order of their first edges (3·i + k)
 };
 
 // Marks the internal edges (RasterPrimitive::internalEdge, edgeId) of primitives[first, end), one
@@ -58,9 +55,9 @@ struct EdgeTable {
 //
 // Returns the next unused edge id: ids are unique across the whole scene, so that a pixel never
 // pairs fragments of two batches. Shared edges are numbered in the order of their first edge
-// (3·i + k). It runs on up to `threads` of `team`, with the same result for any count: each thread
-// puts the edges of a contiguous chunk of the triangles into its own table, in order, and the
-// slots of a later chunk whose edge an earlier chunk's table holds are folded into that one's.
+// (3·i + k). Only the table's insertions and the numbering of its slots run on this thread; the
+// keys before them and the marks after them run on up to `threads` of `team`, with the same
+// result for any count.
 [[nodiscard]] int markInternalEdges(std::vector<RasterPrimitive>& primitives, std::size_t first, std::size_t end,
                                     int nextId, EdgeTable& edges, runtime::Team& team, int threads);
 
