@@ -323,8 +323,8 @@ void shadeVertex(const Pipeline& pipeline, const BatchMaterials& materials, cons
 
 // The dedup's hash of a vertex's twelve words and its material state: the words in pairs, each
 // pair's 128-bit product (after a xor with constants, so that no pair is zero) folded to 64 bits,
-// and the pairs' folds xored. The six products do not wait on one another as hashWords' chain of
-// twelve steps did (a twentieth of the frame at 131 k triangles). A plain sum of word products
+// and the pairs' folds xored. The six products do not wait on one another as a chain of twelve
+// multiply steps did (a twentieth of the frame at 131 k triangles). A plain sum of word products
 // would not do: a sign flip adds 2^63 whatever the constant, so a vertex mirrored in two words
 // (x and n_x) would collide with its mirror. Which slots the vertices take changes nothing else
 // (probe_table.h).
@@ -346,8 +346,8 @@ void shadeVertex(const Pipeline& pipeline, const BatchMaterials& materials, cons
     return foldProduct(h ^ 0x8ebc6af09c88c6e3u, 0x589965cc75374cc3u);
 }
 
-// The position grouping's hash of a position's three words, as vertexHash's: hashWords' low bits,
-// which pick the slot, mixed the words of a sphere's positions poorly (a third more slots shared
+// The position grouping's hash of a position's three words, as vertexHash's: a chain of multiply
+// steps (the former hash), whose low bits pick the slot, mixed the words of a sphere's positions poorly (a third more slots shared
 // a start than at random, and a lookup of an absent position probed half as long again).
 [[gnu::always_inline]] inline std::uint64_t positionHash(const std::array<double, 3>& p) {
     const std::uint64_t x = std::bit_cast<std::uint64_t>(p[0]), y = std::bit_cast<std::uint64_t>(p[1]),
@@ -402,7 +402,7 @@ void groupRange(runtime::ProbeTable<runtime::GroupSlot>& table, const Keys keys,
 // Groups items 0 … n − 1 by value (`keys`, as groupRange's), on up to `threads` threads
 // (vertices.chunks, .hashes and the candidates' arrays are working space): rank[i] is the number
 // of i's value, values numbered in the order of their first items, and firsts lists each value's
-// first item in that order, as runtime::groupByKey on one thread would find them.
+// first item in that order, as one thread going through the items in order would find them.
 //
 // Each chunk groups its own items. A value's first item overall is the first of its chunk, and
 // the chunks and their firsts are in item order: the chunks' firsts in chunk order (the

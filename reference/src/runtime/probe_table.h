@@ -8,21 +8,11 @@
 #pragma once
 
 #include <algorithm>
-#include <array>
-#include <bit>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
 
 namespace glint::runtime {
-
-// A hash of 64-bit words (or doubles, by their bits).
-template <class Word, std::size_t N> [[nodiscard]] std::uint64_t hashWords(const std::array<Word, N>& key) {
-    static_assert(sizeof(Word) == sizeof(std::uint64_t));
-    std::uint64_t h = 0x9e3779b97f4a7c15u;
-    for (const Word w : key) h = (h ^ std::bit_cast<std::uint64_t>(w)) * 0x100000001b3u + (h >> 29);
-    return h ^ (h >> 32);
-}
 
 // A hash of one 64-bit key whose bits are already spread (a pair of ids): one multiply.
 [[nodiscard]] inline std::uint64_t hashKey(std::uint64_t key) {
@@ -86,31 +76,10 @@ private:
     std::size_t mask_ = 0;
 };
 
-// Groups items 0 … n − 1 by key, given their keys' hashes: calls `first(i)` for the first item of
-// each key and `same(i, j)` for a later item i equal to the earlier j, in order. `table` is
-// working space.
+// A slot of a table that groups items by value (the vertex dedup): the first item of each value.
 struct GroupSlot {
     std::int32_t index = 0;     // the first item of its key
     std::uint16_t tag = 0;      // the high bits of its key's hash, compared before the key
     std::uint16_t generation = 0;
 };
-template <class Equal, class First, class Same>
-void groupByKey(std::size_t n, const std::vector<std::uint64_t>& hashes, ProbeTable<GroupSlot>& table, Equal equal,
-                First first, Same same) {
-    table.reset(2 * n);
-    for (std::size_t i = 0; i < n; ++i) {
-        const std::uint16_t tag = std::uint16_t(hashes[i] >> 48);
-        const auto found = table.find(hashes[i], [&](const GroupSlot& slot) {
-            return slot.tag == tag && equal(i, std::size_t(slot.index));
-        });
-        if (found.fresh) {
-            found.slot->index = std::int32_t(i);
-            found.slot->tag = tag;
-            first(i);
-        } else {
-            same(i, std::size_t(found.slot->index));
-        }
-    }
-}
-
 }  // namespace glint::runtime
