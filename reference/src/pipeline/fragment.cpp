@@ -113,22 +113,25 @@ using Weights = std::array<double, 3>;
 [[gnu::always_inline]] inline bool perspectiveWeights(const Pipeline& pipeline) {
     return pipeline.shading == Shading::phong || pipeline.policy.colorInterpolation == Interpolation::perspective;
 }
+// λ_i/w_i normalized, in place: T is double, or a vector of doubles whose lanes are fragments
+// (interiorRun), each lane the same chain of IEEE operations. In named values, not an array:
+// -O2 kept the array in memory.
+template <class T>
+[[gnu::always_inline]] inline void perspectiveNormalize(T& mu0, T& mu1, T& mu2, T invW0, T invW1, T invW2) {
+    mu0 *= invW0;
+    mu1 *= invW1;
+    mu2 *= invW2;
+    T sum = T{} + mu0;  // 0 + μ0 as `sum = 0; sum += μ0` (−0 becomes +0), T{} +0 in every lane
+    sum += mu1;
+    sum += mu2;
+    mu0 /= sum;
+    mu1 /= sum;
+    mu2 /= sum;
+}
 [[gnu::always_inline]] inline Weights interpolationWeights(bool perspective, const RasterPrimitive& prim,
                                                            const raster::Fragment& f) {
-    // In named scalars, not an array: -O2 kept the array in memory.
     double mu0 = f.lambda[0], mu1 = f.lambda[1], mu2 = f.lambda[2];
-    if (perspective) {
-        mu0 *= prim.invW[0];
-        mu1 *= prim.invW[1];
-        mu2 *= prim.invW[2];
-        double sum = 0;
-        sum += mu0;
-        sum += mu1;
-        sum += mu2;
-        mu0 /= sum;
-        mu1 /= sum;
-        mu2 /= sum;
-    }
+    if (perspective) perspectiveNormalize(mu0, mu1, mu2, prim.invW[0], prim.invW[1], prim.invW[2]);
     return {mu0, mu1, mu2};
 }
 [[gnu::always_inline]] inline Weights interpolationWeights(const Pipeline& pipeline, const RasterPrimitive& prim,
@@ -1008,18 +1011,7 @@ void interiorRun(const raster::InteriorSpan& span, const RasterPrimitive& prim, 
         } else {
             // interpolationWeights.
             D2 mu0 = lambda[0], mu1 = lambda[1], mu2 = lambda[2];
-            if (colors.perspective) {
-                mu0 *= invW0;
-                mu1 *= invW1;
-                mu2 *= invW2;
-                D2 sum = splat(0);
-                sum += mu0;
-                sum += mu1;
-                sum += mu2;
-                mu0 /= sum;
-                mu1 /= sum;
-                mu2 /= sum;
-            }
+            if (colors.perspective) perspectiveNormalize(mu0, mu1, mu2, invW0, invW1, invW2);
             // gouraudSensitivityAt: std::clamp is min(max(v, lo), hi), std::min(a, b) b < a ? b : a.
             PixelSensitivity s0 = sense.primitive, s1 = sense.primitive;
             if (sense.perFragment) {
