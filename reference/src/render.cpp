@@ -431,7 +431,6 @@ void Renderer::render(const SceneDesc& scene, const ExpandedScene& expanded, con
     pipeline::WorkingMemory& memory = state_->memory;
     StageClock clock{options.stages};
     if (clock.times) *clock.times = {};
-    const auto lap = [&](double StageTimes::*stage) { clock.lap(stage); };
     // Policy::zeroPowZeroUnderLit: whether the frame takes Mesa's shininess-0 fast path (of the
     // fixed-function program; the Phong program's pow is GLSL's).
     const auto perVertexShininess = [&] {
@@ -474,19 +473,19 @@ void Renderer::render(const SceneDesc& scene, const ExpandedScene& expanded, con
             const DrawBatch& batch = expanded.batches[i];
             const pipeline::BatchMaterials& materials = p.batches.emplace_back(materialsOf(p, batch));
             const std::size_t firstPrimitive = used;
-            lap(&StageTimes::other);
+            clock.lap(&StageTimes::other);
             pipeline::shadeVertices(p, batch, materials, backFromFrontOf(i), memory.distinctVertices, memory.shaded);
-            lap(&StageTimes::vertex);
+            clock.lap(&StageTimes::vertex);
             used = pipeline::assembleBatch(p, batch, int(i), memory.shaded, memory.distinctVertices, used,
                                            memory.primitiveParts, memory.flipping);
-            lap(&StageTimes::assembly);
+            clock.lap(&StageTimes::assembly);
             p.nextEdgeId = pipeline::markInternalEdges(p.primitives, firstPrimitive, used, p.nextEdgeId, memory.edges,
                                                        team, p.threads);
-            lap(&StageTimes::sharedEdges);
+            clock.lap(&StageTimes::sharedEdges);
         }
         memory.primitives.resize(used);
         binPrimitives(p, bandCount(scene), memory.bins, state_->binCursors, state_->binBands);
-        lap(&StageTimes::binning);
+        clock.lap(&StageTimes::binning);
         drawBands(p, memory, out, nullptr, &clock);
     };
     // A decision frame: the reference frame's primitives, bins and shared edges, only the flipping
@@ -513,14 +512,14 @@ void Renderer::render(const SceneDesc& scene, const ExpandedScene& expanded, con
             decisionFrame(pipeline::DecisionFrame::low, state_->low);
             decisionFrame(pipeline::DecisionFrame::high, state_->high);
             decisionRanges(scene, out, state_->low, state_->high, state_->flipColumns);
-            lap(&StageTimes::decisions);
+            clock.lap(&StageTimes::decisions);
         }
     } catch (...) {
         team.rest();
         throw;
     }
     team.rest();
-    lap(&StageTimes::other);
+    clock.lap(&StageTimes::other);
     if (clock.times) clock.times->total = std::chrono::duration<double, std::milli>(clock.at - clock.start).count();
 }
 

@@ -775,7 +775,7 @@ struct GouraudColors {
             }
         ready = true;
     }
-    // four() as one vector.
+    // Colour `first` (0: the primary, 2: the secondary) at weights mu, as one vector.
     using Float4 = float __attribute__((vector_size(16)));
     [[nodiscard, gnu::always_inline]] Float4 four4(const Weights& mu, std::size_t first) const {
         const Double2 m0 = {mu[0], mu[0]}, m1 = {mu[1], mu[1]}, m2 = {mu[2], mu[2]};
@@ -785,14 +785,10 @@ struct GouraudColors {
         return Float4{lo[0], lo[1], hi[0], hi[1]};
     }
     [[nodiscard, gnu::always_inline]] glm::vec4 four(const Weights& mu, std::size_t first) const {
-        const Double2 m0 = {mu[0], mu[0]}, m1 = {mu[1], mu[1]}, m2 = {mu[2], mu[2]};
-        float out[4];
-        for (std::size_t j = 0; j < 2; ++j) {
-            const Double2 sum = m0 * v[0][first + j] + m1 * v[1][first + j] + m2 * v[2][first + j];
-            const Float2 r = __builtin_convertvector(sum, Float2);
-            std::memcpy(&out[2 * j], &r, sizeof r);
-        }
-        return glm::vec4(out[0], out[1], out[2], out[3]);
+        const Float4 r = four4(mu, first);
+        glm::vec4 out;
+        std::memcpy(&out, &r, sizeof out);
+        return out;
     }
     [[nodiscard, gnu::always_inline]] glm::vec4 at(const RasterPrimitive& prim, const raster::Fragment& f) const {
         return withWeights(interpolationWeights(perspective, prim, f));
